@@ -1,0 +1,34 @@
+# NLOS reconstruction engine: build entry point.
+# engine/  data model, file formats, CPU reference algorithms (Eigen, double precision; no Vulkan)
+# host/    Vulkan context and GPU stages (grows in later milestones)
+# shaders/ GLSL compute shaders, compiled to SPIR-V at build time
+# tools/   the `nlos` command-line program and scripts
+# tests/   GoogleTest suites registered with CTest
+cmake_minimum_required(VERSION 3.25)
+project(nlos LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_subdirectory(engine)
+add_subdirectory(host)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+# The engine library: everything a reconstruction needs on the CPU.
+add_library(nlos_engine STATIC
+  core/transient_cube.cpp
+  core/volume.cpp
+  core/parallel.cpp
+  io/atomic_output.cpp
+  pipeline/reconstruction.cpp
+  io/capture_reader.cpp
+  io/file_probe.cpp
+  io/fk_dataset_reader.cpp
+  io/irf_reader.cpp
+  io/mat_file.cpp
+  io/npy.cpp
+  io/png_writer.cpp
+  io/zaragoza_reader.cpp
+  preprocess/preprocess.cpp
+  recon/fft3d.cpp
+  recon/fk_migration.cpp
+  recon/geometry.cpp
+  recon/padded_volume.cpp
+  recon/light_cone_transform.cpp
+  recon/lct_psf.cpp
+  recon/resampling_operator.cpp
+  render/colormap.cpp
+  render/projections.cpp
+  sim/confocal_forward.cpp
+)
+target_include_directories(nlos_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(nlos_engine PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(nlos_engine
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE PkgConfig::MATIO ${HDF5_C_LIBRARIES} PNG::PNG)

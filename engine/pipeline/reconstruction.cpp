@@ -1,0 +1,225 @@
+#include "pipeline/reconstruction.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "io/atomic_output.hpp"
+#include "io/npy.hpp"
+#include "io/png_writer.hpp"
+#include "recon/fk_migration.hpp"
+
+namespace nlos {
+namespace {
+
+constexpr int kStanfordBinningLog2 = 2;  // 4 ps -> 16 ps
+constexpr int kStanfordTrimBins = 600;   // direct return, native bins
+constexpr int kFkKeepBins = 512;         // the reference's crop after the tof shift
+
+std::string format_bytes(double bytes) {
+  std::ostringstream s;
+  s.precision(3);
+  s << bytes / (1024.0 * 1024 * 1024) << " GiB";
+  return s.str();
+}
+
+// The padded work grid plus (for LCT) the filter spectrum, complex double each.
+void check_memory(const ConfocalGeometry& g, Method method) {
+  const double grid = 8.0 * g.nt * g.n * g.n * sizeof(Complex);
+  const double need = grid * (method == Method::Lct ? 2.0 : 1.0) + grid / 4;
+  const double available = static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
+  if (available > 0 && need > available) {
+    std::ostringstream msg;
+    msg << "reconstruction of " << g.n << " x " << g.n << " x " << g.nt << " needs about " << format_bytes(need)
+        << " of memory, " << format_bytes(available) << " is free; bin in time (--binning) or crop the capture";
+    throw InputError(msg.str());
+  }
+}
+
+Json cube_facts(const TransientCube& c) {
+  Json j = Json::object();
+  j["nx"] = c.nx;
+  j["ny"] = c.ny;
+  j["nt"] = c.nt;
+  j["bin_width_ps"] = c.bin_width_s * 1e12;
+  j["wall_half_width_m"] = c.wall_half_width_m;
+  j["total_counts"] = c.total_counts();
+  return j;
+}
+
+Json volume_facts(const Volume& v) {
+  const VolumeStats s = compute_stats(v);
+  Json j = Json::object();
+  j["shape_zyx"] = Json(Json::Array{v.nz, v.ny, v.nx});
+  j["voxel_m_zyx"] = Json(Json::Array{v.voxel_z_m, v.voxel_y_m, v.voxel_x_m});
+  j["z0_m"] = v.z0_m;
+  j["min"] = s.min;
+  j["max"] = s.max;
+  j["mean"] = s.mean;
+  j["nonzero_fraction"] = s.nonzero_fraction;
+  Json peak = Json::object();
+  peak["index_zyx"] = Json(Json::Array{s.argmax_z, s.argmax_y, s.argmax_x});
+  peak["depth_m"] = v.depth_of_slice(s.argmax_z);
+  j["peak"] = peak;
+  return j;
+}
+
+Json times_json(const StageTimes& t) {
+  Json j = Json::object();
+  for (const auto& [name, s] : t.entries) j[name] = s;
+  j["total"] = t.total();
+  return j;
+}
+
+}  // namespace
+
+Method parse_method(const std::string& name) {
+  if (name == "lct") return Method::Lct;
+  if (name == "fk") return Method::Fk;
+  throw InputError("unknown --method '" + name + "' (expected lct or fk)");
+}
+
+const char* method_name(Method m) { return m == Method::Lct ? "lct" : "fk"; }
+
+PreprocessSettings resolve_preprocess(const ReconstructionJob& job, CaptureFormat format) {
+  PreprocessSettings s;
+  const bool stanford = format == CaptureFormat::Stanford;
+  s.binning_log2 = job.binning_log2.value_or(stanford ? kStanfordBinningLog2 : 0);
+  s.trim_native_bins = job.trim_native_bins.value_or(stanford ? kStanfordTrimBins : 0);
+  if (job.keep_bins) s.keep_bins = job.keep_bins;
+  else if (format == CaptureFormat::FkDataset) s.keep_bins = kFkKeepBins;
+  return s;
+}
+
+LctSettings resolve_lct(const ReconstructionJob& job) {
+  LctSettings s;
+  s.falloff = job.falloff.value_or(job.diffuse ? Falloff::Diffuse : Falloff::Retroreflective);
+  s.snr = job.snr.value_or(job.diffuse ? 0.08 : 0.8);
+  s.backprojection = job.backprojection;
+  return s;
+}
+
+Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
+                          StageTimes* times) {
+  auto say = [&](const std::string& s) { if (progress) progress(s); };
+  say("reading " + job.input);
+  Capture capture;
+  {
+    ScopedStage stage(times, "read");
+    capture = read_capture(job.input, job.read);
+  }
+  const PreprocessSettings pre = resolve_preprocess(job, capture.format);
+  say("preprocessing (binning x" + std::to_string(1 << pre.binning_log2) + ", zeroing " +
+      std::to_string(pre.trim_native_bins) + " native bins)");
+  PreprocessReport pre_report;
+  TransientCube cube;
+  {
+    ScopedStage stage(times, "preprocess");
+    cube = preprocess(capture.cube, capture.tof_grid_ps, pre, &pre_report);
+  }
+  const ConfocalGeometry geometry = ConfocalGeometry::of(cube, job.method == Method::Lct ? "LCT" : "f-k");
+  check_memory(geometry, job.method);
+
+  Volume volume;
+  const LctSettings lct_settings = resolve_lct(job);
+  if (job.method == Method::Lct) {
+    LightConeTransform lct;
+    say("LCT: preparing resampling operator and PSF filter for " + std::to_string(geometry.n) + "x" +
+        std::to_string(geometry.n) + "x" + std::to_string(geometry.nt));
+    {
+      ScopedStage stage(times, "lct.prepare");
+      lct.prepare(geometry, lct_settings);
+    }
+    say("LCT: reconstructing");
+    volume = lct.run(cube, times);
+  } else {
+    FkMigration fk;
+    {
+      ScopedStage stage(times, "fk.prepare");
+      fk.prepare(geometry);
+    }
+    say("f-k: migrating " + std::to_string(geometry.n) + "x" + std::to_string(geometry.n) + "x" +
+        std::to_string(geometry.nt));
+    volume = fk.run(cube, times);
+  }
+  if (job.zmin_m || job.zmax_m) {
+    volume = crop_depth(volume, job.zmin_m.value_or(0.0), job.zmax_m.value_or(volume.depth_of_slice(volume.nz - 1)));
+  }
+
+  if (report) {
+    Json& r = *report;
+    r = Json::object();
+    Json input = Json::object();
+    input["path"] = capture.path;
+    input["format"] = capture_format_name(capture.format);
+    input["cube"] = cube_facts(capture.cube);
+    input["tof_grid"] = !capture.tof_grid_ps.empty();
+    Json notes = Json::array();
+    for (const auto& n : capture.notes) notes.push_back(n);
+    input["notes"] = notes;
+    r["input"] = input;
+    Json params = Json::object();
+    params["method"] = method_name(job.method);
+    params["binning_factor"] = pre_report.binning_factor;
+    params["trim_native_bins"] = pre.trim_native_bins;
+    params["trimmed_bins_after_binning"] = pre_report.trimmed_bins;
+    params["keep_native_bins"] = pre.keep_bins ? Json(*pre.keep_bins) : Json();
+    if (pre_report.tof_applied) {
+      params["tof_shift_bins_min"] = pre_report.tof_shift_min_bins;
+      params["tof_shift_bins_max"] = pre_report.tof_shift_max_bins;
+    }
+    if (job.method == Method::Lct) {
+      params["snr"] = lct_settings.snr;
+      params["weighting"] = lct_settings.falloff == Falloff::Diffuse ? "t4" : "t2";
+      params["backprojection"] = lct_settings.backprojection;
+    } else {
+      params["weighting"] = "sqrt(t2)";
+    }
+    params["zmin_m"] = job.zmin_m ? Json(*job.zmin_m) : Json();
+    params["zmax_m"] = job.zmax_m ? Json(*job.zmax_m) : Json();
+    params["gamma"] = job.render.gamma;
+    params["colormap"] = colormap_name(job.render.colormap);
+    params["depth_mask_fraction"] = job.render.depth_mask_fraction;
+    r["parameters"] = params;
+    Json recon = cube_facts(cube);
+    recon["range_m"] = geometry.range_m();
+    recon["counts_after_preprocessing"] = pre_report.counts_after;
+    r["reconstruction_grid"] = recon;
+    r["volume"] = volume_facts(volume);
+  }
+  return volume;
+}
+
+ReconstructionResult run_reconstruction(const ReconstructionJob& job, const ProgressFn& progress) {
+  if (job.out_dir.empty()) throw InputError("--out DIR is required");
+  OutputFolder out(job.out_dir);  // fails early, before any work, if the folder is unusable
+  ReconstructionResult result;
+  StageTimes times;
+  result.volume = reconstruct_volume(job, progress, &result.report, &times);
+  if (progress) progress("writing outputs to " + job.out_dir);
+  {
+    ScopedStage stage(&times, "write");
+    const Volume& v = result.volume;
+    write_npy_f32(out.stage("volume.npy"),
+                  {static_cast<std::size_t>(v.nz), static_cast<std::size_t>(v.ny), static_cast<std::size_t>(v.nx)},
+                  v.data.data());
+    write_png(out.stage("front.png"), render_intensity(project_front(v), job.render));
+    write_png(out.stage("top.png"), render_intensity(project_top(v), job.render));
+    write_png(out.stage("side.png"), render_intensity(project_side(v), job.render));
+    write_png(out.stage("depth.png"), render_depth(depth_of_maximum(v, job.render.depth_mask_fraction), job.render));
+  }
+  result.report["stage_seconds"] = times_json(times);
+  {
+    const std::string path = out.stage("report.json");
+    std::ofstream f(path);
+    f << result.report.dump();
+    if (!f) throw InputError(path + ": cannot write report");
+  }
+  result.files = out.commit();
+  return result;
+}
+
+}  // namespace nlos

@@ -1,0 +1,63 @@
+// One reconstruction from a capture file to an output folder: read, preprocess, reconstruct
+// (LCT or f-k), write volume.npy, the pictures and report.json. The command-line tool maps its
+// flags onto ReconstructionJob; tests drive the same code.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/stage_timer.hpp"
+#include "core/volume.hpp"
+#include "io/capture_reader.hpp"
+#include "io/json_writer.hpp"
+#include "preprocess/preprocess.hpp"
+#include "recon/light_cone_transform.hpp"
+#include "render/projections.hpp"
+
+namespace nlos {
+
+enum class Method { Lct, Fk };
+Method parse_method(const std::string& name);  // throws InputError
+const char* method_name(Method m);
+
+struct ReconstructionJob {
+  std::string input;
+  CaptureReadOptions read;
+  Method method = Method::Lct;
+  // Unset values take the defaults of the capture's format (see resolve_preprocess()).
+  std::optional<int> binning_log2;
+  std::optional<int> trim_native_bins;
+  std::optional<int> keep_bins;
+  bool diffuse = false;                // t^4 weighting and snr 0.08 unless snr is given
+  std::optional<double> snr;
+  std::optional<Falloff> falloff;      // overrides what `diffuse` implies
+  bool backprojection = false;
+  std::optional<double> zmin_m, zmax_m;
+  RenderSettings render;
+  std::string out_dir;
+};
+
+using ProgressFn = std::function<void(const std::string&)>;
+
+struct ReconstructionResult {
+  Volume volume;
+  Json report;
+  std::vector<std::string> files;
+};
+
+// The format defaults: Stanford captures are binned x4 (4 -> 16 ps) with the first 600 native
+// bins zeroed; f-k layout captures keep their first 512 bins after the tof shift; the rest are
+// used as they are.
+PreprocessSettings resolve_preprocess(const ReconstructionJob& job, CaptureFormat format);
+LctSettings resolve_lct(const ReconstructionJob& job);
+
+// Everything up to the volume, no files written (used by tests and benchmarks).
+Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
+                          StageTimes* times);
+
+// The whole job, outputs included; all or nothing on disk.
+ReconstructionResult run_reconstruction(const ReconstructionJob& job, const ProgressFn& progress);
+
+}  // namespace nlos

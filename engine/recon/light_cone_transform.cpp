@@ -1,0 +1,82 @@
+#include "recon/light_cone_transform.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+#include "recon/lct_psf.hpp"
+
+namespace nlos {
+
+void LightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings& s) {
+  if (!(s.snr > 0) && !s.backprojection) throw InputError("--snr must be > 0");
+  geometry_ = g;
+  settings_ = s;
+  grid_ = PaddedGrid(g);
+  mtx_ = ResamplingOperator(g.nt);
+
+  const std::vector<double> psf = make_lct_psf(g.n, g.nt, g.wall_half_width_m / g.range_m());
+  filter_.assign(psf.begin(), psf.end());
+  grid_.fft.forward(filter_);
+  const double inv_snr = s.backprojection ? 0.0 : 1.0 / s.snr;
+  for (Complex& h : filter_) {
+    const Complex conj_h = std::conj(h);
+    h = s.backprojection ? conj_h : conj_h / (std::norm(h) + inv_snr);
+  }
+}
+
+Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times) const {
+  const ConfocalGeometry g = ConfocalGeometry::of(cube, "LCT");
+  if (!(g == geometry_)) throw InputError("LCT was prepared for a different geometry");
+  const int m = g.nt, n = g.n;
+
+  std::vector<Complex> work = grid_.zeros();
+  {
+    ScopedStage stage(times, "lct.weight_resample_pad");
+    const int power = settings_.falloff == Falloff::Diffuse ? 4 : 2;
+    std::vector<double> weight(m);
+    for (int t = 0; t < m; ++t) weight[t] = std::pow(normalised_time(t, m), power);
+    parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
+      std::vector<double> weighted(m);
+      for (std::size_t p = begin; p < end; ++p) {
+        const int ix = static_cast<int>(p / n), iy = static_cast<int>(p % n);
+        const float* tr = cube.transient(ix, iy);
+        for (int t = 0; t < m; ++t) weighted[t] = tr[t] * weight[t];
+        // padded[z][y][x] with y = second and x = first index of rect_data
+        mtx_.apply(weighted.data(), 1, work.data() + grid_.index(0, iy, ix), grid_.index(1, 0, 0));
+      }
+    });
+  }
+  {
+    ScopedStage stage(times, "lct.fft_forward");
+    grid_.fft.forward(work, grid_.octant());
+  }
+  {
+    ScopedStage stage(times, "lct.filter");
+    parallel_for(work.size(), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) work[i] *= filter_[i];
+    });
+  }
+  {
+    ScopedStage stage(times, "lct.fft_inverse");
+    grid_.fft.inverse(work, grid_.octant());
+  }
+  Volume vol = make_volume(g);
+  {
+    ScopedStage stage(times, "lct.unpad_resample_clamp");
+    // mtx is real, so Re(mtx^T v) = mtx^T Re(v): resample the real part only.
+    parallel_for(static_cast<std::size_t>(n) * n, [&](std::size_t begin, std::size_t end) {
+      std::vector<double> column(m), resampled(m);
+      for (std::size_t p = begin; p < end; ++p) {
+        const int iy = static_cast<int>(p / n), ix = static_cast<int>(p % n);
+        for (int z = 0; z < m; ++z) column[z] = work[grid_.index(z, iy, ix)].real();
+        mtx_.apply_transpose(column.data(), 1, resampled.data(), 1);
+        for (int z = 0; z < m; ++z) vol.at(z, iy, ix) = static_cast<float>(std::max(resampled[z], 0.0));
+      }
+    });
+  }
+  return vol;
+}
+
+}  // namespace nlos

@@ -1,0 +1,112 @@
+#include "render/projections.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace nlos {
+namespace {
+
+Image2d make(int w, int h, float fill) {
+  Image2d img;
+  img.width = w;
+  img.height = h;
+  img.values.assign(static_cast<std::size_t>(w) * h, fill);
+  return img;
+}
+
+int upscale_factor(const Image2d& img, int min_size) {
+  const int longest = std::max(img.width, img.height);
+  return std::max(1, (min_size + longest - 1) / std::max(1, longest));
+}
+
+RgbImage colourise(const Image2d& img, int factor, const auto& colour_of) {
+  RgbImage out(img.width * factor, img.height * factor);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      const auto c = colour_of(img.at(x / factor, y / factor));
+      std::copy(c.begin(), c.end(), out.pixel(x, y));
+    }
+  return out;
+}
+
+}  // namespace
+
+Image2d project_front(const Volume& v) {
+  Image2d img = make(v.nx, v.ny, 0.0f);
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        float& p = img.at(v.nx - 1 - x, y);
+        p = std::max(p, v.at(z, y, x));
+      }
+  return img;
+}
+
+Image2d project_top(const Volume& v) {
+  Image2d img = make(v.nx, v.nz, 0.0f);
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        float& p = img.at(v.nx - 1 - x, z);
+        p = std::max(p, v.at(z, y, x));
+      }
+  return img;
+}
+
+Image2d project_side(const Volume& v) {
+  Image2d img = make(v.nz, v.ny, 0.0f);
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        float& p = img.at(z, y);
+        p = std::max(p, v.at(z, y, x));
+      }
+  return img;
+}
+
+Image2d depth_of_maximum(const Volume& v, double mask_fraction) {
+  Image2d depth = make(v.nx, v.ny, std::numeric_limits<float>::quiet_NaN());
+  Image2d peak = make(v.nx, v.ny, -1.0f);
+  float global = 0;
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        const float val = v.at(z, y, x);
+        global = std::max(global, val);
+        if (val > peak.at(v.nx - 1 - x, y)) {
+          peak.at(v.nx - 1 - x, y) = val;
+          depth.at(v.nx - 1 - x, y) = static_cast<float>(v.depth_of_slice(z));
+        }
+      }
+  for (std::size_t i = 0; i < depth.values.size(); ++i)
+    if (!(global > 0) || peak.values[i] < mask_fraction * global) depth.values[i] = std::numeric_limits<float>::quiet_NaN();
+  return depth;
+}
+
+RgbImage render_intensity(const Image2d& img, const RenderSettings& s) {
+  float peak = 0;
+  for (float v : img.values) peak = std::max(peak, v);
+  const double scale = peak > 0 ? 1.0 / peak : 0.0;
+  return colourise(img, upscale_factor(img, s.min_size), [&](float v) {
+    return apply_colormap(s.colormap, std::pow(std::max(0.0, v * scale), s.gamma));
+  });
+}
+
+RgbImage render_depth(const Image2d& depth, const RenderSettings& s) {
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (float d : depth.values)
+    if (std::isfinite(d)) {
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+  const double span = hi > lo ? hi - lo : 1.0;
+  // The depth map always uses a colour map with a clear order; gray would hide the scale.
+  const Colormap map = s.colormap == Colormap::Gray ? Colormap::Viridis : s.colormap;
+  return colourise(depth, upscale_factor(depth, s.min_size), [&](float d) -> std::array<std::uint8_t, 3> {
+    if (!std::isfinite(d)) return {0, 0, 0};
+    return apply_colormap(map, (d - lo) / span);
+  });
+}
+
+}  // namespace nlos

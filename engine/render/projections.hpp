@@ -1,0 +1,45 @@
+// Pictures of a volume: maximum-intensity projections and a depth map.
+//
+// Orientation follows the reference code's display: x is flipped (the wall is seen from the
+// hidden side), y runs down the image. Images are scaled up by an integer factor so that a
+// 64 x 64 scan is readable on screen.
+#pragma once
+
+#include <vector>
+
+#include "core/volume.hpp"
+#include "io/png_writer.hpp"
+#include "render/colormap.hpp"
+
+namespace nlos {
+
+// A 2-D float image, row-major.
+struct Image2d {
+  int width = 0, height = 0;
+  std::vector<float> values;
+  float& at(int x, int y) { return values[static_cast<std::size_t>(y) * width + x]; }
+  float at(int x, int y) const { return values[static_cast<std::size_t>(y) * width + x]; }
+};
+
+// front: max over z, image (x flipped, y); top: max over y, image (x flipped, z down);
+// side: max over x, image (z, y).
+Image2d project_front(const Volume& v);
+Image2d project_top(const Volume& v);
+Image2d project_side(const Volume& v);
+// Depth (metres) of the maximum of each (x, y) column; NaN where that maximum is below
+// `mask_fraction` of the volume's maximum.
+Image2d depth_of_maximum(const Volume& v, double mask_fraction);
+
+struct RenderSettings {
+  double gamma = 1.0;  // display value = (v / max)^gamma
+  Colormap colormap = Colormap::Gray;
+  double depth_mask_fraction = 0.2;
+  int min_size = 256;  // images are enlarged by an integer factor to at least this size
+};
+
+// Normalises to the image's maximum, applies gamma and the colour map.
+RgbImage render_intensity(const Image2d& image, const RenderSettings& s);
+// Colours depth between the valid minimum and maximum; masked pixels are black.
+RgbImage render_depth(const Image2d& depth, const RenderSettings& s);
+
+}  // namespace nlos

@@ -1,0 +1,103 @@
+#include "arguments.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.hpp"
+
+namespace nlos::cli {
+
+Arguments::Arguments(std::vector<FlagSpec> specs, const std::vector<std::string>& args)
+    : specs_(std::move(specs)) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help") {
+      help_ = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0 || a.size() == 2) {
+      positional_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2), value;
+    const auto eq = name.find('=');
+    const bool inline_value = eq != std::string::npos;
+    if (inline_value) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    const FlagSpec& s = spec(name);
+    if (values_.count(name)) throw InputError("--" + name + " is given twice");
+    if (s.value_name.empty()) {
+      if (inline_value) throw InputError("--" + name + " takes no value");
+      value = "1";
+    } else if (!inline_value) {
+      if (i + 1 >= args.size()) throw InputError("--" + name + " needs a value (" + s.value_name + ")");
+      value = args[++i];
+    }
+    values_[name] = value;
+  }
+}
+
+const FlagSpec& Arguments::spec(const std::string& name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return s;
+  throw InputError("unknown flag --" + name + " (see --help)");
+}
+
+bool Arguments::flag(const std::string& name) const {
+  spec(name);
+  return values_.count(name) > 0;
+}
+
+std::optional<std::string> Arguments::text(const std::string& name) const {
+  spec(name);
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<double> Arguments::number(const std::string& name) const {
+  const auto t = text(name);
+  if (!t) return std::nullopt;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(*t, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != t->size() || !std::isfinite(v)) throw InputError("--" + name + " expects a number, got '" + *t + "'");
+  return v;
+}
+
+std::optional<int> Arguments::integer(const std::string& name) const {
+  const auto t = text(name);
+  if (!t) return std::nullopt;
+  std::size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(*t, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != t->size() || v < -(1L << 30) || v > (1L << 30))
+    throw InputError("--" + name + " expects an integer, got '" + *t + "'");
+  return static_cast<int>(v);
+}
+
+std::string Arguments::describe(const std::vector<FlagSpec>& specs) {
+  std::ostringstream out;
+  for (const auto& s : specs) {
+    std::string left = "  --";
+    left.append(s.name);
+    if (!s.value_name.empty()) left.append(" ").append(s.value_name);
+    out << left;
+    if (left.size() < 28) out << std::string(28 - left.size(), ' ');
+    else out << "\n" << std::string(28, ' ');
+    out << s.help << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace nlos::cli

@@ -1,0 +1,40 @@
+// Command-line flags: `--name value`, `--name=value` and boolean `--name`. Every flag a
+// subcommand accepts is declared with its help line, so unknown or repeated flags are errors
+// and help text cannot drift from what is parsed.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace nlos::cli {
+
+struct FlagSpec {
+  std::string name;  // without the leading dashes
+  std::string value_name;  // empty for boolean flags
+  std::string help;
+};
+
+class Arguments {
+ public:
+  Arguments(std::vector<FlagSpec> specs, const std::vector<std::string>& args);  // throws InputError
+
+  bool help_requested() const { return help_; }
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool flag(const std::string& name) const;
+  std::optional<std::string> text(const std::string& name) const;
+  std::optional<double> number(const std::string& name) const;
+  std::optional<int> integer(const std::string& name) const;
+
+  static std::string describe(const std::vector<FlagSpec>& specs);
+
+ private:
+  const FlagSpec& spec(const std::string& name) const;
+  std::vector<FlagSpec> specs_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+}  // namespace nlos::cli

@@ -1,0 +1,139 @@
+// nlos reconstruct: flags -> ReconstructionJob -> run_reconstruction.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "arguments.hpp"
+#include "commands.hpp"
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+#include "pipeline/reconstruction.hpp"
+
+namespace nlos::cli {
+namespace {
+
+const std::vector<FlagSpec>& reconstruct_flags() {
+  static const std::vector<FlagSpec> flags = {
+      {"out", "DIR", "output folder (created if missing); required"},
+      {"method", "lct|fk", "reconstruction: light-cone transform (default) or f-k migration"},
+      {"format", "NAME", "auto (default), stanford, fk, zaragoza or npy"},
+      {"bin-ps", "PS", "native time-bin width in picoseconds (stanford 4, fk 32; required for npy)"},
+      {"wall-width", "M", "wall HALF-width in metres, as the `width` of Stanford files (required for npy)"},
+      {"tof", "FILE", "f-k layout: tof.mat with `tofgrid` (ps per scan point)"},
+      {"binning", "F", "sum F neighbouring time bins, F a power of two (stanford default 4, else 1)"},
+      {"trim-bins", "N", "zero the first N native bins, the direct return (stanford default 600, else 0)"},
+      {"keep-bins", "N", "keep only the first N native bins after the tof shift (fk default 512)"},
+      {"snr", "S", "LCT Wiener constant (default 0.8; 0.08 with --diffuse)"},
+      {"diffuse", "", "diffuse target: t^4 weighting and snr 0.08 (LCT)"},
+      {"weighting", "t2|t4", "LCT radiometric weighting, overriding --diffuse"},
+      {"backprojection", "", "LCT with plain back-projection (conj(H)) instead of the Wiener inverse"},
+      {"zmin", "M", "keep depths >= M metres in the volume and pictures"},
+      {"zmax", "M", "keep depths <= M metres in the volume and pictures"},
+      {"gamma", "G", "picture gamma, display = (v / max)^G (default 1)"},
+      {"colormap", "NAME", "gray (default), hot, viridis or magma; depth.png uses viridis for gray"},
+      {"depth-mask", "F", "depth.png: hide pixels whose maximum is below F x the volume maximum (default 0.2)"},
+      {"threads", "N", "worker threads (default: all cores)"},
+      {"quiet", "", "no progress lines"},
+  };
+  return flags;
+}
+
+int binning_log2(int factor) {
+  if (factor < 1 || (factor & (factor - 1)) != 0)
+    throw InputError("--binning must be a power of two (1, 2, 4, ...), got " + std::to_string(factor));
+  int k = 0;
+  while ((1 << k) < factor) ++k;
+  return k;
+}
+
+}  // namespace
+
+const char* const kReconstructUsage =
+    "Usage: nlos reconstruct INPUT --out DIR [--method lct|fk] [flags]\n"
+    "\n"
+    "Reads a confocal capture, prepares it as the field's reference code does, reconstructs\n"
+    "the hidden volume and writes into DIR:\n"
+    "  volume.npy   float32 (Nz, Ny, Nx), z = 0 at the wall, x = first index of rect_data\n"
+    "  front.png top.png side.png   maximum-intensity projections\n"
+    "  depth.png    depth of each pixel's maximum, masked where weak\n"
+    "  report.json  input facts, every parameter, stage times, volume statistics\n"
+    "Files appear together when the run succeeds and not at all when it fails.\n"
+    "\n"
+    "Flags:\n";
+
+int run_reconstruct(const std::vector<std::string>& args) {
+  Arguments a(reconstruct_flags(), args);
+  if (a.help_requested()) {
+    std::cout << kReconstructUsage << Arguments::describe(reconstruct_flags());
+    return 0;
+  }
+  if (a.positional().size() != 1)
+    throw InputError("reconstruct takes exactly one INPUT file (see nlos reconstruct --help)");
+
+  ReconstructionJob job;
+  job.input = a.positional()[0];
+  job.out_dir = a.text("out").value_or("");
+  if (job.out_dir.empty()) throw InputError("--out DIR is required");
+  if (auto m = a.text("method")) job.method = parse_method(*m);
+  if (auto f = a.text("format")) job.read.format = parse_capture_format(*f);
+  if (auto b = a.number("bin-ps")) {
+    if (!(*b > 0)) throw InputError("--bin-ps must be > 0 picoseconds");
+    job.read.bin_width_ps = *b;
+  }
+  if (auto w = a.number("wall-width")) {
+    if (!(*w > 0)) throw InputError("--wall-width must be > 0 metres");
+    job.read.wall_half_width_m = *w;
+  }
+  job.read.tof_path = a.text("tof").value_or("");
+  if (auto f = a.integer("binning")) job.binning_log2 = binning_log2(*f);
+  if (auto t = a.integer("trim-bins")) {
+    if (*t < 0) throw InputError("--trim-bins must be >= 0");
+    job.trim_native_bins = *t;
+  }
+  if (auto k = a.integer("keep-bins")) {
+    if (*k <= 0) throw InputError("--keep-bins must be > 0");
+    job.keep_bins = *k;
+  }
+  job.diffuse = a.flag("diffuse");
+  if (auto s = a.number("snr")) {
+    if (!(*s > 0)) throw InputError("--snr must be > 0");
+    job.snr = *s;
+  }
+  if (auto w = a.text("weighting")) {
+    if (*w == "t2") job.falloff = Falloff::Retroreflective;
+    else if (*w == "t4") job.falloff = Falloff::Diffuse;
+    else throw InputError("--weighting must be t2 or t4, got '" + *w + "'");
+  }
+  job.backprojection = a.flag("backprojection");
+  job.zmin_m = a.number("zmin");
+  job.zmax_m = a.number("zmax");
+  if (auto g = a.number("gamma")) {
+    if (!(*g > 0)) throw InputError("--gamma must be > 0");
+    job.render.gamma = *g;
+  }
+  if (auto c = a.text("colormap")) job.render.colormap = parse_colormap(*c);
+  if (auto d = a.number("depth-mask")) {
+    if (*d < 0 || *d > 1) throw InputError("--depth-mask must be between 0 and 1");
+    job.render.depth_mask_fraction = *d;
+  }
+  if (auto t = a.integer("threads")) {
+    if (*t < 1) throw InputError("--threads must be >= 1");
+    set_worker_threads(*t);
+  }
+  const bool quiet = a.flag("quiet");
+
+  ProgressFn progress;
+  if (!quiet) progress = [](const std::string& s) { std::cerr << "nlos: " << s << std::endl; };
+  const ReconstructionResult result = run_reconstruction(job, progress);
+  if (!quiet) {
+    const VolumeStats s = compute_stats(result.volume);
+    std::cout << std::fixed << std::setprecision(3) << "volume " << result.volume.nz << " x " << result.volume.ny
+              << " x " << result.volume.nx << " (z, y, x), strongest voxel at depth "
+              << result.volume.depth_of_slice(s.argmax_z) << " m\n";
+    for (const auto& f : result.files) std::cout << "wrote " << f << "\n";
+  }
+  return 0;
+}
+
+}  // namespace nlos::cli
