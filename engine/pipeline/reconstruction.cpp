@@ -207,8 +207,10 @@ ReconstructionResult run_reconstruction(const ReconstructionJob& job, const Prog
                   {static_cast<std::size_t>(v.nz), static_cast<std::size_t>(v.ny), static_cast<std::size_t>(v.nx)},
                   v.data.data());
     write_png(out.stage("front.png"), render_intensity(project_front(v), job.render));
-    write_png(out.stage("top.png"), render_intensity(project_top(v), job.render));
-    write_png(out.stage("side.png"), render_intensity(project_side(v), job.render));
+    const Image2d top = to_physical_aspect(project_top(v), DepthAxis::Rows, v.voxel_z_m, v.voxel_x_m);
+    const Image2d side = to_physical_aspect(project_side(v), DepthAxis::Columns, v.voxel_z_m, v.voxel_y_m);
+    write_png(out.stage("top.png"), render_intensity(top, job.render));
+    write_png(out.stage("side.png"), render_intensity(side, job.render));
     write_png(out.stage("depth.png"), render_depth(depth_of_maximum(v, job.render.depth_mask_fraction), job.render));
   }
   result.report["stage_seconds"] = times_json(times);

@@ -65,6 +65,24 @@ Image2d project_side(const Volume& v) {
   return img;
 }
 
+Image2d to_physical_aspect(const Image2d& img, DepthAxis axis, double depth_voxel_m, double lateral_voxel_m) {
+  const int depth_len = axis == DepthAxis::Rows ? img.height : img.width;
+  const int target = std::max(1, static_cast<int>(std::lround(depth_len * depth_voxel_m / lateral_voxel_m)));
+  Image2d out = axis == DepthAxis::Rows ? make(img.width, target, 0.0f) : make(target, img.height, 0.0f);
+  for (int k = 0; k < target; ++k) {
+    // source slices [first, last] fall into output pixel k
+    const int first = static_cast<int>(static_cast<long long>(k) * depth_len / target);
+    const int last = std::max(first, static_cast<int>(static_cast<long long>(k + 1) * depth_len / target) - 1);
+    for (int s = first; s <= last; ++s) {
+      if (axis == DepthAxis::Rows)
+        for (int x = 0; x < img.width; ++x) out.at(x, k) = std::max(out.at(x, k), img.at(x, s));
+      else
+        for (int y = 0; y < img.height; ++y) out.at(k, y) = std::max(out.at(k, y), img.at(s, y));
+    }
+  }
+  return out;
+}
+
 Image2d depth_of_maximum(const Volume& v, double mask_fraction) {
   Image2d depth = make(v.nx, v.ny, std::numeric_limits<float>::quiet_NaN());
   Image2d peak = make(v.nx, v.ny, -1.0f);

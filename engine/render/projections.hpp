@@ -26,6 +26,12 @@ struct Image2d {
 Image2d project_front(const Volume& v);
 Image2d project_top(const Volume& v);
 Image2d project_side(const Volume& v);
+// Resamples the depth axis (rows of a top view, columns of a side view) so that a pixel spans
+// the same distance along depth as across the wall; each new pixel keeps the maximum of the
+// slices it covers, so thin surfaces never vanish.
+enum class DepthAxis { Rows, Columns };
+Image2d to_physical_aspect(const Image2d& image, DepthAxis axis, double depth_voxel_m, double lateral_voxel_m);
+
 // Depth (metres) of the maximum of each (x, y) column; NaN where that maximum is below
 // `mask_fraction` of the volume's maximum.
 Image2d depth_of_maximum(const Volume& v, double mask_fraction);
