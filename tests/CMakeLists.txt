@@ -1,1 +1,26 @@
+# One test program per stage, registered with CTest. Tests that need the measured captures
+# read them from ../shared/data (or $NLOS_SHARED_DATA) and skip with a message if absent.
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(NLOS_TESTS
+  test_readers
+  test_writers
+  test_preprocess
+  test_resampling
+  test_lct_psf
+  test_fft3d
+  test_lct
+  test_fk
+  test_cli
+)
+foreach(name IN LISTS NLOS_TESTS)
+  add_executable(${name} ${name}.cpp test_support.cpp)
+  target_link_libraries(${name} PRIVATE nlos_engine GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${HDF5_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    NLOS_EXE="$<TARGET_FILE:nlos>")
+  add_dependencies(${name} nlos)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

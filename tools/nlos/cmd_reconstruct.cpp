@@ -124,7 +124,8 @@ int run_reconstruct(const std::vector<std::string>& args) {
   const bool quiet = a.flag("quiet");
 
   ProgressFn progress;
-  if (!quiet) progress = [](const std::string& s) { std::cerr << "nlos: " << s << std::endl; };
+  // Progress goes to stdout: stderr carries nothing but the one line that names a problem.
+  if (!quiet) progress = [](const std::string& s) { std::cout << "nlos: " << s << std::endl; };
   const ReconstructionResult result = run_reconstruction(job, progress);
   if (!quiet) {
     const VolumeStats s = compute_stats(result.volume);

@@ -1,0 +1,184 @@
+// The nlos program as a user meets it: help, info, a small reconstruction, and every kind of
+// bad input giving one line on stderr, exit status 2 and no output files.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "io/mat_file.hpp"
+#include "io/npy.hpp"
+#include "sim/confocal_forward.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+namespace fs = std::filesystem;
+using test::run_nlos;
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// A small simulated capture as .npy, (Nx, Ny, T), 16 ps bins, half-width 0.5 m.
+std::string small_npy_capture(const std::string& dir) {
+  ScanSettings scan;
+  scan.n = 16;
+  scan.nt = 128;
+  const TransientCube c = simulate_confocal({{0.1, -0.1, 0.2, 1.0}}, scan);
+  const std::string path = dir + "/small.npy";
+  write_npy_f32(path, {16, 16, 128}, c.counts.data());
+  return path;
+}
+
+TEST(Cli, HelpListsCommandsAndFlags) {
+  const auto top = run_nlos({"--help"});
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.out.find("reconstruct"), std::string::npos);
+  EXPECT_NE(top.out.find("info"), std::string::npos);
+  const auto rec = run_nlos({"reconstruct", "--help"});
+  EXPECT_EQ(rec.exit_code, 0);
+  for (const char* flag : {"--method", "--out", "--format", "--bin-ps", "--wall-width", "--tof", "--binning",
+                           "--trim-bins", "--snr", "--diffuse", "--zmin", "--zmax", "--gamma", "--colormap"})
+    EXPECT_NE(rec.out.find(flag), std::string::npos) << flag;
+  EXPECT_EQ(run_nlos({"info", "--help"}).exit_code, 0);
+}
+
+TEST(Cli, InfoDescribesCaptureAndEchoes) {
+  REQUIRE_SHARED_DATA();
+  const auto r = run_nlos({"info", test::shared_file("data_exit_sign.mat")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("stanford"), std::string::npos);
+  EXPECT_NE(r.out.find("64 x 64 x 2048"), std::string::npos);
+  EXPECT_NE(r.out.find("4.000 ps"), std::string::npos);
+  EXPECT_NE(r.out.find("strongest bin 14"), std::string::npos) << r.out;  // echo near bin 1419
+}
+
+TEST(Cli, InfoDescribesIrf) {
+  REQUIRE_SHARED_DATA();
+  const auto r = run_nlos({"info", test::shared_file("spad_jitter_4ps_system.mat")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("instrument response"), std::string::npos);
+  EXPECT_NE(r.out.find("FWHM"), std::string::npos);
+}
+
+TEST(Cli, ReconstructWritesAllOutputs) {
+  const std::string dir = test::scratch_dir("cli");
+  const std::string input = small_npy_capture(dir);
+  for (const char* method : {"lct", "fk"}) {
+    const std::string out = dir + "/out_" + method;
+    const auto r = run_nlos({"reconstruct", input, "--method", method, "--out", out, "--bin-ps", "16", "--wall-width",
+                             "0.5", "--colormap", "hot", "--gamma", "0.5"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* f : {"volume.npy", "front.png", "top.png", "side.png", "depth.png", "report.json"})
+      EXPECT_TRUE(fs::exists(out + "/" + f)) << method << " " << f;
+    EXPECT_EQ(test::count_files(out), 6) << "no temporary files may remain";
+    const NpyArray v = read_npy(out + "/volume.npy");
+    EXPECT_EQ(v.shape, (std::vector<std::size_t>{128, 16, 16}));
+    std::ifstream rep(out + "/report.json");
+    const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"input\"", "\"parameters\"", "\"stage_seconds\"", "\"volume\"", "\"colormap\": \"hot\""})
+      EXPECT_NE(report.find(key), std::string::npos) << key;
+    EXPECT_NE(r.out.find("nlos: "), std::string::npos) << "progress lines expected";
+    EXPECT_TRUE(r.err.empty()) << r.err;
+  }
+}
+
+TEST(Cli, DepthCropKeepsRequestedSlices) {
+  const std::string dir = test::scratch_dir("crop");
+  const std::string input = small_npy_capture(dir);
+  const auto r = run_nlos({"reconstruct", input, "--out", dir + "/o", "--bin-ps", "16", "--wall-width", "0.5",
+                           "--zmin", "0.3", "--zmax", "0.6", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const NpyArray v = read_npy(dir + "/o/volume.npy");
+  // 2.4 mm slices: 0.3 m is slice 125, 0.6 m slice 250 -> 126 slices, bounded by the 128 available
+  EXPECT_EQ(v.shape[0], 3u);
+}
+
+// ---- bad input: one line, exit 2, nothing written ------------------------------------------
+
+struct BadCase {
+  std::string name;
+  std::vector<std::string> args;  // "{dir}" is replaced by a scratch folder
+  std::string expect_in_message;
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, OneLineExitTwoNoOutput) {
+  const BadCase& c = GetParam();
+  const std::string dir = test::scratch_dir("bad");
+  // Files the cases refer to.
+  {
+    std::ofstream(dir + "/junk.bin", std::ios::binary) << std::string("\x01\x02\xff\xfe\x00\x10", 6);
+    MatFile::write(dir + "/only_width.mat", {{"width", NumericArray{{1, 1}, {0.35}}}}, false);
+    MatFile::write(dir + "/no_width.mat", {{"rect_data", NumericArray{{2, 2, 4}, std::vector<double>(16, 1)}}}, false);
+    MatFile::write(dir + "/rank2.mat",
+                   {{"rect_data", NumericArray{{4, 4}, std::vector<double>(16, 1)}}, {"width", NumericArray{{1, 1}, {0.3}}}},
+                   false);
+    std::vector<float> cube(4 * 4 * 8, 1.0f);
+    cube[17] = std::numeric_limits<float>::quiet_NaN();
+    write_npy_f32(dir + "/nan.npy", {4, 4, 8}, cube.data());
+    cube[17] = std::numeric_limits<float>::infinity();
+    write_npy_f32(dir + "/inf.npy", {4, 4, 8}, cube.data());
+    std::fill(cube.begin(), cube.end(), 0.0f);
+    write_npy_f32(dir + "/zeros.npy", {4, 4, 8}, cube.data());
+    write_npy_f32(dir + "/empty.npy", {0, 4, 8}, cube.data());
+    cube[3] = 1.0f;
+    write_npy_f32(dir + "/ok.npy", {4, 4, 8}, cube.data());
+    std::ofstream(dir + "/a_file") << "x";
+  }
+  std::vector<std::string> args;
+  for (std::string a : c.args) {
+    for (std::size_t p; (p = a.find("{dir}")) != std::string::npos;) a.replace(p, 5, dir);
+    args.push_back(a);
+  }
+  const int files_before = test::count_files(dir);
+  const auto r = run_nlos(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("nlos: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(c.expect_in_message), std::string::npos) << r.err;
+  EXPECT_EQ(test::count_files(dir), files_before) << "no output may be written";
+  EXPECT_FALSE(fs::exists(dir + "/out")) << "the output folder must not be left behind";
+}
+
+const std::vector<std::string> kNpyFlags = {"--bin-ps", "16", "--wall-width", "0.5"};
+
+std::vector<std::string> rec(std::vector<std::string> a, bool npy_flags = false) {
+  std::vector<std::string> v = {"reconstruct"};
+  v.insert(v.end(), a.begin(), a.end());
+  if (npy_flags) v.insert(v.end(), kNpyFlags.begin(), kNpyFlags.end());
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadInput,
+    ::testing::Values(
+        BadCase{"MissingFile", rec({"{dir}/nope.mat", "--out", "{dir}/out"}), "no such file"},
+        BadCase{"UnknownFormat", rec({"{dir}/junk.bin", "--out", "{dir}/out"}), "unknown file format"},
+        BadCase{"UnknownFormatName", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--format", "tiff"}, true), "unknown --format"},
+        BadCase{"MissingRectData", rec({"{dir}/only_width.mat", "--out", "{dir}/out"}), "rect_data"},
+        BadCase{"MissingWidth", rec({"{dir}/no_width.mat", "--out", "{dir}/out"}), "no variable 'width'"},
+        BadCase{"WrongRank", rec({"{dir}/rank2.mat", "--out", "{dir}/out"}), "rank 2"},
+        BadCase{"NaN", rec({"{dir}/nan.npy", "--out", "{dir}/out"}, true), "NaN"},
+        BadCase{"Inf", rec({"{dir}/inf.npy", "--out", "{dir}/out"}, true), "Inf"},
+        BadCase{"EmptyCube", rec({"{dir}/empty.npy", "--out", "{dir}/out"}, true), "empty cube"},
+        BadCase{"AllZeroCube", rec({"{dir}/zeros.npy", "--out", "{dir}/out"}, true), "no photon counts"},
+        BadCase{"ZeroBinWidth", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--bin-ps", "0", "--wall-width", "0.5"}), "--bin-ps must be > 0"},
+        BadCase{"NegativeBinWidth", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--bin-ps", "-4", "--wall-width", "0.5"}), "--bin-ps must be > 0"},
+        BadCase{"NpyWithoutBinWidth", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--wall-width", "0.5"}), "--bin-ps"},
+        BadCase{"OutputUnderAFile", rec({"{dir}/ok.npy", "--out", "{dir}/a_file/out"}, true), "cannot create output folder"},
+        BadCase{"OutputIsAFile", rec({"{dir}/ok.npy", "--out", "{dir}/a_file"}, true), "not a folder"},
+        BadCase{"OutputNotCreatable", rec({"{dir}/ok.npy", "--out", "/proc/nlos-out"}, true), "cannot create output folder"},
+        BadCase{"TrimEverything", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--trim-bins", "8"}, true), "zeroes every time bin"},
+        BadCase{"BadMethod", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--method", "fbp"}, true), "unknown --method"},
+        BadCase{"BadBinning", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--binning", "3"}, true), "power of two"},
+        BadCase{"NoOut", rec({"{dir}/ok.npy"}, true), "--out"},
+        BadCase{"UnknownFlag", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--frobnicate"}, true), "unknown flag"},
+        BadCase{"InfoMissingFile", {"info", "{dir}/nope.mat"}, "no such file"},
+        BadCase{"UnknownCommand", {"render"}, "unknown command"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace nlos

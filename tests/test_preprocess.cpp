@@ -1,0 +1,77 @@
+// Preprocessing: binning, trimming (with the reference's halving and rounding), tof shift, crop.
+#include "core/errors.hpp"
+#include "preprocess/preprocess.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+
+TransientCube ramp_cube(int nx, int ny, int nt) {
+  TransientCube c(nx, ny, nt, 4e-12, 0.5);
+  for (int ix = 0; ix < nx; ++ix)
+    for (int iy = 0; iy < ny; ++iy)
+      for (int t = 0; t < nt; ++t) c.at(ix, iy, t) = static_cast<float>(t + 100 * ix + 1000 * iy);
+  return c;
+}
+
+TEST(Preprocess, BinningSumsNeighboursAndDoublesBinWidth) {
+  TransientCube c = ramp_cube(2, 2, 8);
+  bin_time(c, 2);
+  EXPECT_EQ(c.nt, 2);
+  EXPECT_DOUBLE_EQ(c.bin_width_s, 16e-12);
+  EXPECT_FLOAT_EQ(c.at(1, 1, 0), (0 + 1 + 2 + 3) + 4 * 1100.0f);
+  EXPECT_FLOAT_EQ(c.at(1, 1, 1), (4 + 5 + 6 + 7) + 4 * 1100.0f);
+}
+
+TEST(Preprocess, BinningPreservesTotalCountsAndRange) {
+  TransientCube c = ramp_cube(3, 2, 64);
+  const double total = c.total_counts(), range = c.range_m();
+  bin_time(c, 3);
+  EXPECT_DOUBLE_EQ(c.total_counts(), total);
+  EXPECT_DOUBLE_EQ(c.range_m(), range);
+}
+
+TEST(Preprocess, TrimIsHalvedAndRoundedWithEachBinning) {
+  EXPECT_EQ(round_half_up(2.5), 3);  // MATLAB round
+  EXPECT_EQ(round_half_up(2.4), 2);
+  TransientCube raw = ramp_cube(1, 1, 64);
+  PreprocessSettings s;
+  s.binning_log2 = 2;
+  s.trim_native_bins = 10;  // 10 -> 5 -> round(2.5) = 3
+  PreprocessReport r;
+  const TransientCube out = preprocess(raw, {}, s, &r);
+  EXPECT_EQ(r.trimmed_bins, 3);
+  EXPECT_EQ(r.binning_factor, 4);
+  EXPECT_EQ(out.at(0, 0, 2), 0);
+  EXPECT_GT(out.at(0, 0, 3), 0);
+}
+
+TEST(Preprocess, TofShiftIsCircularAndFloored) {
+  TransientCube c = ramp_cube(2, 1, 8);
+  // bin 4 ps: 9.9 ps -> 2 bins earlier, 4 ps -> 1 bin earlier
+  shift_by_tofgrid(c, {9.9, 4.0});
+  EXPECT_FLOAT_EQ(c.at(0, 0, 0), 2);
+  EXPECT_FLOAT_EQ(c.at(0, 0, 7), 1);  // wrapped around
+  EXPECT_FLOAT_EQ(c.at(1, 0, 0), 101);
+  EXPECT_THROW(shift_by_tofgrid(c, {1.0}), InputError);
+}
+
+TEST(Preprocess, KeepLeadingBinsCrops) {
+  TransientCube c = ramp_cube(2, 2, 16);
+  keep_leading_bins(c, 5);
+  EXPECT_EQ(c.nt, 5);
+  EXPECT_FLOAT_EQ(c.at(1, 1, 4), 4 + 1100.0f);
+}
+
+TEST(Preprocess, RejectsSettingsThatLeaveNothing) {
+  const TransientCube raw = ramp_cube(1, 1, 8);
+  PreprocessSettings s;
+  s.trim_native_bins = 8;
+  EXPECT_THROW(preprocess(raw, {}, s), InputError);
+  s.trim_native_bins = 0;
+  s.binning_log2 = 3;
+  EXPECT_THROW(preprocess(raw, {}, s), InputError);
+}
+
+}  // namespace
+}  // namespace nlos

@@ -1,0 +1,132 @@
+// Writers: .npy and PNG round trips, JSON, and the all-or-nothing output folder.
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.hpp"
+#include "io/atomic_output.hpp"
+#include "io/json_writer.hpp"
+#include "io/npy.hpp"
+#include "io/png_writer.hpp"
+#include "render/projections.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(NpyWriter, Float32RoundTripKeepsShapeAndValues) {
+  const std::string path = test::scratch_dir("npyw") + "/v.npy";
+  std::vector<float> v(5 * 4 * 3);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0.25f * i - 3.0f;
+  write_npy_f32(path, {5, 4, 3}, v.data());
+  const NpyArray a = read_npy(path);
+  EXPECT_EQ(a.dtype, "<f4");
+  EXPECT_EQ(a.shape, (std::vector<std::size_t>{5, 4, 3}));
+  ASSERT_EQ(a.values.size(), v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(a.values[i], v[i]);
+  // header + data padded to a 64-byte boundary, as numpy writes it
+  EXPECT_EQ((fs::file_size(path) - v.size() * 4) % 64, 0u);
+}
+
+TEST(NpyWriter, Float64AndOneDimensional) {
+  const std::string path = test::scratch_dir("npyw") + "/d.npy";
+  const std::vector<double> v = {1.5, -2.25, 1e-300};
+  write_npy_f64(path, {3}, v.data());
+  const NpyArray a = read_npy(path);
+  EXPECT_EQ(a.shape, (std::vector<std::size_t>{3}));
+  EXPECT_EQ(a.values, v);
+}
+
+TEST(PngWriter, RoundTripKeepsPixels) {
+  const std::string path = test::scratch_dir("png") + "/i.png";
+  RgbImage img(7, 5);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 7; ++x) {
+      img.pixel(x, y)[0] = static_cast<std::uint8_t>(x * 30);
+      img.pixel(x, y)[1] = static_cast<std::uint8_t>(y * 50);
+      img.pixel(x, y)[2] = 7;
+    }
+  write_png(path, img);
+  const RgbImage back = read_png(path);
+  EXPECT_EQ(back.width, 7);
+  EXPECT_EQ(back.height, 5);
+  EXPECT_EQ(back.rgb, img.rgb);
+}
+
+TEST(Projections, FrontViewFlipsXAndKeepsMaximum) {
+  Volume v(3, 2, 4);
+  v.voxel_z_m = 0.01;
+  v.voxel_x_m = v.voxel_y_m = 0.02;
+  v.at(1, 0, 0) = 5;  // x = 0 appears at the right edge
+  v.at(2, 1, 3) = 2;
+  const Image2d front = project_front(v);
+  EXPECT_EQ(front.width, 4);
+  EXPECT_EQ(front.height, 2);
+  EXPECT_EQ(front.at(3, 0), 5);
+  EXPECT_EQ(front.at(0, 1), 2);
+  const Image2d depth = depth_of_maximum(v, 0.5);
+  EXPECT_NEAR(depth.at(3, 0), 0.01, 1e-9);
+  EXPECT_TRUE(std::isnan(depth.at(0, 1)));  // 2 < 0.5 * 5: masked
+  const Image2d top = to_physical_aspect(project_top(v), DepthAxis::Rows, 0.01, 0.02);
+  EXPECT_EQ(top.height, 2);  // 3 slices of 1 cm shown at 2 cm a pixel
+}
+
+TEST(JsonWriter, EscapesAndOrders) {
+  Json j = Json::object();
+  j["b"] = 1;
+  j["a"] = "x\"y\n";
+  j["c"] = Json(Json::Array{1.5, true, nullptr});
+  const std::string s = j.dump(0);
+  EXPECT_LT(s.find("\"b\""), s.find("\"a\""));
+  EXPECT_NE(s.find("\"x\\\"y\\n\""), std::string::npos);
+  EXPECT_NE(s.find("1.5"), std::string::npos);
+  EXPECT_NE(s.find("null"), std::string::npos);
+}
+
+TEST(OutputFolder, CommitMovesAllFilesIntoPlace) {
+  const std::string dir = test::scratch_dir("out") + "/result";
+  {
+    OutputFolder out(dir);
+    std::ofstream(out.stage("a.txt")) << "a";
+    std::ofstream(out.stage("b.txt")) << "b";
+    EXPECT_FALSE(fs::exists(dir + "/a.txt"));
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir + "/a.txt"));
+  EXPECT_TRUE(fs::exists(dir + "/b.txt"));
+  EXPECT_EQ(test::count_files(dir), 2);
+}
+
+TEST(OutputFolder, FailureLeavesNothingBehind) {
+  const std::string parent = test::scratch_dir("out");
+  const std::string dir = parent + "/new/deeper";
+  try {
+    OutputFolder out(dir);
+    std::ofstream(out.stage("volume.npy")) << "partial";
+    throw InputError("simulated failure mid-run");
+  } catch (const InputError&) {
+  }
+  EXPECT_FALSE(fs::exists(parent + "/new")) << "folders created by a failed run must be removed";
+}
+
+TEST(OutputFolder, ExistingFolderIsKeptOnFailure) {
+  const std::string dir = test::scratch_dir("out");
+  std::ofstream(dir + "/mine.txt") << "user file";
+  {
+    OutputFolder out(dir);
+    std::ofstream(out.stage("volume.npy")) << "partial";
+  }  // destroyed without commit
+  EXPECT_TRUE(fs::exists(dir + "/mine.txt"));
+  EXPECT_EQ(test::count_files(dir), 1);
+}
+
+TEST(OutputFolder, UnusableFolderIsAnInputError) {
+  const std::string dir = test::scratch_dir("out");
+  std::ofstream(dir + "/file") << "x";
+  EXPECT_THROW(OutputFolder(dir + "/file"), InputError);        // exists, not a folder
+  EXPECT_THROW(OutputFolder(dir + "/file/sub"), InputError);    // parent is a file
+  EXPECT_THROW(OutputFolder("/proc/nlos-cannot-create"), InputError);
+}
+
+}  // namespace
+}  // namespace nlos
