@@ -13,6 +13,7 @@ add_library(nlos_engine STATIC
   io/npy.cpp
   io/png_writer.cpp
   io/zaragoza_reader.cpp
+  preprocess/echo_window.cpp
   preprocess/preprocess.cpp
   recon/fft3d.cpp
   recon/fk_migration.cpp

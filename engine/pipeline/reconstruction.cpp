@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "io/atomic_output.hpp"
 #include "io/npy.hpp"
 #include "io/png_writer.hpp"
+#include "preprocess/echo_window.hpp"
 #include "recon/fk_migration.hpp"
 
 namespace nlos {
@@ -103,7 +105,7 @@ LctSettings resolve_lct(const ReconstructionJob& job) {
 }
 
 Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
-                          StageTimes* times) {
+                          StageTimes* times, DepthRange* display) {
   auto say = [&](const std::string& s) { if (progress) progress(s); };
   say("reading " + job.input);
   Capture capture;
@@ -149,6 +151,20 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
     volume = crop_depth(volume, job.zmin_m.value_or(0.0), job.zmax_m.value_or(volume.depth_of_slice(volume.nz - 1)));
   }
 
+  DepthRange shown{volume.z0_m, volume.depth_of_slice(volume.nz - 1)};
+  std::string shown_why = job.zmin_m || job.zmax_m ? "zmin/zmax" : "full volume";
+  if (job.display_echo_window && !job.zmin_m && !job.zmax_m) {
+    const EchoWindow w = find_echo_window(cube.temporal_profile(), pre_report.trimmed_bins);
+    if (w.found) {
+      constexpr double kMarginM = 0.05;
+      const double dz = geometry.depth_per_bin_m();
+      shown.zmin_m = std::max(shown.zmin_m, w.begin * dz - kMarginM);
+      shown.zmax_m = std::min(shown.zmax_m, (w.end - 1) * dz + kMarginM);
+      shown_why = "echo window";
+    }
+  }
+  if (display) *display = shown;
+
   if (report) {
     Json& r = *report;
     r = Json::object();
@@ -183,6 +199,11 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
     params["gamma"] = job.render.gamma;
     params["colormap"] = colormap_name(job.render.colormap);
     params["depth_mask_fraction"] = job.render.depth_mask_fraction;
+    Json pictures = Json::object();
+    pictures["zmin_m"] = shown.zmin_m;
+    pictures["zmax_m"] = shown.zmax_m;
+    pictures["chosen_by"] = shown_why;
+    params["picture_depth_range"] = pictures;
     r["parameters"] = params;
     Json recon = cube_facts(cube);
     recon["range_m"] = geometry.range_m();
@@ -198,14 +219,18 @@ ReconstructionResult run_reconstruction(const ReconstructionJob& job, const Prog
   OutputFolder out(job.out_dir);  // fails early, before any work, if the folder is unusable
   ReconstructionResult result;
   StageTimes times;
-  result.volume = reconstruct_volume(job, progress, &result.report, &times);
+  DepthRange shown;
+  result.volume = reconstruct_volume(job, progress, &result.report, &times, &shown);
+  result.display_zmin_m = shown.zmin_m;
+  result.display_zmax_m = shown.zmax_m;
   if (progress) progress("writing outputs to " + job.out_dir);
   {
     ScopedStage stage(&times, "write");
-    const Volume& v = result.volume;
+    const Volume& full = result.volume;
     write_npy_f32(out.stage("volume.npy"),
-                  {static_cast<std::size_t>(v.nz), static_cast<std::size_t>(v.ny), static_cast<std::size_t>(v.nx)},
-                  v.data.data());
+                  {static_cast<std::size_t>(full.nz), static_cast<std::size_t>(full.ny), static_cast<std::size_t>(full.nx)},
+                  full.data.data());
+    const Volume v = crop_depth(full, shown.zmin_m, shown.zmax_m);
     write_png(out.stage("front.png"), render_intensity(project_front(v), job.render));
     const Image2d top = to_physical_aspect(project_top(v), DepthAxis::Rows, v.voxel_z_m, v.voxel_x_m);
     const Image2d side = to_physical_aspect(project_side(v), DepthAxis::Columns, v.voxel_z_m, v.voxel_y_m);

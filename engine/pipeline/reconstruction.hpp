@@ -36,6 +36,10 @@ struct ReconstructionJob {
   bool backprojection = false;
   std::optional<double> zmin_m, zmax_m;
   RenderSettings render;
+  // Pictures only: show the depths where the capture has echoes (widened by 5 cm) rather
+  // than the whole histogram range, which for t^4 weighting is dominated by far-range noise.
+  // Ignored when zmin/zmax are given; volume.npy always holds the full (or cropped) volume.
+  bool display_echo_window = true;
   std::string out_dir;
 };
 
@@ -43,6 +47,7 @@ using ProgressFn = std::function<void(const std::string&)>;
 
 struct ReconstructionResult {
   Volume volume;
+  double display_zmin_m = 0, display_zmax_m = 0;
   Json report;
   std::vector<std::string> files;
 };
@@ -53,9 +58,15 @@ struct ReconstructionResult {
 PreprocessSettings resolve_preprocess(const ReconstructionJob& job, CaptureFormat format);
 LctSettings resolve_lct(const ReconstructionJob& job);
 
-// Everything up to the volume, no files written (used by tests and benchmarks).
+// Depth range the pictures show (metres); see ReconstructionJob::display_echo_window.
+struct DepthRange {
+  double zmin_m = 0, zmax_m = 0;
+};
+
+// Everything up to the volume, no files written (used by tests and benchmarks). `display`
+// receives the depth range for pictures if given.
 Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
-                          StageTimes* times);
+                          StageTimes* times, DepthRange* display = nullptr);
 
 // The whole job, outputs included; all or nothing on disk.
 ReconstructionResult run_reconstruction(const ReconstructionJob& job, const ProgressFn& progress);

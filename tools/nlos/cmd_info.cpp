@@ -15,6 +15,7 @@
 #include "io/mat_file.hpp"
 #include "io/npy.hpp"
 #include "pipeline/reconstruction.hpp"
+#include "preprocess/echo_window.hpp"
 
 namespace nlos::cli {
 namespace {
@@ -115,22 +116,16 @@ void describe_capture(const std::string& path, const Arguments& a) {
   const int trim = std::clamp(resolve_preprocess(defaults, cap.format).trim_native_bins, 0, c.nt - 1);
   double echo_total = 0;
   for (int t = trim; t < c.nt; ++t) echo_total += profile[t];
-  if (!(echo_total > 0)) {
-    std::cout << std::setw(14) << "echoes" << "none after bin " << trim << "\n";
+  const EchoWindow w = find_echo_window(profile, trim);
+  if (!(echo_total > 0) || !w.found) {
+    std::cout << std::setw(14) << "echoes" << "none above background after bin " << trim << "\n";
     return;
   }
-  const std::size_t strongest = std::max_element(profile.begin() + trim, profile.end()) - profile.begin();
-  double acc = 0;
-  int lo = trim, hi = c.nt - 1;
-  bool lo_set = false;
-  for (int t = trim; t < c.nt; ++t) {
-    acc += profile[t];
-    if (!lo_set && acc >= 0.05 * echo_total) { lo = t; lo_set = true; }
-    if (acc >= 0.95 * echo_total) { hi = t; break; }
-  }
-  std::cout << std::setw(14) << "echoes" << "after bin " << trim << ": " << si_counts(echo_total) << " counts; strongest bin "
-            << strongest << " (" << strongest * depth_per_bin << " m); 90% of them in bins " << lo << "-" << hi << " ("
-            << lo * depth_per_bin << "-" << hi * depth_per_bin << " m)\n";
+  std::cout << std::setw(14) << "echoes" << si_counts(echo_total) << " counts after bin " << trim << "; strongest bin "
+            << w.strongest << " (" << w.strongest * depth_per_bin << " m); above background in bins " << w.begin << "-"
+            << w.end - 1 << " (" << w.begin * depth_per_bin << "-" << (w.end - 1) * depth_per_bin << " m)\n"
+            << std::setw(14) << "background" << std::setprecision(1) << w.background / c.pixel_count()
+            << " counts a bin a pixel (median after bin " << trim << ")\n";
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ const std::vector<FlagSpec>& reconstruct_flags() {
       {"zmax", "M", "keep depths <= M metres in the volume and pictures"},
       {"gamma", "G", "picture gamma, display = (v / max)^G (default 1)"},
       {"colormap", "NAME", "gray (default), hot, viridis or magma; depth.png uses viridis for gray"},
+      {"display", "auto|full", "pictures: depths with echoes (auto, default) or the whole volume"},
       {"depth-mask", "F", "depth.png: hide pixels whose maximum is below F x the volume maximum (default 0.2)"},
       {"threads", "N", "worker threads (default: all cores)"},
       {"quiet", "", "no progress lines"},
@@ -117,6 +118,10 @@ int run_reconstruct(const std::vector<std::string>& args) {
     if (*d < 0 || *d > 1) throw InputError("--depth-mask must be between 0 and 1");
     job.render.depth_mask_fraction = *d;
   }
+  if (auto d = a.text("display")) {
+    if (*d != "auto" && *d != "full") throw InputError("--display must be auto or full, got '" + *d + "'");
+    job.display_echo_window = *d == "auto";
+  }
   if (auto t = a.integer("threads")) {
     if (*t < 1) throw InputError("--threads must be >= 1");
     set_worker_threads(*t);
@@ -131,7 +136,8 @@ int run_reconstruct(const std::vector<std::string>& args) {
     const VolumeStats s = compute_stats(result.volume);
     std::cout << std::fixed << std::setprecision(3) << "volume " << result.volume.nz << " x " << result.volume.ny
               << " x " << result.volume.nx << " (z, y, x), strongest voxel at depth "
-              << result.volume.depth_of_slice(s.argmax_z) << " m\n";
+              << result.volume.depth_of_slice(s.argmax_z) << " m; pictures show " << result.display_zmin_m << "-"
+              << result.display_zmax_m << " m\n";
     for (const auto& f : result.files) std::cout << "wrote " << f << "\n";
   }
   return 0;
