@@ -93,6 +93,22 @@ TEST(Cli, DepthCropKeepsRequestedSlices) {
   EXPECT_EQ(v.shape[0], 3u);
 }
 
+TEST(Cli, PicturesOfTheDiffuseSShowTheEchoDepths) {
+  REQUIRE_SHARED_DATA();
+  const std::string out = test::scratch_dir("diffuse") + "/o";
+  const auto r = run_nlos({"reconstruct", test::shared_file("data_diffuse_s.mat"), "--diffuse", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream rep(out + "/report.json");
+  const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("\"chosen_by\": \"echo window\""), std::string::npos);
+  EXPECT_NE(report.find("\"weighting\": \"t4\""), std::string::npos);
+  EXPECT_NE(report.find("\"snr\": 0.08"), std::string::npos);
+  // The letter stands at about 0.5 m; the pictures must not be swamped by the t^4-amplified
+  // noise beyond 1 m, so their range ends well before it.
+  EXPECT_NE(r.out.find("pictures show 0.4"), std::string::npos) << r.out;
+  EXPECT_EQ(read_npy(out + "/volume.npy").shape[0], 512u) << "volume.npy keeps every slice";
+}
+
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------
 
 struct BadCase {

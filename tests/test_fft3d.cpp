@@ -9,17 +9,17 @@
 namespace nlos {
 namespace {
 
-std::vector<Complex> random_grid(int nz, int ny, int nx, Box3 box, unsigned seed) {
+ComplexGrid random_grid(int nz, int ny, int nx, Box3 box, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
-  std::vector<Complex> v(static_cast<std::size_t>(nz) * ny * nx, Complex(0, 0));
+  ComplexGrid v(static_cast<std::size_t>(nz) * ny * nx, Complex(0, 0));
   for (int z = 0; z < box.z; ++z)
     for (int y = 0; y < box.y; ++y)
       for (int x = 0; x < box.x; ++x) v[(static_cast<std::size_t>(z) * ny + y) * nx + x] = Complex(g(rng), g(rng));
   return v;
 }
 
-double rel_l2(const std::vector<Complex>& a, const std::vector<Complex>& b) {
+double rel_l2(const ComplexGrid& a, const ComplexGrid& b) {
   double num = 0, den = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     num += std::norm(a[i] - b[i]);
@@ -31,7 +31,7 @@ double rel_l2(const std::vector<Complex>& a, const std::vector<Complex>& b) {
 TEST(Fft3d, MatchesDirectDft) {
   const int nz = 6, ny = 5, nx = 4;
   const Fft3d fft(nz, ny, nx);
-  std::vector<Complex> v = random_grid(nz, ny, nx, fft.full(), 1), ref(v.size());
+  ComplexGrid v = random_grid(nz, ny, nx, fft.full(), 1), ref(v.size());
   for (int kz = 0; kz < nz; ++kz)
     for (int ky = 0; ky < ny; ++ky)
       for (int kx = 0; kx < nx; ++kx) {
@@ -44,7 +44,7 @@ TEST(Fft3d, MatchesDirectDft) {
             }
         ref[(kz * ny + ky) * nx + kx] = acc;
       }
-  std::vector<Complex> f = v;
+  ComplexGrid f = v;
   fft.forward(f);
   EXPECT_LT(rel_l2(f, ref), 1e-13);
   fft.inverse(f);
@@ -57,8 +57,8 @@ TEST_P(PrunedSizes, OctantTransformsEqualFullOnes) {
   const auto [m, n] = GetParam();
   const Fft3d fft(2 * m, 2 * n, 2 * n);
   const Box3 octant{m, n, n};
-  const std::vector<Complex> v = random_grid(2 * m, 2 * n, 2 * n, octant, 3);
-  std::vector<Complex> full = v, pruned = v;
+  const ComplexGrid v = random_grid(2 * m, 2 * n, 2 * n, octant, 3);
+  ComplexGrid full = v, pruned = v;
   fft.forward(full);
   fft.forward(pruned, octant);
   EXPECT_LT(rel_l2(pruned, full), 1e-14);

@@ -1,5 +1,6 @@
 // Preprocessing: binning, trimming (with the reference's halving and rounding), tof shift, crop.
 #include "core/errors.hpp"
+#include "preprocess/echo_window.hpp"
 #include "preprocess/preprocess.hpp"
 #include "test_support.hpp"
 
@@ -71,6 +72,30 @@ TEST(Preprocess, RejectsSettingsThatLeaveNothing) {
   s.trim_native_bins = 0;
   s.binning_log2 = 3;
   EXPECT_THROW(preprocess(raw, {}, s), InputError);
+}
+
+}  // namespace
+}  // namespace nlos
+
+namespace nlos {
+namespace {
+
+TEST(EchoWindow, SpansNearAndWeakerFarSurfaceAboveBackground) {
+  std::vector<double> profile(400, 10.0);          // flat background
+  for (int t = 0; t < 40; ++t) profile[t] = 1000;   // direct return, before first_bin
+  for (int t = 100; t < 120; ++t) profile[t] = 200; // near surface
+  for (int t = 250; t < 260; ++t) profile[t] = 40;  // weaker far surface after a quiet gap
+  const EchoWindow w = find_echo_window(profile, 50);
+  ASSERT_TRUE(w.found);
+  EXPECT_EQ(w.strongest, 100);
+  EXPECT_DOUBLE_EQ(w.background, 10);
+  EXPECT_EQ(w.begin, 100);
+  EXPECT_EQ(w.end, 260);
+}
+
+TEST(EchoWindow, FlatProfileHasNoEcho) {
+  EXPECT_FALSE(find_echo_window(std::vector<double>(100, 3.0), 10).found);
+  EXPECT_FALSE(find_echo_window(std::vector<double>(100, 3.0), 200).found);
 }
 
 }  // namespace

@@ -5,3 +5,7 @@ add_executable(nlos
   nlos/cmd_reconstruct.cpp
 )
 target_link_libraries(nlos PRIVATE nlos_engine)
+
+add_executable(nlos_bench_reconstruction bench/bench_reconstruction.cpp)
+target_link_libraries(nlos_bench_reconstruction PRIVATE nlos_engine)
+target_compile_definitions(nlos_bench_reconstruction PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

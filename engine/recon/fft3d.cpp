@@ -24,7 +24,7 @@ struct LineSet {
   std::size_t inner_step;
 };
 
-void transform_lines(std::vector<Complex>& data, const LineSet& s, Direction dir) {
+void transform_lines(ComplexGrid& data, const LineSet& s, Direction dir) {
   if (s.n_outer <= 0 || s.n_inner <= 0 || s.length <= 1) return;
   const int tile = s.inner_step == 1 ? kTile : 1;
   const int tiles_per_outer = (s.n_inner + tile - 1) / tile;
@@ -54,7 +54,7 @@ void transform_lines(std::vector<Complex>& data, const LineSet& s, Direction dir
 
 }  // namespace
 
-void Fft3d::forward(std::vector<Complex>& data, Box3 box) const {
+void Fft3d::forward(ComplexGrid& data, Box3 box) const {
   const std::size_t plane = static_cast<std::size_t>(ny_) * nx_, row = nx_;
   // x: only rows inside the box carry data; y: only planes inside the box; z: everything.
   transform_lines(data, {nx_, 1, box.z, plane, box.y, row}, Direction::Forward);
@@ -62,7 +62,7 @@ void Fft3d::forward(std::vector<Complex>& data, Box3 box) const {
   transform_lines(data, {nz_, plane, ny_, row, nx_, 1}, Direction::Forward);
 }
 
-void Fft3d::inverse(std::vector<Complex>& data, Box3 box) const {
+void Fft3d::inverse(ComplexGrid& data, Box3 box) const {
   const std::size_t plane = static_cast<std::size_t>(ny_) * nx_, row = nx_;
   // z: everything; y: only planes that are kept; x: only rows that are kept.
   transform_lines(data, {nz_, plane, ny_, row, nx_, 1}, Direction::Inverse);

@@ -10,9 +10,12 @@
 #include <complex>
 #include <vector>
 
+#include "core/large_buffer.hpp"
+
 namespace nlos {
 
 using Complex = std::complex<double>;
+using ComplexGrid = LargeVector<Complex>;
 
 struct Box3 {
   int z, y, x;  // extents from the origin
@@ -30,11 +33,11 @@ class Fft3d {
   Box3 full() const { return {nz_, ny_, nx_}; }
 
   // In place; every non-zero input value must lie inside `nonzero`.
-  void forward(std::vector<Complex>& data, Box3 nonzero) const;
-  void forward(std::vector<Complex>& data) const { forward(data, full()); }
+  void forward(ComplexGrid& data, Box3 nonzero) const;
+  void forward(ComplexGrid& data) const { forward(data, full()); }
   // In place, scaled by 1/size(); only the values inside `wanted` are correct afterwards.
-  void inverse(std::vector<Complex>& data, Box3 wanted) const;
-  void inverse(std::vector<Complex>& data) const { inverse(data, full()); }
+  void inverse(ComplexGrid& data, Box3 wanted) const;
+  void inverse(ComplexGrid& data) const { inverse(data, full()); }
 
  private:
   int nz_ = 0, ny_ = 0, nx_ = 0;

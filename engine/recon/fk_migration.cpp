@@ -11,9 +11,10 @@ namespace nlos {
 void FkMigration::prepare(const ConfocalGeometry& g) {
   geometry_ = g;
   grid_ = PaddedGrid(g);
+  work_ = grid_.zeros();
 }
 
-void FkMigration::stolt_resample(std::vector<Complex>& spec) const {
+void FkMigration::stolt_resample(ComplexGrid& spec) const {
   const int m = geometry_.nt, n = geometry_.n, nz = 2 * m, nxy = 2 * n;
   const double c = n * geometry_.range_m() / (m * geometry_.wall_half_width_m * 4);
   // For even sizes fftshift and ifftshift are the same index map: shifted k <-> (k + n/2) % n.
@@ -54,9 +55,10 @@ Volume FkMigration::run(const TransientCube& cube, StageTimes* times) const {
   const ConfocalGeometry g = ConfocalGeometry::of(cube, "f-k");
   if (!(g == geometry_)) throw InputError("f-k was prepared for a different geometry");
   const int m = g.nt, n = g.n;
-  std::vector<Complex> work = grid_.zeros();
+  ComplexGrid& work = work_;
   {
     ScopedStage stage(times, "fk.amplitude_pad");
+    std::fill(work.begin(), work.end(), Complex(0, 0));
     std::vector<double> weight(m);
     for (int t = 0; t < m; ++t) weight[t] = normalised_time(t, m) * normalised_time(t, m);
     for (int ix = 0; ix < n; ++ix)

@@ -21,10 +21,12 @@ class FkMigration {
 
  private:
   // Replaces the (unshifted) spectrum by its Stolt-resampled version.
-  void stolt_resample(std::vector<Complex>& spectrum) const;
+  void stolt_resample(ComplexGrid& spectrum) const;
 
   ConfocalGeometry geometry_;
   PaddedGrid grid_;
+  // Work grid reused by every run: run() is therefore not safe to call concurrently on one object.
+  mutable ComplexGrid work_;
 };
 
 }  // namespace nlos

@@ -5,15 +5,16 @@
 
 namespace nlos {
 namespace {
+
 double linspace(double a, double b, int count, int i) {
   return count == 1 ? b : a + (b - a) * i / (count - 1);
 }
-}  // namespace
 
-std::vector<double> make_lct_psf(int n, int m, double slope) {
+// Calls visit(z, y, x) for every cone sample, in unshifted grid coordinates.
+template <typename Visit>
+void for_each_cone_sample(int n, int m, double slope, Visit&& visit) {
   const int nx = 2 * n, nz = 2 * m;
   const double k = (4 * slope) * (4 * slope);
-  std::vector<double> cone(static_cast<std::size_t>(nz) * nx * nx, 0.0);
   std::vector<double> f(nz);
   for (int iy = 0; iy < nx; ++iy)
     for (int ix = 0; ix < nx; ++ix) {
@@ -22,22 +23,40 @@ std::vector<double> make_lct_psf(int n, int m, double slope) {
       for (int iz = 0; iz < nz; ++iz) f[iz] = std::abs(r2 - linspace(0, 2, nz, iz));
       const double fmin = *std::min_element(f.begin(), f.end());
       for (int iz = 0; iz < nz; ++iz)
-        if (f[iz] == fmin) cone[(static_cast<std::size_t>(iz) * nx + iy) * nx + ix] = 1.0;
+        if (f[iz] == fmin) visit(iz, iy, ix);
     }
-  double centre_sum = 0;
-  for (int iz = 0; iz < nz; ++iz) centre_sum += cone[(static_cast<std::size_t>(iz) * nx + (n - 1)) * nx + (n - 1)];
-  double norm2 = 0;
-  for (double& v : cone) {
-    v /= centre_sum;
-    norm2 += v * v;
-  }
-  const double norm = std::sqrt(norm2);
-  std::vector<double> psf(cone.size());
-  for (int iz = 0; iz < nz; ++iz)
-    for (int iy = 0; iy < nx; ++iy)
-      for (int ix = 0; ix < nx; ++ix)
-        psf[(static_cast<std::size_t>(iz) * nx + (iy + n) % nx) * nx + (ix + n) % nx] =
-            cone[(static_cast<std::size_t>(iz) * nx + iy) * nx + ix] / norm;
+}
+
+// The value every cone sample takes: ones, divided by the centre column's sum, then by the
+// L2 norm of the whole kernel.
+double cone_value(int n, int m, double slope) {
+  long centre = 0, total = 0;
+  for_each_cone_sample(n, m, slope, [&](int, int y, int x) {
+    ++total;
+    centre += (y == n - 1 && x == n - 1);
+  });
+  const double after_centre = 1.0 / centre;
+  const double norm = std::sqrt(total * after_centre * after_centre);
+  return after_centre / norm;
+}
+
+}  // namespace
+
+void write_lct_psf(int n, int m, double slope, std::complex<double>* grid) {
+  const int nx = 2 * n;
+  const double value = cone_value(n, m, slope);
+  for_each_cone_sample(n, m, slope, [&](int z, int y, int x) {
+    grid[(static_cast<std::size_t>(z) * nx + (y + n) % nx) * nx + (x + n) % nx] = value;
+  });
+}
+
+std::vector<double> make_lct_psf(int n, int m, double slope) {
+  const int nx = 2 * n;
+  std::vector<double> psf(static_cast<std::size_t>(2 * m) * nx * nx, 0.0);
+  const double value = cone_value(n, m, slope);
+  for_each_cone_sample(n, m, slope, [&](int z, int y, int x) {
+    psf[(static_cast<std::size_t>(z) * nx + (y + n) % nx) * nx + (x + n) % nx] = value;
+  });
   return psf;
 }
 

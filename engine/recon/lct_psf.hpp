@@ -6,11 +6,15 @@
 // by N along x and y so that the apex of the cone sits at index 0.
 #pragma once
 
+#include <complex>
 #include <vector>
 
 namespace nlos {
 
 // Returns psf[(z * 2N + y) * 2N + x].
 std::vector<double> make_lct_psf(int n, int m, double slope);
+
+// Writes the same kernel into a zeroed complex grid of that layout (no dense temporaries).
+void write_lct_psf(int n, int m, double slope, std::complex<double>* grid);
 
 }  // namespace nlos

@@ -16,9 +16,10 @@ void LightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings& s
   grid_ = PaddedGrid(g);
   mtx_ = ResamplingOperator(g.nt);
 
-  const std::vector<double> psf = make_lct_psf(g.n, g.nt, g.wall_half_width_m / g.range_m());
-  filter_.assign(psf.begin(), psf.end());
+  filter_ = grid_.zeros();
+  write_lct_psf(g.n, g.nt, g.wall_half_width_m / g.range_m(), filter_.data());
   grid_.fft.forward(filter_);
+  work_ = grid_.zeros();
   const double inv_snr = s.backprojection ? 0.0 : 1.0 / s.snr;
   for (Complex& h : filter_) {
     const Complex conj_h = std::conj(h);
@@ -31,9 +32,10 @@ Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times) con
   if (!(g == geometry_)) throw InputError("LCT was prepared for a different geometry");
   const int m = g.nt, n = g.n;
 
-  std::vector<Complex> work = grid_.zeros();
+  ComplexGrid& work = work_;
   {
     ScopedStage stage(times, "lct.weight_resample_pad");
+    std::fill(work.begin(), work.end(), Complex(0, 0));
     const int power = settings_.falloff == Falloff::Diffuse ? 4 : 2;
     std::vector<double> weight(m);
     for (int t = 0; t < m; ++t) weight[t] = std::pow(normalised_time(t, m), power);

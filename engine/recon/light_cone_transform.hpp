@@ -32,14 +32,16 @@ class LightConeTransform {
 
   const ConfocalGeometry& geometry() const { return geometry_; }
   const ResamplingOperator& resampling() const { return mtx_; }
-  const std::vector<Complex>& filter_spectrum() const { return filter_; }
+  const ComplexGrid& filter_spectrum() const { return filter_; }
 
  private:
   ConfocalGeometry geometry_;
   LctSettings settings_;
   PaddedGrid grid_;
   ResamplingOperator mtx_;
-  std::vector<Complex> filter_;
+  ComplexGrid filter_;
+  // Work grid reused by every run: run() is therefore not safe to call concurrently on one object.
+  mutable ComplexGrid work_;
 };
 
 }  // namespace nlos

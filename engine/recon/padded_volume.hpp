@@ -18,7 +18,7 @@ struct PaddedGrid {
     return (static_cast<std::size_t>(z) * 2 * n + y) * 2 * n + x;
   }
   Box3 octant() const { return {m, n, n}; }
-  std::vector<Complex> zeros() const { return std::vector<Complex>(fft.size(), Complex(0, 0)); }
+  ComplexGrid zeros() const { return ComplexGrid(fft.size(), Complex(0, 0)); }
 };
 
 // A volume on the unpadded grid with the voxel sizes of `g`.

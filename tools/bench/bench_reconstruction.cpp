@@ -1,0 +1,116 @@
+// Benchmark of the CPU reference reconstructions on a measured capture: preparation and
+// per-capture run time of LCT and f-k, their error against the reference volumes, and the
+// ratio of each run to the time of its own two padded 3-D FFTs measured in the same process.
+//
+//   nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [--repeats N]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+#include "io/capture_reader.hpp"
+#include "io/npy.hpp"
+#include "pipeline/reconstruction.hpp"
+#include "recon/fk_migration.hpp"
+#include "recon/light_cone_transform.hpp"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+template <typename F>
+double median_time(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(seconds_since(t0));
+  }
+  return median(t);
+}
+
+double relative_l2(const nlos::Volume& v, const std::string& ref_path) {
+  if (!std::filesystem::exists(ref_path)) return NAN;
+  const nlos::NpyArray ref = nlos::read_npy(ref_path);
+  if (ref.values.size() != v.data.size()) return NAN;
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < ref.values.size(); ++i) {
+    num += (v.data[i] - ref.values[i]) * (v.data[i] - ref.values[i]);
+    den += ref.values[i] * ref.values[i];
+  }
+  return std::sqrt(num / den);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string capture = std::string(NLOS_SOURCE_DIR) + "/../shared/data/data_s_u.mat";
+  std::string refs = std::string(NLOS_SOURCE_DIR) + "/../shared/data/reference";
+  int repeats = 3;
+  std::vector<std::string> pos;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else pos.push_back(a);
+  }
+  if (pos.size() > 0) capture = pos[0];
+  if (pos.size() > 1) refs = pos[1];
+  try {
+    nlos::ReconstructionJob job;
+    job.input = capture;
+    const nlos::Capture cap = nlos::read_capture(capture, {});
+    const nlos::TransientCube cube =
+        nlos::preprocess(cap.cube, cap.tof_grid_ps, nlos::resolve_preprocess(job, cap.format));
+    const auto g = nlos::ConfocalGeometry::of(cube, "benchmark");
+    const std::string stem = std::filesystem::path(capture).stem().string();
+    std::printf("capture %s: %d x %d x %d after preprocessing, %d worker threads, median of %d runs\n",
+                capture.c_str(), g.n, g.n, g.nt, nlos::worker_threads(), repeats);
+
+    // Baseline: one forward and one inverse FFT of the padded grid, as each reconstruction does.
+    const nlos::PaddedGrid grid(g);
+    nlos::ComplexGrid work = grid.zeros();
+    for (std::size_t i = 0; i < work.size(); ++i) work[i] = nlos::Complex(std::sin(0.1 * i), 0);
+    const double fft_pair_full = median_time(repeats, [&] {
+      grid.fft.forward(work);
+      grid.fft.inverse(work);
+    });
+    const double fft_pair_pruned = median_time(repeats, [&] {
+      grid.fft.forward(work, grid.octant());
+      grid.fft.inverse(work, grid.octant());
+    });
+
+    nlos::LightConeTransform lct;
+    const double lct_prepare = median_time(1, [&] { lct.prepare(g, nlos::resolve_lct(job)); });
+    nlos::Volume lct_vol;
+    const double lct_run = median_time(repeats, [&] { lct_vol = lct.run(cube); });
+    nlos::FkMigration fk;
+    const double fk_prepare = median_time(1, [&] { fk.prepare(g); });
+    nlos::Volume fk_vol;
+    const double fk_run = median_time(repeats, [&] { fk_vol = fk.run(cube); });
+
+    std::printf("\n%-28s %10s\n", "padded grid FFT pair", "seconds");
+    std::printf("%-28s %10.3f\n", "full (forward + inverse)", fft_pair_full);
+    std::printf("%-28s %10.3f  (%.2fx faster)\n", "pruned to the octant", fft_pair_pruned, fft_pair_full / fft_pair_pruned);
+    std::printf("\n%-8s %10s %10s %16s %18s\n", "method", "prepare s", "run s", "run / FFT pair", "rel. L2 vs ref");
+    std::printf("%-8s %10.3f %10.3f %16.2f %18.3g\n", "LCT", lct_prepare, lct_run, lct_run / fft_pair_pruned,
+                relative_l2(lct_vol, refs + "/" + stem + "_lct.npy"));
+    std::printf("%-8s %10.3f %10.3f %16.2f %18.3g\n", "f-k", fk_prepare, fk_run, fk_run / fft_pair_pruned,
+                relative_l2(fk_vol, refs + "/" + stem + "_fk.npy"));
+    std::printf("\nrel. L2 is nan where no reference volume exists for this capture.\n");
+  } catch (const nlos::InputError& e) {
+    std::fprintf(stderr, "nlos_bench_reconstruction: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
