@@ -129,6 +129,9 @@ TEST_P(BadInput, OneLineExitTwoNoOutput) {
     std::ofstream(dir + "/junk.bin", std::ios::binary) << std::string("\x01\x02\xff\xfe\x00\x10", 6);
     MatFile::write(dir + "/only_width.mat", {{"width", NumericArray{{1, 1}, {0.35}}}}, false);
     MatFile::write(dir + "/no_width.mat", {{"rect_data", NumericArray{{2, 2, 4}, std::vector<double>(16, 1)}}}, false);
+    MatFile::write(dir + "/zero_width.mat",
+                   {{"rect_data", NumericArray{{2, 2, 4}, std::vector<double>(16, 1)}}, {"width", NumericArray{{1, 1}, {0.0}}}},
+                   false);
     MatFile::write(dir + "/rank2.mat",
                    {{"rect_data", NumericArray{{4, 4}, std::vector<double>(16, 1)}}, {"width", NumericArray{{1, 1}, {0.3}}}},
                    false);
@@ -176,6 +179,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"UnknownFormatName", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--format", "tiff"}, true), "unknown --format"},
         BadCase{"MissingRectData", rec({"{dir}/only_width.mat", "--out", "{dir}/out"}), "rect_data"},
         BadCase{"MissingWidth", rec({"{dir}/no_width.mat", "--out", "{dir}/out"}), "no variable 'width'"},
+        BadCase{"ZeroWallWidthInFile", rec({"{dir}/zero_width.mat", "--out", "{dir}/out"}), "wall half-width must be > 0"},
+        BadCase{"ZeroWallWidthFlag", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--bin-ps", "16", "--wall-width", "0"}), "--wall-width must be > 0"},
         BadCase{"WrongRank", rec({"{dir}/rank2.mat", "--out", "{dir}/out"}), "rank 2"},
         BadCase{"NaN", rec({"{dir}/nan.npy", "--out", "{dir}/out"}, true), "NaN"},
         BadCase{"Inf", rec({"{dir}/inf.npy", "--out", "{dir}/out"}, true), "Inf"},

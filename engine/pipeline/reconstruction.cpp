@@ -28,11 +28,23 @@ std::string format_bytes(double bytes) {
   return s.str();
 }
 
+// Memory the kernel could hand out now (MemAvailable counts reclaimable page cache, which
+// the free-page count does not); falls back to free pages where /proc is missing.
+double available_memory_bytes() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (meminfo >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024;
+  return static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
+}
+
 // The padded work grid plus (for LCT) the filter spectrum, complex double each.
 void check_memory(const ConfocalGeometry& g, Method method) {
   const double grid = 8.0 * g.nt * g.n * g.n * sizeof(Complex);
   const double need = grid * (method == Method::Lct ? 2.0 : 1.0) + grid / 4;
-  const double available = static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
+  const double available = available_memory_bytes();
   if (available > 0 && need > available) {
     std::ostringstream msg;
     msg << "reconstruction of " << g.n << " x " << g.n << " x " << g.nt << " needs about " << format_bytes(need)
