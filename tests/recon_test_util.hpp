@@ -6,8 +6,29 @@
 
 #include "core/volume.hpp"
 #include "io/npy.hpp"
+#include "sim/confocal_forward.hpp"
 
 namespace nlos::test {
+
+// The geometry of the Stanford captures at half the lateral resolution: 0.7 m wall, 32 x 32
+// scan points, 512 bins of 16 ps (1.23 m of depth).
+inline ScanSettings stanford_like_scan(Falloff falloff) {
+  ScanSettings scan;
+  scan.n = 32;
+  scan.nt = 512;
+  scan.bin_width_s = 16e-12;
+  scan.wall_half_width_m = 0.35;
+  scan.falloff = falloff;
+  return scan;
+}
+
+// A point on the scan grid's (ix, iy) line of sight whose first return falls in the middle
+// of time bin `depth_bin`.
+inline ScenePoint point_at_voxel(const ScanSettings& scan, int ix, int iy, int depth_bin) {
+  const double dz = 3e8 * scan.bin_width_s / 2;
+  return {wall_coordinate(ix, scan.n, scan.wall_half_width_m), wall_coordinate(iy, scan.n, scan.wall_half_width_m),
+          (depth_bin + 0.5) * dz, 1.0};
+}
 
 inline double relative_l2(const std::vector<float>& ours, const std::vector<double>& ref) {
   double num = 0, den = 0;

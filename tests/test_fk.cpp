@@ -21,17 +21,8 @@ class FkPointTarget : public ::testing::TestWithParam<PointCase> {};
 
 TEST_P(FkPointTarget, PeakIsAtThePointsVoxel) {
   const PointCase& pc = GetParam();
-  ScanSettings scan;
-  // The geometry of the Stanford captures at half the lateral resolution: 0.7 m wall,
-  // 512 bins of 16 ps (1.23 m of depth).
-  scan.n = 32;
-  scan.nt = 512;
-  scan.bin_width_s = 16e-12;
-  scan.wall_half_width_m = 0.35;
-  scan.falloff = Falloff::Diffuse;
-  const double dz = 3e8 * scan.bin_width_s / 2;
-  const ScenePoint p{wall_coordinate(pc.ix, scan.n, scan.wall_half_width_m),
-                     wall_coordinate(pc.iy, scan.n, scan.wall_half_width_m), (pc.depth_bin + 0.5) * dz, 1.0};
+  const ScanSettings scan = test::stanford_like_scan(Falloff::Diffuse);
+  const ScenePoint p = test::point_at_voxel(scan, pc.ix, pc.iy, pc.depth_bin);
   const TransientCube cube = simulate_confocal({p}, scan);
   FkMigration fk;
   fk.prepare(ConfocalGeometry::of(cube, "f-k"));
