@@ -2,8 +2,15 @@
 add_library(nlos_engine STATIC
   core/transient_cube.cpp
   core/volume.cpp
+  deconv/baselines.cpp
+  deconv/convolution_model.cpp
+  deconv/irf_model.cpp
+  deconv/restoration.cpp
+  deconv/sbl.cpp
   core/parallel.cpp
   io/atomic_output.cpp
+  metrics/metrics.cpp
+  metrics/signal_stats.cpp
   pipeline/reconstruction.cpp
   io/capture_reader.cpp
   io/file_probe.cpp
@@ -22,9 +29,12 @@ add_library(nlos_engine STATIC
   recon/light_cone_transform.cpp
   recon/lct_psf.cpp
   recon/resampling_operator.cpp
+  render/bitmap_font.cpp
   render/colormap.cpp
   render/projections.cpp
+  sim/capture_simulator.cpp
   sim/confocal_forward.cpp
+  sim/scene.cpp
 )
 target_include_directories(nlos_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(nlos_engine PRIVATE ${HDF5_INCLUDE_DIRS})

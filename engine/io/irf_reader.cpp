@@ -9,6 +9,7 @@
 #include "io/file_probe.hpp"
 #include "io/mat_file.hpp"
 #include "io/npy.hpp"
+#include "metrics/signal_stats.hpp"
 
 namespace nlos {
 namespace {
@@ -88,26 +89,9 @@ Irf read_npy_irf(const std::string& path) {
 
 }  // namespace
 
-std::size_t Irf::peak_index() const {
-  return static_cast<std::size_t>(std::max_element(counts.begin(), counts.end()) - counts.begin());
-}
+std::size_t Irf::peak_index() const { return argmax(counts.data(), counts.size()); }
 
-double Irf::fwhm_samples() const {
-  const std::size_t p = peak_index();
-  const double half = counts[p] / 2;
-  double left = 0, right = static_cast<double>(counts.size() - 1);
-  for (std::size_t i = p; i > 0; --i)
-    if (counts[i - 1] < half) {
-      left = (i - 1) + (half - counts[i - 1]) / (counts[i] - counts[i - 1]);
-      break;
-    }
-  for (std::size_t i = p; i + 1 < counts.size(); ++i)
-    if (counts[i + 1] < half) {
-      right = i + (counts[i] - half) / (counts[i] - counts[i + 1]);
-      break;
-    }
-  return right - left;
-}
+double Irf::fwhm_samples() const { return nlos::fwhm_samples(counts.data(), counts.size()); }
 
 Irf read_irf(const std::string& path) {
   Irf irf;

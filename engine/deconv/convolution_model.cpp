@@ -1,0 +1,48 @@
+#include "deconv/convolution_model.hpp"
+
+#include <algorithm>
+
+#include "core/errors.hpp"
+
+namespace nlos {
+
+ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
+    : h_(irf.h), origin_(irf.origin), t_(window_bins) {
+  if (t_ < 1) throw InputError("deconvolution window must hold at least one bin");
+  const int l = static_cast<int>(h_.size());
+  gram_ = Eigen::MatrixXd::Zero(t_, t_);
+  // (K^T K)[i, j] = sum_t h[t - i + o] h[t - j + o] over t in [0, T)
+  for (int i = 0; i < t_; ++i)
+    for (int j = i; j < std::min(t_, i + l); ++j) {
+      double acc = 0;
+      const int t_lo = std::max({0, i - origin_, j - origin_});
+      const int t_hi = std::min({t_, i - origin_ + l, j - origin_ + l});
+      for (int t = t_lo; t < t_hi; ++t) acc += h_[t - i + origin_] * h_[t - j + origin_];
+      gram_(i, j) = gram_(j, i) = acc;
+    }
+  std::vector<double> ones(t_, 1.0);
+  kt_ones_.resize(t_);
+  adjoint(ones.data(), kt_ones_.data());
+}
+
+void ConvolutionModel::forward(const double* y, double* tau) const {
+  std::fill(tau, tau + t_, 0.0);
+  const int l = static_cast<int>(h_.size());
+  for (int i = 0; i < t_; ++i) {
+    if (y[i] == 0) continue;
+    const int k_lo = std::max(0, origin_ - i), k_hi = std::min(l, t_ - i + origin_);
+    for (int k = k_lo; k < k_hi; ++k) tau[i + k - origin_] += y[i] * h_[k];
+  }
+}
+
+void ConvolutionModel::adjoint(const double* tau, double* out) const {
+  const int l = static_cast<int>(h_.size());
+  for (int i = 0; i < t_; ++i) {
+    double acc = 0;
+    const int k_lo = std::max(0, origin_ - i), k_hi = std::min(l, t_ - i + origin_);
+    for (int k = k_lo; k < k_hi; ++k) acc += h_[k] * tau[i + k - origin_];
+    out[i] = acc;
+  }
+}
+
+}  // namespace nlos

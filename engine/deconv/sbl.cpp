@@ -1,0 +1,203 @@
+#include "deconv/sbl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+
+namespace nlos {
+
+SblUpdate parse_sbl_update(const std::string& n) {
+  if (n == "em") return SblUpdate::Em;
+  if (n == "mackay") return SblUpdate::MacKay;
+  if (n == "mm") return SblUpdate::Mm;
+  throw InputError("unknown --sbl-update '" + n + "' (expected em, mackay or mm)");
+}
+
+NoiseModel parse_noise_model(const std::string& n) {
+  if (n == "fixed") return NoiseModel::Fixed;
+  if (n == "learned") return NoiseModel::Learned;
+  throw InputError("unknown --sbl-noise '" + n + "' (expected fixed or learned)");
+}
+
+const char* sbl_update_name(SblUpdate u) {
+  return u == SblUpdate::Em ? "em" : u == SblUpdate::MacKay ? "mackay" : "mm";
+}
+const char* noise_model_name(NoiseModel n) { return n == NoiseModel::Fixed ? "fixed" : "learned"; }
+
+namespace {
+
+// Posterior on an active set: gram and kt_tau restricted to it.
+bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::VectorXd& kt_tau_a, const Eigen::VectorXd& gamma_a,
+                      double sigma2, Eigen::VectorXd& mu, Eigen::VectorXd& sigma_diag) {
+  const Eigen::Index m = gamma_a.size();
+  const Eigen::VectorXd g = gamma_a.cwiseSqrt();
+  Eigen::MatrixXd b = (g.asDiagonal() * gram_a * g.asDiagonal()) / sigma2;
+  b.diagonal().array() += 1.0;
+  Eigen::LLT<Eigen::MatrixXd> llt(b);
+  if (llt.info() != Eigen::Success) return false;
+  // mu = G B^-1 G K^T tau / sigma^2
+  mu = g.cwiseProduct(llt.solve(g.cwiseProduct(kt_tau_a) / sigma2));
+  // diag(B^-1) = column norms^2 of L^-1
+  Eigen::MatrixXd linv = Eigen::MatrixXd::Identity(m, m);
+  llt.matrixL().solveInPlace(linv);
+  sigma_diag = gamma_a.cwiseProduct(linv.colwise().squaredNorm().transpose());
+  return mu.allFinite() && sigma_diag.allFinite();
+}
+
+}  // namespace
+
+SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& kt_tau, const Eigen::VectorXd& gamma,
+                           double sigma2) {
+  SblPosterior p;
+  if (!posterior_scaled(gram, kt_tau, gamma, sigma2, p.mu, p.sigma_diag))
+    throw InputError("SBL posterior is not finite");
+  return p;
+}
+
+SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, double* y) const {
+  const int t = model_.bins();
+  SblStatus st;
+  std::fill(y, y + t, 0.0);
+  // Work in units of the window's largest count so that thresholds mean the same at 10 and
+  // at 1e5 counts.
+  double scale = 0;
+  for (int i = 0; i < t; ++i) scale = std::max(scale, std::abs(tau_in[i]));
+  if (!(scale > 0) || !std::isfinite(scale)) {
+    st.converged = true;
+    st.sigma2 = noise_variance;
+    return st;
+  }
+  Eigen::VectorXd tau(t);
+  for (int i = 0; i < t; ++i) tau[i] = tau_in[i] / scale;
+  Eigen::VectorXd kt_tau(t);
+  model_.adjoint(tau.data(), kt_tau.data());
+  const double tau_norm2 = tau.squaredNorm();
+  const double var_tau = std::max((tau.array() - tau.mean()).square().mean(), 1e-300);
+  const double floor = s_.noise_floor * std::max(var_tau, 1.0);
+  double sigma2 = std::max(noise_variance / (scale * scale), floor);
+
+  // Start from the matched filter: bins that correlate positively with the IRF, with the
+  // squared least-squares amplitude of a lone return there as their prior variance.
+  const Eigen::VectorXd& diag = model_.gram().diagonal();
+  std::vector<int> active;
+  std::vector<double> gamma_all(t, 0.0);
+  for (int i = 0; i < t; ++i)
+    if (kt_tau[i] > 0 && diag[i] > 0) {
+      const double amp = kt_tau[i] / diag[i];
+      gamma_all[i] = amp * amp;
+      active.push_back(i);
+    }
+  if (active.empty()) {
+    st.converged = true;
+    st.sigma2 = sigma2 * scale * scale;
+    return st;
+  }
+
+  Eigen::VectorXd mu, sdiag;
+  std::vector<int> mu_bins;  // the bins mu refers to (the active set it was computed on)
+  std::vector<double> mu_full(t, 0.0), mu_prev(t, 0.0);
+  for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
+    const int m = static_cast<int>(active.size());
+    Eigen::MatrixXd gram_a(m, m);
+    Eigen::VectorXd kt_a(m), gamma_a(m);
+    for (int a = 0; a < m; ++a) {
+      kt_a[a] = kt_tau[active[a]];
+      gamma_a[a] = gamma_all[active[a]];
+      for (int b = 0; b < m; ++b) gram_a(a, b) = model_.gram()(active[a], active[b]);
+    }
+    if (!posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu, sdiag)) {
+      st.fallback = true;
+      break;
+    }
+    mu_bins = active;
+    std::fill(mu_full.begin(), mu_full.end(), 0.0);
+    for (int a = 0; a < m; ++a) mu_full[active[a]] = mu[a];
+    double mu_max = 0, mu_change = 0;
+    for (int i = 0; i < t; ++i) {
+      mu_max = std::max(mu_max, std::abs(mu_full[i]));
+      mu_change = std::max(mu_change, std::abs(mu_full[i] - mu_prev[i]));
+    }
+    mu_prev.swap(mu_full);
+    // Converged when the restored transient stops changing (gamma at the edge of the active
+    // set can keep flickering in and out without moving mu).
+    if (st.iterations > 1 && mu_max > 0 && mu_change / mu_max < s_.tolerance) {
+      st.converged = true;
+      break;
+    }
+    // gamma update
+    double gmax = 0, dmax = 0, sum_g = 0;
+    Eigen::VectorXd next(m);
+    for (int a = 0; a < m; ++a) {
+      const double g_old = gamma_a[a];
+      const double well_determined = std::clamp(1.0 - sdiag[a] / g_old, 1e-12, 1.0);
+      sum_g += well_determined;
+      const double mackay = mu[a] * mu[a] / well_determined;
+      double g_new = 0;
+      switch (s_.update) {
+        case SblUpdate::Em: g_new = mu[a] * mu[a] + sdiag[a]; break;
+        case SblUpdate::MacKay: g_new = mackay; break;
+        case SblUpdate::Mm: g_new = std::sqrt(g_old * mackay); break;
+      }
+      next[a] = g_new;
+      gmax = std::max(gmax, g_new);
+      dmax = std::max(dmax, std::abs(g_new - g_old));
+    }
+    if (s_.noise == NoiseModel::Learned) {
+      // |tau - K mu|^2 = |tau|^2 - 2 mu^T K^T tau + mu^T K^T K mu
+      const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a) + mu.dot(gram_a * mu));
+      sigma2 = std::max(resid / std::max(1.0, t - sum_g), floor);
+    }
+    // prune and store
+    std::vector<int> kept;
+    const double beta = s_.coupling;
+    if (beta > 0) {
+      // Neighbouring bins share prior variance, so a surface that returns light over a run of
+      // bins is kept as a run instead of being thinned into isolated spikes; bins next to the
+      // active set may rejoin it.
+      std::vector<double> fresh(t, 0.0);
+      for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
+      gmax = 0;
+      for (int i = 0; i < t; ++i) {
+        const double l = i > 0 ? fresh[i - 1] : 0, r = i + 1 < t ? fresh[i + 1] : 0;
+        gamma_all[i] = (fresh[i] + beta * (l + r)) / (1 + 2 * beta);
+        gmax = std::max(gmax, gamma_all[i]);
+      }
+      for (int i = 0; i < t; ++i) {
+        if (gamma_all[i] >= s_.prune_threshold * gmax && gamma_all[i] > 0) kept.push_back(i);
+        else gamma_all[i] = 0;
+      }
+    } else
+    for (int a = 0; a < m; ++a) {
+      if (next[a] >= s_.prune_threshold * gmax && next[a] > 0) {
+        gamma_all[active[a]] = next[a];
+        kept.push_back(active[a]);
+      } else {
+        gamma_all[active[a]] = 0;
+      }
+    }
+    (void)dmax;
+    if (kept.empty()) {  // nothing explains the data better than noise
+      active.clear();
+      mu_bins.clear();
+      st.converged = true;
+      break;
+    }
+    active.swap(kept);
+  }
+  st.iterations = std::min(st.iterations, s_.max_iterations);
+  st.sigma2 = sigma2 * scale * scale;
+  if (st.fallback) {
+    for (int i = 0; i < t; ++i) y[i] = tau_in[i];
+    st.active_bins = 0;
+    return st;
+  }
+  st.active_bins = static_cast<int>(active.size());
+  for (std::size_t a = 0; a < mu_bins.size(); ++a) {
+    const double v = mu[a] * scale;
+    y[mu_bins[a]] = s_.nonnegative ? std::max(0.0, v) : v;
+  }
+  return st;
+}
+
+}  // namespace nlos

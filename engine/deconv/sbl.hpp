@@ -1,0 +1,80 @@
+// Sparse Bayesian learning deconvolution of one transient (algorithms.md §5; the method of
+// ../shared/paper): tau = K y + n, prior y ~ N(0, diag gamma), noise variance sigma^2.
+// Posterior Sigma = (Gamma^-1 + K^T K / sigma^2)^-1, mu = Sigma K^T tau / sigma^2, output mu.
+//
+// Computed in the scaled form B = I + G K^T K G / sigma^2 with G = Gamma^(1/2): B >= I, so its
+// Cholesky cannot fail from the small-gamma side and 1/gamma never appears;
+// Sigma = G B^-1 G and Sigma_ii = gamma_i (B^-1)_ii. Bins whose gamma falls below a relative
+// threshold leave the active set, so the Cholesky is m x m with m the active bins (tens, once
+// the model has found the returns). Every threshold is relative: counts range over 0..1e5.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "deconv/convolution_model.hpp"
+
+namespace nlos {
+
+enum class SblUpdate {
+  Em,      // the paper's: gamma = mu^2 + Sigma_ii (slow, never prunes exactly)
+  MacKay,  // gamma = mu^2 / (1 - Sigma_ii / gamma)
+  Mm,      // majorise-minimise: gamma = sqrt(gamma_old * gamma_MacKay), never lowers the evidence
+};
+
+enum class NoiseModel {
+  Fixed,    // sigma^2 given by the caller from the counts (count-weighted Poisson variance)
+  Learned,  // sigma^2 <- |tau - K mu|^2 / (T - sum(1 - Sigma_ii/gamma_i)), floored
+};
+
+SblUpdate parse_sbl_update(const std::string& name);
+NoiseModel parse_noise_model(const std::string& name);
+const char* sbl_update_name(SblUpdate u);
+const char* noise_model_name(NoiseModel n);
+
+struct SblSettings {
+  SblUpdate update = SblUpdate::Mm;
+  NoiseModel noise = NoiseModel::Fixed;
+  int max_iterations = 100;
+  double tolerance = 1e-3;          // stop when max |d mu| / max |mu| < tolerance
+  // Prior variances are averaged with their two neighbours' (weight `coupling` each), a
+  // pattern-coupled prior for returns that span runs of bins; 0 gives independent bins, the
+  // paper's model. The default was chosen on simulated letters (see README).
+  double coupling = 8.0;
+  double prune_threshold = 1e-6;    // drop bins with gamma < threshold * max gamma
+  double noise_floor = 1e-6;        // learned sigma^2 >= floor * var(tau) (and >= floor * max(tau)^2)
+  bool nonnegative = true;          // clip mu >= 0 after the last iteration
+};
+
+struct SblStatus {
+  int iterations = 0;
+  bool converged = false;
+  int active_bins = 0;
+  double sigma2 = 0;       // final noise variance, in counts^2
+  bool fallback = false;   // the posterior failed (non-finite); the pixel was left as its input
+};
+
+// The posterior for fixed gamma and sigma^2 over all T bins, in the scaled form. Exposed for
+// tests against the textbook formula.
+struct SblPosterior {
+  Eigen::VectorXd mu;
+  Eigen::VectorXd sigma_diag;
+};
+SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& kt_tau,
+                           const Eigen::VectorXd& gamma, double sigma2);
+
+class SblDeconvolver {
+ public:
+  SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings) : model_(model), s_(settings) {}
+
+  // tau: background-subtracted window; noise_variance: sigma^2 for NoiseModel::Fixed (and
+  // the starting value otherwise). Writes the restored window into y.
+  SblStatus run(const double* tau, double noise_variance, double* y) const;
+
+ private:
+  const ConvolutionModel& model_;
+  SblSettings s_;
+};
+
+}  // namespace nlos

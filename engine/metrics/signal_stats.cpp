@@ -1,0 +1,30 @@
+#include "metrics/signal_stats.hpp"
+
+namespace nlos {
+
+std::size_t argmax(const double* v, std::size_t n) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (v[i] > v[best]) best = i;
+  return best;
+}
+
+double fwhm_samples(const double* v, std::size_t n) {
+  if (n == 0) return 0;
+  const std::size_t p = argmax(v, n);
+  const double half = v[p] / 2;
+  double left = 0, right = static_cast<double>(n - 1);
+  for (std::size_t i = p; i > 0; --i)
+    if (v[i - 1] < half) {
+      left = (i - 1) + (half - v[i - 1]) / (v[i] - v[i - 1]);
+      break;
+    }
+  for (std::size_t i = p; i + 1 < n; ++i)
+    if (v[i + 1] < half) {
+      right = i + (v[i] - half) / (v[i] - v[i + 1]);
+      break;
+    }
+  return right - left;
+}
+
+}  // namespace nlos

@@ -1,0 +1,63 @@
+#include "sim/capture_simulator.hpp"
+
+#include <algorithm>
+#include <random>
+
+#include "core/errors.hpp"
+
+namespace nlos {
+
+void convolve_with_irf(const PreparedIrf& irf, const float* y, int n, float* out) {
+  std::vector<double> acc(n, 0.0);
+  const int l = irf.length();
+  for (int i = 0; i < n; ++i) {
+    if (y[i] == 0) continue;
+    for (int k = std::max(0, irf.origin - i); k < l && i + k - irf.origin < n; ++k) acc[i + k - irf.origin] += y[i] * irf.h[k];
+  }
+  for (int t = 0; t < n; ++t) out[t] = static_cast<float>(acc[t]);
+}
+
+SimulatedCapture simulate_capture(const std::vector<SceneObject>& scene, const SimulationSettings& s) {
+  if (!(s.photons > 0)) throw InputError("--photons must be > 0");
+  if (s.background_per_bin < 0) throw InputError("--background must be >= 0");
+  if (s.scan.n < 2 || s.scan.nt < 2) throw InputError("--grid and --bins must be >= 2");
+  if (!(s.scan.bin_width_s > 0)) throw InputError("--bin-ps must be > 0");
+  if (!(s.scan.wall_half_width_m > 0)) throw InputError("--wall-width must be > 0");
+  SimulatedCapture out;
+  const SampledScene sampled = sample_scene(scene, s.scan);
+  out.truth = sampled.truth;
+  out.scene_points = sampled.points.size();
+  TransientCube impulse = simulate_confocal(sampled.points, s.scan);
+  if (!(impulse.total_counts() > 0))
+    throw InputError("--scene returns no light within the " + std::to_string(s.scan.nt) +
+                     " bins: the objects lie beyond the histogram's range");
+
+  TransientCube blurred = impulse;
+  if (s.irf != "none") {
+    out.irf = prepare_irf(load_irf(s.irf), s.scan.bin_width_s);
+    for (std::size_t p = 0; p < impulse.pixel_count(); ++p)
+      convolve_with_irf(out.irf, impulse.counts.data() + p * impulse.nt, impulse.nt, blurred.counts.data() + p * impulse.nt);
+  }
+  // Scale both to the photon budget of the blurred capture (the unit-sum IRF keeps totals,
+  // up to what falls off the end of the histogram).
+  const double scale = s.photons / blurred.total_counts();
+  for (float& v : blurred.counts) v = static_cast<float>(v * scale);
+  for (float& v : impulse.counts) v = static_cast<float>(v * scale);
+  out.impulse = impulse;
+  out.expected = blurred;
+  for (float& v : out.expected.counts) v += static_cast<float>(s.background_per_bin);
+
+  out.noisy = out.expected;
+  std::mt19937_64 rng(s.seed);
+  for (float& v : out.noisy.counts) {
+    if (!(v > 0)) {
+      v = 0;
+      continue;
+    }
+    std::poisson_distribution<long> draw(v);
+    v = static_cast<float>(draw(rng));
+  }
+  return out;
+}
+
+}  // namespace nlos
