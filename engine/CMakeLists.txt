@@ -11,7 +11,9 @@ add_library(nlos_engine STATIC
   io/atomic_output.cpp
   metrics/metrics.cpp
   metrics/signal_stats.cpp
+  pipeline/deconvolution_job.cpp
   pipeline/reconstruction.cpp
+  pipeline/restoration_stage.cpp
   io/capture_reader.cpp
   io/file_probe.cpp
   io/fk_dataset_reader.cpp
@@ -31,6 +33,7 @@ add_library(nlos_engine STATIC
   recon/resampling_operator.cpp
   render/bitmap_font.cpp
   render/colormap.cpp
+  render/plot.cpp
   render/projections.cpp
   sim/capture_simulator.cpp
   sim/confocal_forward.cpp

@@ -2,7 +2,11 @@ add_executable(nlos
   nlos/main.cpp
   nlos/arguments.cpp
   nlos/cmd_info.cpp
+  nlos/cmd_deconv.cpp
+  nlos/cmd_metrics.cpp
   nlos/cmd_reconstruct.cpp
+  nlos/cmd_simulate.cpp
+  nlos/job_flags.cpp
 )
 target_link_libraries(nlos PRIVATE nlos_engine)
 

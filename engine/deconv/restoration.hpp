@@ -37,7 +37,7 @@ struct TemporalWindow {
 TemporalWindow parse_window(const std::string& start_colon_length);  // "START:LEN", throws InputError
 
 struct RestorationSettings {
-  DeconvMethod method = DeconvMethod::Sbl;
+  DeconvMethod method = DeconvMethod::None;  // None: gating and background removal only
   SblSettings sbl;
   RichardsonLucySettings rl;
   TikhonovSettings tikhonov;

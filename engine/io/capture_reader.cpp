@@ -127,11 +127,20 @@ Capture read_stanford_capture(const std::string& path, const CaptureReadOptions&
   } else {
     half_width = mat.read_scalar("width");
   }
-  const double bin_ps = options.bin_width_ps.value_or(kStanfordNativeBinPs);
+  // Files written by `nlos simulate` carry their bin width in `bin_ps`.
+  double bin_ps = kStanfordNativeBinPs;
+  if (options.bin_width_ps) {
+    bin_ps = *options.bin_width_ps;
+  } else if (mat.has("bin_ps")) {
+    bin_ps = mat.read_scalar("bin_ps");
+    capture.notes.push_back("bin width from the file's bin_ps variable");
+  } else {
+    capture.stanford_native = true;
+    capture.notes.push_back("bin width: Stanford native 4 ps");
+  }
   capture.cube = TransientCube(static_cast<int>(data.dims[0]), static_cast<int>(data.dims[1]),
                                static_cast<int>(data.dims[2]), bin_ps * 1e-12, half_width);
   fill_from_matlab_order(capture.cube, data);
-  if (!options.bin_width_ps) capture.notes.push_back("bin width: Stanford native 4 ps");
   return capture;
 }
 

@@ -37,6 +37,9 @@ struct Capture {
   // f-k layout: per scan point delay in picoseconds, indexed like the cube's pixels
   // (ix * ny + iy); empty when the data are already aligned to the wall.
   std::vector<double> tof_grid_ps;
+  // A Stanford file at its native 4 ps bins (no `bin_ps` variable, no --bin-ps): the
+  // reference settings (binning x4, 600 bins trimmed) apply by default.
+  bool stanford_native = false;
   // Facts a user should know about how the file was read (defaults taken, axes summed...).
   std::vector<std::string> notes;
 };

@@ -98,14 +98,44 @@ Method parse_method(const std::string& name) {
 
 const char* method_name(Method m) { return m == Method::Lct ? "lct" : "fk"; }
 
-PreprocessSettings resolve_preprocess(const ReconstructionJob& job, CaptureFormat format) {
+PreprocessSettings resolve_preprocess(const ReconstructionJob& job, const Capture& capture) {
   PreprocessSettings s;
-  const bool stanford = format == CaptureFormat::Stanford;
-  s.binning_log2 = job.binning_log2.value_or(stanford ? kStanfordBinningLog2 : 0);
-  s.trim_native_bins = job.trim_native_bins.value_or(stanford ? kStanfordTrimBins : 0);
+  const bool reference = capture.stanford_native;
+  s.binning_log2 = job.binning_log2.value_or(reference ? kStanfordBinningLog2 : 0);
+  s.trim_native_bins = job.trim_native_bins.value_or(reference ? kStanfordTrimBins : 0);
   if (job.keep_bins) s.keep_bins = job.keep_bins;
-  else if (format == CaptureFormat::FkDataset) s.keep_bins = kFkKeepBins;
+  else if (capture.format == CaptureFormat::FkDataset) s.keep_bins = kFkKeepBins;
   return s;
+}
+
+PreparedCapture read_and_preprocess(const ReconstructionJob& job, const ProgressFn& progress, StageTimes* times) {
+  auto say = [&](const std::string& s) { if (progress) progress(s); };
+  PreparedCapture p;
+  say("reading " + job.input);
+  {
+    ScopedStage stage(times, "read");
+    p.capture = read_capture(job.input, job.read);
+  }
+  p.settings = resolve_preprocess(job, p.capture);
+  say("preprocessing (binning x" + std::to_string(1 << p.settings.binning_log2) + ", zeroing " +
+      std::to_string(p.settings.trim_native_bins) + " native bins)");
+  {
+    ScopedStage stage(times, "preprocess");
+    p.cube = preprocess(p.capture.cube, p.capture.tof_grid_ps, p.settings, &p.report);
+  }
+  return p;
+}
+
+Json input_report(const PreparedCapture& p) {
+  Json input = Json::object();
+  input["path"] = p.capture.path;
+  input["format"] = capture_format_name(p.capture.format);
+  input["cube"] = cube_facts(p.capture.cube);
+  input["tof_grid"] = !p.capture.tof_grid_ps.empty();
+  Json notes = Json::array();
+  for (const auto& n : p.capture.notes) notes.push_back(n);
+  input["notes"] = notes;
+  return input;
 }
 
 LctSettings resolve_lct(const ReconstructionJob& job) {
@@ -119,23 +149,19 @@ LctSettings resolve_lct(const ReconstructionJob& job) {
 Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
                           StageTimes* times, DepthRange* display) {
   auto say = [&](const std::string& s) { if (progress) progress(s); };
-  say("reading " + job.input);
-  Capture capture;
-  {
-    ScopedStage stage(times, "read");
-    capture = read_capture(job.input, job.read);
-  }
-  const PreprocessSettings pre = resolve_preprocess(job, capture.format);
-  say("preprocessing (binning x" + std::to_string(1 << pre.binning_log2) + ", zeroing " +
-      std::to_string(pre.trim_native_bins) + " native bins)");
-  PreprocessReport pre_report;
-  TransientCube cube;
-  {
-    ScopedStage stage(times, "preprocess");
-    cube = preprocess(capture.cube, capture.tof_grid_ps, pre, &pre_report);
-  }
+  PreparedCapture prepared = read_and_preprocess(job, progress, times);
+  const PreprocessSettings& pre = prepared.settings;
+  const PreprocessReport& pre_report = prepared.report;
+  TransientCube& cube = prepared.cube;
   const ConfocalGeometry geometry = ConfocalGeometry::of(cube, job.method == Method::Lct ? "LCT" : "f-k");
   check_memory(geometry, job.method);
+
+  std::optional<RestorationOutcome> restoration;
+  if (job.deconv.settings.method != DeconvMethod::None) {
+    ScopedStage stage(times, "deconvolution");
+    restoration = run_restoration(cube, pre_report.trimmed_bins, job.deconv, progress);
+    cube = restoration->result.cube;
+  }
 
   Volume volume;
   const LctSettings lct_settings = resolve_lct(job);
@@ -166,7 +192,7 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
   DepthRange shown{volume.z0_m, volume.depth_of_slice(volume.nz - 1)};
   std::string shown_why = job.zmin_m || job.zmax_m ? "zmin/zmax" : "full volume";
   if (job.display_echo_window && !job.zmin_m && !job.zmax_m) {
-    const EchoWindow w = find_echo_window(cube.temporal_profile(), pre_report.trimmed_bins);
+    const EchoWindow w = find_echo_window(prepared.cube.temporal_profile(), pre_report.trimmed_bins);
     if (w.found) {
       constexpr double kMarginM = 0.05;
       const double dz = geometry.depth_per_bin_m();
@@ -180,15 +206,7 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
   if (report) {
     Json& r = *report;
     r = Json::object();
-    Json input = Json::object();
-    input["path"] = capture.path;
-    input["format"] = capture_format_name(capture.format);
-    input["cube"] = cube_facts(capture.cube);
-    input["tof_grid"] = !capture.tof_grid_ps.empty();
-    Json notes = Json::array();
-    for (const auto& n : capture.notes) notes.push_back(n);
-    input["notes"] = notes;
-    r["input"] = input;
+    r["input"] = input_report(prepared);
     Json params = Json::object();
     params["method"] = method_name(job.method);
     params["binning_factor"] = pre_report.binning_factor;
@@ -217,6 +235,7 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
     pictures["chosen_by"] = shown_why;
     params["picture_depth_range"] = pictures;
     r["parameters"] = params;
+    r["deconvolution"] = restoration ? restoration_report(*restoration, job.deconv) : Json("none");
     Json recon = cube_facts(cube);
     recon["range_m"] = geometry.range_m();
     recon["counts_after_preprocessing"] = pre_report.counts_after;

@@ -12,6 +12,7 @@
 #include "core/volume.hpp"
 #include "io/capture_reader.hpp"
 #include "io/json_writer.hpp"
+#include "pipeline/restoration_stage.hpp"
 #include "preprocess/preprocess.hpp"
 #include "recon/light_cone_transform.hpp"
 #include "render/projections.hpp"
@@ -34,6 +35,7 @@ struct ReconstructionJob {
   std::optional<double> snr;
   std::optional<Falloff> falloff;      // overrides what `diffuse` implies
   bool backprojection = false;
+  DeconvolutionOptions deconv;  // method None: LCT/f-k on the raw (preprocessed) cube
   std::optional<double> zmin_m, zmax_m;
   RenderSettings render;
   // Pictures only: show the depths where the capture has echoes (widened by 5 cm) rather
@@ -52,10 +54,20 @@ struct ReconstructionResult {
   std::vector<std::string> files;
 };
 
-// The format defaults: Stanford captures are binned x4 (4 -> 16 ps) with the first 600 native
-// bins zeroed; f-k layout captures keep their first 512 bins after the tof shift; the rest are
-// used as they are.
-PreprocessSettings resolve_preprocess(const ReconstructionJob& job, CaptureFormat format);
+// The format defaults: Stanford captures at their native 4 ps are binned x4 (to 16 ps) with the
+// first 600 native bins zeroed; f-k layout captures keep their first 512 bins after the tof
+// shift; the rest are used as they are.
+PreprocessSettings resolve_preprocess(const ReconstructionJob& job, const Capture& capture);
+
+// Read + preprocess, as every job starts.
+struct PreparedCapture {
+  Capture capture;
+  PreprocessSettings settings;
+  PreprocessReport report;
+  TransientCube cube;
+};
+PreparedCapture read_and_preprocess(const ReconstructionJob& job, const ProgressFn& progress, StageTimes* times);
+Json input_report(const PreparedCapture& prepared);
 LctSettings resolve_lct(const ReconstructionJob& job);
 
 // Depth range the pictures show (metres); see ReconstructionJob::display_echo_window.

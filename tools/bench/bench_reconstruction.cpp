@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     job.input = capture;
     const nlos::Capture cap = nlos::read_capture(capture, {});
     const nlos::TransientCube cube =
-        nlos::preprocess(cap.cube, cap.tof_grid_ps, nlos::resolve_preprocess(job, cap.format));
+        nlos::preprocess(cap.cube, cap.tof_grid_ps, nlos::resolve_preprocess(job, cap));
     const auto g = nlos::ConfocalGeometry::of(cube, "benchmark");
     const std::string stem = std::filesystem::path(capture).stem().string();
     std::printf("capture %s: %d x %d x %d after preprocessing, %d worker threads, median of %d runs\n",

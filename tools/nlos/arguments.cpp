@@ -27,7 +27,7 @@ Arguments::Arguments(std::vector<FlagSpec> specs, const std::vector<std::string>
       name = name.substr(0, eq);
     }
     const FlagSpec& s = spec(name);
-    if (values_.count(name)) throw InputError("--" + name + " is given twice");
+    if (values_.count(name) && !s.repeatable) throw InputError("--" + name + " is given twice");
     if (s.value_name.empty()) {
       if (inline_value) throw InputError("--" + name + " takes no value");
       value = "1";
@@ -35,7 +35,7 @@ Arguments::Arguments(std::vector<FlagSpec> specs, const std::vector<std::string>
       if (i + 1 >= args.size()) throw InputError("--" + name + " needs a value (" + s.value_name + ")");
       value = args[++i];
     }
-    values_[name] = value;
+    values_[name].push_back(value);
   }
 }
 
@@ -54,7 +54,13 @@ std::optional<std::string> Arguments::text(const std::string& name) const {
   spec(name);
   auto it = values_.find(name);
   if (it == values_.end()) return std::nullopt;
-  return it->second;
+  return it->second.back();
+}
+
+std::vector<std::string> Arguments::all(const std::string& name) const {
+  spec(name);
+  auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::optional<double> Arguments::number(const std::string& name) const {

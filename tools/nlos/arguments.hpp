@@ -14,6 +14,7 @@ struct FlagSpec {
   std::string name;  // without the leading dashes
   std::string value_name;  // empty for boolean flags
   std::string help;
+  bool repeatable = false;
 };
 
 class Arguments {
@@ -26,13 +27,14 @@ class Arguments {
   std::optional<std::string> text(const std::string& name) const;
   std::optional<double> number(const std::string& name) const;
   std::optional<int> integer(const std::string& name) const;
+  std::vector<std::string> all(const std::string& name) const;  // every value of a repeatable flag
 
   static std::string describe(const std::vector<FlagSpec>& specs);
 
  private:
   const FlagSpec& spec(const std::string& name) const;
   std::vector<FlagSpec> specs_;
-  std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
   bool help_ = false;
 };

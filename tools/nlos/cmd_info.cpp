@@ -113,7 +113,7 @@ void describe_capture(const std::string& path, const Arguments& a) {
   std::cout << std::setw(14) << "brightest bin" << direct << " (all pixels summed; " << direct * depth_per_bin << " m)\n";
   ReconstructionJob defaults;
   if (auto t = a.integer("trim-bins")) defaults.trim_native_bins = *t;
-  const int trim = std::clamp(resolve_preprocess(defaults, cap.format).trim_native_bins, 0, c.nt - 1);
+  const int trim = std::clamp(resolve_preprocess(defaults, cap).trim_native_bins, 0, c.nt - 1);
   double echo_total = 0;
   for (int t = trim; t < c.nt; ++t) echo_total += profile[t];
   const EchoWindow w = find_echo_window(profile, trim);

@@ -5,47 +5,35 @@
 #include <sstream>
 
 #include "arguments.hpp"
+#include "job_flags.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
-#include "core/parallel.hpp"
 #include "pipeline/reconstruction.hpp"
 
 namespace nlos::cli {
 namespace {
 
 const std::vector<FlagSpec>& reconstruct_flags() {
-  static const std::vector<FlagSpec> flags = {
-      {"out", "DIR", "output folder (created if missing); required"},
-      {"method", "lct|fk", "reconstruction: light-cone transform (default) or f-k migration"},
-      {"format", "NAME", "auto (default), stanford, fk, zaragoza or npy"},
-      {"bin-ps", "PS", "native time-bin width in picoseconds (stanford 4, fk 32; required for npy)"},
-      {"wall-width", "M", "wall HALF-width in metres, as the `width` of Stanford files (required for npy)"},
-      {"tof", "FILE", "f-k layout: tof.mat with `tofgrid` (ps per scan point)"},
-      {"binning", "F", "sum F neighbouring time bins, F a power of two (stanford default 4, else 1)"},
-      {"trim-bins", "N", "zero the first N native bins, the direct return (stanford default 600, else 0)"},
-      {"keep-bins", "N", "keep only the first N native bins after the tof shift (fk default 512)"},
-      {"snr", "S", "LCT Wiener constant (default 0.8; 0.08 with --diffuse)"},
-      {"diffuse", "", "diffuse target: t^4 weighting and snr 0.08 (LCT)"},
-      {"weighting", "t2|t4", "LCT radiometric weighting, overriding --diffuse"},
-      {"backprojection", "", "LCT with plain back-projection (conj(H)) instead of the Wiener inverse"},
-      {"zmin", "M", "keep depths >= M metres in the volume and pictures"},
-      {"zmax", "M", "keep depths <= M metres in the volume and pictures"},
-      {"gamma", "G", "picture gamma, display = (v / max)^G (default 1)"},
-      {"colormap", "NAME", "gray (default), hot, viridis or magma; depth.png uses viridis for gray"},
-      {"display", "auto|full", "pictures: depths with echoes (auto, default) or the whole volume"},
-      {"depth-mask", "F", "depth.png: hide pixels whose maximum is below F x the volume maximum (default 0.2)"},
-      {"threads", "N", "worker threads (default: all cores)"},
-      {"quiet", "", "no progress lines"},
-  };
+  static const std::vector<FlagSpec> flags = join(
+      std::vector<FlagSpec>{
+          {"out", "DIR", "output folder (created if missing); required"},
+          {"method", "lct|fk", "reconstruction: light-cone transform (default) or f-k migration"},
+      },
+      capture_flag_specs(), deconv_flag_specs(false),
+      std::vector<FlagSpec>{
+          {"snr", "S", "LCT Wiener constant (default 0.8; 0.08 with --diffuse)"},
+          {"diffuse", "", "diffuse target: t^4 weighting and snr 0.08 (LCT)"},
+          {"weighting", "t2|t4", "LCT radiometric weighting, overriding --diffuse"},
+          {"backprojection", "", "LCT with plain back-projection (conj(H)) instead of the Wiener inverse"},
+          {"zmin", "M", "keep depths >= M metres in the volume and pictures"},
+          {"zmax", "M", "keep depths <= M metres in the volume and pictures"},
+          {"gamma", "G", "picture gamma, display = (v / max)^G (default 1)"},
+          {"colormap", "NAME", "gray (default), hot, viridis or magma; depth.png uses viridis for gray"},
+          {"display", "auto|full", "pictures: depths with echoes (auto, default) or the whole volume"},
+          {"depth-mask", "F", "depth.png: hide pixels whose maximum is below F x the volume maximum (default 0.2)"},
+      },
+      run_flag_specs());
   return flags;
-}
-
-int binning_log2(int factor) {
-  if (factor < 1 || (factor & (factor - 1)) != 0)
-    throw InputError("--binning must be a power of two (1, 2, 4, ...), got " + std::to_string(factor));
-  int k = 0;
-  while ((1 << k) < factor) ++k;
-  return k;
 }
 
 }  // namespace
@@ -77,25 +65,8 @@ int run_reconstruct(const std::vector<std::string>& args) {
   job.out_dir = a.text("out").value_or("");
   if (job.out_dir.empty()) throw InputError("--out DIR is required");
   if (auto m = a.text("method")) job.method = parse_method(*m);
-  if (auto f = a.text("format")) job.read.format = parse_capture_format(*f);
-  if (auto b = a.number("bin-ps")) {
-    if (!(*b > 0)) throw InputError("--bin-ps must be > 0 picoseconds");
-    job.read.bin_width_ps = *b;
-  }
-  if (auto w = a.number("wall-width")) {
-    if (!(*w > 0)) throw InputError("--wall-width must be > 0 metres");
-    job.read.wall_half_width_m = *w;
-  }
-  job.read.tof_path = a.text("tof").value_or("");
-  if (auto f = a.integer("binning")) job.binning_log2 = binning_log2(*f);
-  if (auto t = a.integer("trim-bins")) {
-    if (*t < 0) throw InputError("--trim-bins must be >= 0");
-    job.trim_native_bins = *t;
-  }
-  if (auto k = a.integer("keep-bins")) {
-    if (*k <= 0) throw InputError("--keep-bins must be > 0");
-    job.keep_bins = *k;
-  }
+  apply_capture_flags(a, job);
+  apply_deconv_flags(a, job.deconv, DeconvMethod::None);
   job.diffuse = a.flag("diffuse");
   if (auto s = a.number("snr")) {
     if (!(*s > 0)) throw InputError("--snr must be > 0");
@@ -122,15 +93,8 @@ int run_reconstruct(const std::vector<std::string>& args) {
     if (*d != "auto" && *d != "full") throw InputError("--display must be auto or full, got '" + *d + "'");
     job.display_echo_window = *d == "auto";
   }
-  if (auto t = a.integer("threads")) {
-    if (*t < 1) throw InputError("--threads must be >= 1");
-    set_worker_threads(*t);
-  }
-  const bool quiet = a.flag("quiet");
-
-  ProgressFn progress;
-  // Progress goes to stdout: stderr carries nothing but the one line that names a problem.
-  if (!quiet) progress = [](const std::string& s) { std::cout << "nlos: " << s << std::endl; };
+  const ProgressFn progress = apply_run_flags(a);
+  const bool quiet = !progress;
   const ReconstructionResult result = run_reconstruction(job, progress);
   if (!quiet) {
     const VolumeStats s = compute_stats(result.volume);

@@ -9,8 +9,12 @@ namespace nlos::cli {
 
 int run_reconstruct(const std::vector<std::string>& args);
 int run_info(const std::vector<std::string>& args);
+int run_deconv(const std::vector<std::string>& args);
+int run_simulate(const std::vector<std::string>& args);
+int run_metrics(const std::vector<std::string>& args);
 
 extern const char* const kReconstructUsage;
 extern const char* const kInfoUsage;
+extern const char* const kDeconvUsage;
 
 }  // namespace nlos::cli

@@ -19,6 +19,13 @@ const char* const kUsage =
     "  reconstruct INPUT --out DIR [--method lct|fk] [flags]\n"
     "                   reconstruct the hidden volume; writes volume.npy, front/top/side/depth\n"
     "                   PNGs and report.json into DIR\n"
+    "  deconv INPUT --out DIR [--deconv sbl|rl|tikhonov] [--irf SPEC]\n"
+    "                   restore the transients (gating, background, deconvolution); writes\n"
+    "                   restored.npy, transients.png and report.json\n"
+    "  simulate --scene SPEC --out FILE.mat [flags]\n"
+    "                   simulate a noisy capture with ground truth (albedo, depth, clean cubes)\n"
+    "  metrics [--truth ALBEDO.npy --volume NAME=VOLUME.npy ...] [--truth-cube C.npy --cube NAME=C.npy --pixel X,Y ...]\n"
+    "                   image and transient quality against ground truth; table and JSON\n"
     "  info FILE        describe a capture (format, shape, bin width, counts, where the echoes\n"
     "                   are) or an instrument response file\n"
     "\n"
@@ -38,7 +45,11 @@ int main(int argc, char** argv) {
   try {
     if (command == "reconstruct") return nlos::cli::run_reconstruct(args);
     if (command == "info") return nlos::cli::run_info(args);
-    throw nlos::InputError("unknown command '" + command + "' (expected reconstruct or info; see nlos --help)");
+    if (command == "deconv") return nlos::cli::run_deconv(args);
+    if (command == "simulate") return nlos::cli::run_simulate(args);
+    if (command == "metrics") return nlos::cli::run_metrics(args);
+    throw nlos::InputError("unknown command '" + command +
+                           "' (expected reconstruct, deconv, simulate, metrics or info; see nlos --help)");
   } catch (const nlos::InputError& e) {
     std::cerr << "nlos: error: " << e.what() << "\n";
     return 2;

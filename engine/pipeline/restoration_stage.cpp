@@ -1,0 +1,113 @@
+#include "pipeline/restoration_stage.hpp"
+
+#include <unistd.h>
+
+#include <climits>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "core/errors.hpp"
+
+namespace nlos {
+namespace fs = std::filesystem;
+
+std::string default_irf_path() {
+  const char* kName = "spad_jitter_4ps_system.mat";
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("NLOS_ASSETS")) candidates.push_back(fs::path(env) / kName);
+  char exe[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    const fs::path bin = fs::path(exe).parent_path();  // build/bin
+    candidates.push_back(bin / ".." / ".." / "assets" / kName);
+    candidates.push_back(bin / ".." / "share" / "nlos" / kName);
+  }
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (fs::exists(c, ec)) return fs::canonical(c, ec).string();
+  }
+  throw InputError("no --irf given and the bundled measured IRF (assets/spad_jitter_4ps_system.mat) was not found; pass --irf FILE|gauss:FWHM_PS|emg:FWHM_PS,TAIL_PS");
+}
+
+RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bin, const DeconvolutionOptions& o,
+                                   const std::function<void(const std::string&)>& progress) {
+  RestorationOutcome out;
+  const std::string spec = o.irf.empty() ? default_irf_path() : o.irf;
+  out.irf = prepare_irf(load_irf(spec), cube.bin_width_s);
+  if (out.irf.length() >= cube.nt)
+    throw InputError("the IRF (" + std::to_string(out.irf.length()) + " bins) is as long as the whole capture");
+  if (progress) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << deconv_method_name(o.settings.method) << ": IRF " << spec << " -> " << out.irf.length() << " bins of "
+        << cube.bin_width_s * 1e12 << " ps, FWHM " << out.irf.fwhm_bins << " bins";
+    progress(msg.str());
+  }
+  auto pixel_progress = [&](std::size_t done, std::size_t total) {
+    if (progress) progress(std::string(deconv_method_name(o.settings.method)) + ": " + std::to_string(done) + "/" +
+                           std::to_string(total) + " pixels");
+  };
+  out.result = restore_cube(cube, first_valid_bin, out.irf, o.settings, pixel_progress);
+  return out;
+}
+
+Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOptions& o) {
+  const RestorationResult& r = outcome.result;
+  const PreparedIrf& irf = outcome.irf;
+  Json j = Json::object();
+  j["method"] = deconv_method_name(o.settings.method);
+  Json ji = Json::object();
+  ji["source"] = irf.source;
+  ji["bins"] = irf.length();
+  ji["bin_width_ps"] = irf.bin_width_s * 1e12;
+  ji["origin_bin"] = irf.origin;
+  ji["peak_bin"] = irf.peak;
+  ji["fwhm_bins"] = irf.fwhm_bins;
+  ji["dropped_leading_bins"] = irf.dropped_leading;
+  ji["dropped_tail_bins"] = irf.dropped_tail;
+  ji["background_removed_fraction_of_peak"] = irf.background_fraction;
+  j["irf"] = ji;
+  Json jw = Json::object();
+  jw["start_bin"] = r.window.start;
+  jw["length_bins"] = r.window.length;
+  jw["chosen_by"] = r.window_chosen_by;
+  j["window"] = jw;
+  Json settings = Json::object();
+  const RestorationSettings& s = o.settings;
+  settings["empty_sigma"] = s.empty_sigma;
+  settings["nonnegative"] = s.nonnegative;
+  if (s.method == DeconvMethod::Sbl) {
+    settings["update"] = sbl_update_name(s.sbl.update);
+    settings["noise"] = noise_model_name(s.sbl.noise);
+    settings["coupling"] = s.sbl.coupling;
+    settings["max_iterations"] = s.sbl.max_iterations;
+    settings["tolerance"] = s.sbl.tolerance;
+    settings["prune_threshold"] = s.sbl.prune_threshold;
+  } else if (s.method == DeconvMethod::RichardsonLucy) {
+    settings["iterations"] = s.rl.iterations;
+  } else if (s.method == DeconvMethod::Tikhonov) {
+    settings["lambda"] = s.tikhonov.lambda;
+  }
+  j["settings"] = settings;
+  Json px = Json::object();
+  px["total"] = static_cast<long>(r.pixels.size());
+  px["skipped_empty"] = r.empty;
+  px["converged"] = r.converged;
+  px["not_converged"] = r.not_converged;
+  px["fallback"] = r.fallback;
+  px["restored_non_iterative"] = r.restored;
+  px["mean_iterations"] = r.mean_iterations;
+  px["mean_active_bins"] = r.mean_active_bins;
+  px["mean_background_counts_per_bin"] = r.mean_background;
+  j["pixels"] = px;
+  j["seconds"] = r.seconds;
+  j["cpu_seconds_per_pixel"] = r.seconds_per_pixel;
+  Json notes = Json::array();
+  for (const auto& n : r.notes) notes.push_back(n);
+  j["notes"] = notes;
+  return j;
+}
+
+}  // namespace nlos

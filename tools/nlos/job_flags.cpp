@@ -1,0 +1,126 @@
+#include "job_flags.hpp"
+
+#include <iostream>
+
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+
+namespace nlos::cli {
+namespace {
+
+int binning_log2(int factor) {
+  if (factor < 1 || (factor & (factor - 1)) != 0)
+    throw InputError("--binning must be a power of two (1, 2, 4, ...), got " + std::to_string(factor));
+  int k = 0;
+  while ((1 << k) < factor) ++k;
+  return k;
+}
+
+}  // namespace
+
+std::vector<FlagSpec> capture_flag_specs() {
+  return {
+      {"format", "NAME", "auto (default), stanford, fk, zaragoza or npy"},
+      {"bin-ps", "PS", "native time-bin width in picoseconds (stanford 4, fk 32; required for npy)"},
+      {"wall-width", "M", "wall HALF-width in metres, as the `width` of Stanford files (required for npy)"},
+      {"tof", "FILE", "f-k layout: tof.mat with `tofgrid` (ps per scan point)"},
+      {"binning", "F", "sum F neighbouring time bins, F a power of two (stanford default 4, else 1)"},
+      {"trim-bins", "N", "zero the first N native bins, the direct return (stanford default 600, else 0)"},
+      {"keep-bins", "N", "keep only the first N native bins after the tof shift (fk default 512)"},
+  };
+}
+
+std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
+  return {
+      {"deconv", "none|sbl|rl|tikhonov",
+       deconv_required ? "transient restoration (default sbl)" : "transient restoration before reconstruction (default none)"},
+      {"irf", "SPEC", "FILE (.mat t_1/counts_1, CSV, .npy), gauss:FWHM_PS or emg:FWHM_PS,TAIL_PS (default: bundled measured SPAD IRF)"},
+      {"window", "START:LEN", "deconvolve bins START..START+LEN-1 of the binned cube (default: around the echoes, >= 256 bins)"},
+      {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
+      {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
+      {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
+      {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
+      {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
+      {"rl-iterations", "N", "Richardson-Lucy iterations (default 50)"},
+      {"tikhonov-lambda", "L", "Tikhonov/Wiener regularisation, relative to |H(0)|^2 = 1 (default 0.01)"},
+      {"empty-sigma", "K", "pixels whose window counts exceed background by less than K sigma are left alone (default 3)"},
+      {"allow-negative", "", "keep negative values of SBL and Tikhonov (default: clip at 0)"},
+  };
+}
+
+std::vector<FlagSpec> run_flag_specs() {
+  return {
+      {"threads", "N", "worker threads (default: all cores)"},
+      {"quiet", "", "no progress lines"},
+  };
+}
+
+void apply_capture_flags(const Arguments& a, ReconstructionJob& job) {
+  if (auto f = a.text("format")) job.read.format = parse_capture_format(*f);
+  if (auto b = a.number("bin-ps")) {
+    if (!(*b > 0)) throw InputError("--bin-ps must be > 0 picoseconds");
+    job.read.bin_width_ps = *b;
+  }
+  if (auto w = a.number("wall-width")) {
+    if (!(*w > 0)) throw InputError("--wall-width must be > 0 metres");
+    job.read.wall_half_width_m = *w;
+  }
+  job.read.tof_path = a.text("tof").value_or("");
+  if (auto f = a.integer("binning")) job.binning_log2 = binning_log2(*f);
+  if (auto t = a.integer("trim-bins")) {
+    if (*t < 0) throw InputError("--trim-bins must be >= 0");
+    job.trim_native_bins = *t;
+  }
+  if (auto k = a.integer("keep-bins")) {
+    if (*k <= 0) throw InputError("--keep-bins must be > 0");
+    job.keep_bins = *k;
+  }
+}
+
+void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMethod default_method) {
+  RestorationSettings& s = o.settings;
+  s.method = default_method;
+  if (auto d = a.text("deconv")) s.method = parse_deconv_method(*d);
+  o.irf = a.text("irf").value_or("");
+  if (auto w = a.text("window")) s.window = parse_window(*w);
+  if (auto u = a.text("sbl-update")) s.sbl.update = parse_sbl_update(*u);
+  if (auto n = a.text("sbl-noise")) s.sbl.noise = parse_noise_model(*n);
+  if (auto c = a.number("sbl-coupling")) {
+    if (*c < 0) throw InputError("--sbl-coupling must be >= 0");
+    s.sbl.coupling = *c;
+  }
+  if (auto i = a.integer("sbl-iterations")) {
+    if (*i < 1) throw InputError("--sbl-iterations must be >= 1");
+    s.sbl.max_iterations = *i;
+  }
+  if (auto t = a.number("sbl-tolerance")) {
+    if (!(*t > 0)) throw InputError("--sbl-tolerance must be > 0");
+    s.sbl.tolerance = *t;
+  }
+  if (auto i = a.integer("rl-iterations")) {
+    if (*i < 1) throw InputError("--rl-iterations must be >= 1");
+    s.rl.iterations = *i;
+  }
+  if (auto l = a.number("tikhonov-lambda")) {
+    if (!(*l > 0)) throw InputError("--tikhonov-lambda must be > 0");
+    s.tikhonov.lambda = *l;
+  }
+  if (auto k = a.number("empty-sigma")) {
+    if (*k < 0) throw InputError("--empty-sigma must be >= 0");
+    s.empty_sigma = *k;
+  }
+  s.nonnegative = !a.flag("allow-negative");
+  s.sbl.nonnegative = s.nonnegative;
+}
+
+ProgressFn apply_run_flags(const Arguments& a) {
+  if (auto t = a.integer("threads")) {
+    if (*t < 1) throw InputError("--threads must be >= 1");
+    set_worker_threads(*t);
+  }
+  // Progress goes to stdout: stderr carries nothing but the one line that names a problem.
+  if (a.flag("quiet")) return nullptr;
+  return [](const std::string& s) { std::cout << "nlos: " << s << std::endl; };
+}
+
+}  // namespace nlos::cli
