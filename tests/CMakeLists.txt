@@ -13,6 +13,11 @@ set(NLOS_TESTS
   test_lct
   test_fk
   test_cli
+  test_irf_model
+  test_deconv
+  test_simulator
+  test_metrics
+  test_sbl_lct
 )
 foreach(name IN LISTS NLOS_TESTS)
   add_executable(${name} ${name}.cpp test_support.cpp)

@@ -69,7 +69,8 @@ Irf synthetic(const std::string& spec) {
 }
 
 // Robust floor: the median of the samples well before the rise if there are enough of them,
-// else the smallest 9-sample moving average (the flattest, lowest stretch of the trace).
+// else the smallest 9-sample moving average (the flattest, lowest stretch of the trace) when
+// it is clearly a floor (below 5 % of the peak); otherwise the IRF shows no background.
 double estimate_background(const Irf& irf) {
   const std::size_t peak = irf.peak_index();
   const double fwhm = irf.fwhm_samples();
@@ -86,7 +87,7 @@ double estimate_background(const Irf& irf) {
     if (i >= w) sum -= irf.counts[i - w];
     if (i + 1 >= w) best = std::min(best, sum / w);
   }
-  return std::max(0.0, best);
+  return best < 0.05 * irf.counts[peak] ? std::max(0.0, best) : 0.0;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -41,7 +42,7 @@ class Json {
     Object& obj = std::get<Object>(value_);
     for (auto& [k, v] : obj)
       if (k == key) return v;
-    obj.emplace_back(key, Json());
+    obj.emplace_back(std::piecewise_construct, std::forward_as_tuple(key), std::forward_as_tuple());
     return obj.back().second;
   }
   void push_back(Json v) { std::get<Array>(value_).push_back(std::move(v)); }

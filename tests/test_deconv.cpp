@@ -1,0 +1,221 @@
+// Deconvolution: the convolution model, SBL against the closed-form posterior and on spikes
+// through the measured IRF under Poisson noise, Richardson-Lucy and Tikhonov on known cases,
+// and the restoration of a cube (gating, background, empty pixels).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "core/errors.hpp"
+#include "deconv/restoration.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+
+PreparedIrf make_irf(std::vector<double> h, int origin) {
+  PreparedIrf irf;
+  const double s = std::accumulate(h.begin(), h.end(), 0.0);
+  for (double& v : h) v /= s;
+  irf.h = h;
+  irf.origin = origin;
+  irf.bin_width_s = 16e-12;
+  return irf;
+}
+
+Eigen::MatrixXd dense_k(const ConvolutionModel& model) {
+  const int t = model.bins();
+  Eigen::MatrixXd k(t, t);
+  std::vector<double> e(t, 0.0), col(t);
+  for (int i = 0; i < t; ++i) {
+    e[i] = 1;
+    model.forward(e.data(), col.data());
+    for (int r = 0; r < t; ++r) k(r, i) = col[r];
+    e[i] = 0;
+  }
+  return k;
+}
+
+TEST(ConvolutionModel, GramIsKtKAndAdjointIsTheTranspose) {
+  const ConvolutionModel model(make_irf({1, 4, 2, 1}, 1), 12);
+  const Eigen::MatrixXd k = dense_k(model);
+  EXPECT_LT((model.gram() - k.transpose() * k).cwiseAbs().maxCoeff(), 1e-15);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd z(12), out(12);
+  for (int i = 0; i < 12; ++i) z[i] = g(rng);
+  model.adjoint(z.data(), out.data());
+  EXPECT_LT((out - k.transpose() * z).norm(), 1e-14);
+  // A spike at bin i comes back with the IRF's time zero at bin i.
+  std::vector<double> y(12, 0.0), tau(12);
+  y[5] = 1;
+  model.forward(y.data(), tau.data());
+  EXPECT_DOUBLE_EQ(tau[5], 4.0 / 8.0);
+  EXPECT_DOUBLE_EQ(tau[4], 1.0 / 8.0);
+}
+
+TEST(Sbl, PosteriorMatchesTheClosedFormOnATinyProblem) {
+  for (int t = 1; t <= 4; ++t) {
+    const ConvolutionModel model(make_irf({2, 1}, 0), t);
+    const Eigen::MatrixXd k = dense_k(model);
+    Eigen::VectorXd tau(t), gamma(t);
+    for (int i = 0; i < t; ++i) {
+      tau[i] = 1.0 + 0.5 * i;
+      gamma[i] = 0.3 + 0.2 * i;
+    }
+    const double sigma2 = 0.7;
+    const Eigen::MatrixXd sigma = (Eigen::MatrixXd(gamma.cwiseInverse().asDiagonal()) + k.transpose() * k / sigma2).inverse();
+    const Eigen::VectorXd mu = sigma * k.transpose() * tau / sigma2;
+    const SblPosterior p = sbl_posterior(model.gram(), k.transpose() * tau, gamma, sigma2);
+    EXPECT_LT((p.mu - mu).cwiseAbs().maxCoeff(), 1e-12) << "T = " << t;
+    EXPECT_LT((p.sigma_diag - sigma.diagonal()).cwiseAbs().maxCoeff(), 1e-12) << "T = " << t;
+  }
+}
+
+// Spikes through the measured IRF at its native 4 ps bins, Poisson noise, low background.
+struct SpikeCase {
+  std::vector<int> positions;
+  double coupling;
+};
+
+void PrintTo(const SpikeCase& c, std::ostream* os) {
+  *os << "spikes at";
+  for (int p : c.positions) *os << " " << p;
+  *os << ", coupling " << c.coupling;
+}
+
+class SblSpikes : public ::testing::TestWithParam<SpikeCase> {};
+
+TEST_P(SblSpikes, RecoversPositionsWithinOneBin) {
+  REQUIRE_SHARED_DATA();
+  const SpikeCase& c = GetParam();
+  const PreparedIrf irf = prepare_irf(load_irf(test::shared_file("spad_jitter_4ps_system.mat")), 4e-12);
+  const int t = 256;
+  const ConvolutionModel model(irf, t);
+  std::mt19937_64 rng(11);
+  int failures = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> y(t, 0.0), clean(t), tau(t), out(t);
+    for (int p : c.positions) y[p] = 2000;
+    model.forward(y.data(), clean.data());
+    const double bg = 0.5;
+    double sum_c = 0, sum_c2 = 0;
+    for (int i = 0; i < t; ++i) {
+      std::poisson_distribution<long> draw(clean[i] + bg);
+      const double counts = static_cast<double>(draw(rng));
+      tau[i] = counts - bg;
+      sum_c += counts;
+      sum_c2 += counts * counts;
+    }
+    SblSettings s;
+    s.coupling = c.coupling;
+    const SblDeconvolver sbl(model, s);
+    sbl.run(tau.data(), sum_c2 / sum_c, out.data());
+    // Returns found: runs of restored energy (bins above 1 % of the maximum, gaps of up to 2
+    // bins allowed; a sparse solution may share one return among adjacent bins) holding at
+    // least 5 % of the total; a return's position is its run's centroid.
+    const double top = *std::max_element(out.begin(), out.end());
+    const double total = std::accumulate(out.begin(), out.end(), 0.0);
+    std::vector<int> peaks;
+    for (int i = 0; i < t;) {
+      if (out[i] <= 0.01 * top) { ++i; continue; }
+      double mass = 0, moment = 0;
+      int j = i, last = i;
+      while (j < t && j - last <= 3) {
+        if (out[j] > 0.01 * top) { mass += out[j]; moment += j * out[j]; last = j; }
+        ++j;
+      }
+      if (mass >= 0.05 * total) peaks.push_back(static_cast<int>(std::lround(moment / mass)));
+      i = last + 1;
+    }
+    bool ok = peaks.size() == c.positions.size();
+    for (std::size_t k = 0; ok && k < peaks.size(); ++k) ok = std::abs(peaks[k] - c.positions[k]) <= 1;
+    if (!ok) {
+      ++failures;
+      std::string found;
+      for (int p : peaks) found += " " + std::to_string(p);
+      ADD_FAILURE() << "trial " << trial << ": peaks at" << found;
+    }
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+// Isolated spikes and pairs 4 FWHM (36 bins) and 2 FWHM (18 bins) apart, with the default
+// coupled prior and with independent bins (the paper's model).
+INSTANTIATE_TEST_SUITE_P(MeasuredIrf, SblSpikes,
+                         ::testing::Values(SpikeCase{{80}, 8.0}, SpikeCase{{80}, 0.0}, SpikeCase{{60, 160}, 8.0},
+                                           SpikeCase{{100, 136}, 8.0}, SpikeCase{{100, 136}, 0.0},
+                                           SpikeCase{{100, 118}, 0.0}));
+
+TEST(RichardsonLucy, SharpensABlurredSpikeAndKeepsTheFlux) {
+  const PreparedIrf irf = prepare_irf(load_irf("gauss:80"), 16e-12);  // 5 bins FWHM
+  const int t = 64;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> y(t, 0.0), tau(t), out(t);
+  y[30] = 100;
+  model.forward(y.data(), tau.data());
+  RichardsonLucySettings s;
+  s.iterations = 500;
+  richardson_lucy(model, tau.data(), 0.0, s, out.data());
+  const int peak = static_cast<int>(std::max_element(out.begin(), out.end()) - out.begin());
+  EXPECT_EQ(peak, 30);
+  EXPECT_GT(out[30], 0.5 * 100) << "most of the flux is back in the spike";
+  EXPECT_NEAR(std::accumulate(out.begin(), out.end(), 0.0), 100, 1.0);
+  for (double v : out) EXPECT_GE(v, 0);
+}
+
+TEST(Tikhonov, InvertsAWellConditionedBlurAndRegularisesWithLambda) {
+  const ConvolutionModel model(make_irf({0.6, 0.3, 0.1}, 0), 40);
+  std::vector<double> y(40, 0.0), tau(40), out(40);
+  y[10] = 5;
+  y[11] = 2;
+  y[25] = 3;
+  model.forward(y.data(), tau.data());
+  TikhonovSettings s;
+  s.lambda = 1e-10;
+  tikhonov(model, tau.data(), s, false, out.data());
+  for (int i = 0; i < 35; ++i) EXPECT_NEAR(out[i], y[i], 1e-6) << i;  // away from the window's end
+  s.lambda = 10;
+  tikhonov(model, tau.data(), s, false, out.data());
+  EXPECT_LT(out[10], 0.5 * y[10]) << "a large lambda shrinks the estimate";
+}
+
+TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
+  const PreparedIrf irf = prepare_irf(load_irf("gauss:64"), 16e-12);
+  TransientCube cube(2, 1, 400, 16e-12, 0.5);
+  std::mt19937_64 rng(5);
+  std::vector<double> y(400, 0.0), clean(400);
+  y[250] = 3000;
+  const ConvolutionModel full(irf, 400);
+  full.forward(y.data(), clean.data());
+  for (int t = 0; t < 400; ++t) {
+    std::poisson_distribution<long> with_echo(clean[t] + 2.0), background(2.0);
+    cube.at(0, 0, t) = static_cast<float>(with_echo(rng));
+    cube.at(1, 0, t) = static_cast<float>(background(rng));
+  }
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  const RestorationResult r = restore_cube(cube, 0, irf, s);
+  EXPECT_EQ(r.window_chosen_by, "echo window");
+  EXPECT_LE(r.window.start, 240);
+  EXPECT_GE(r.window.start + r.window.length, 260);
+  EXPECT_EQ(r.pixels[1].state, PixelState::Empty);
+  EXPECT_NE(r.pixels[0].state, PixelState::Empty);
+  EXPECT_NEAR(r.pixels[0].background, 2.0, 0.5);
+  EXPECT_EQ(r.empty, 1);
+  // Outside the window the restored cube is zero; the echo is back at bin 250.
+  EXPECT_EQ(r.cube.at(0, 0, r.window.start - 1), 0.0f);
+  int peak = 0;
+  for (int t = 0; t < 400; ++t)
+    if (r.cube.at(0, 0, t) > r.cube.at(0, 0, peak)) peak = t;
+  EXPECT_NEAR(peak, 250, 1);
+  // An explicit window is used as given and checked.
+  s.window = TemporalWindow{100, 200};
+  EXPECT_EQ(restore_cube(cube, 0, irf, s).window.start, 100);
+  s.window = TemporalWindow{300, 200};
+  EXPECT_THROW(restore_cube(cube, 0, irf, s), InputError);
+}
+
+}  // namespace
+}  // namespace nlos

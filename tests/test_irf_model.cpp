@@ -1,0 +1,73 @@
+// IRF preparation: synthetic shapes, area-preserving resampling, trimming, the measured IRF,
+// and a bin-width mismatch.
+#include <cmath>
+#include <numeric>
+
+#include "core/errors.hpp"
+#include "deconv/irf_model.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+
+double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+TEST(IrfModel, GaussianHasItsFwhmUnitSumAndOriginAtThePeak) {
+  const PreparedIrf irf = prepare_irf(load_irf("gauss:160"), 16e-12);
+  EXPECT_NEAR(sum(irf.h), 1.0, 1e-12);
+  EXPECT_NEAR(irf.fwhm_bins, 10.0, 0.3);
+  EXPECT_EQ(irf.origin, irf.peak);
+  EXPECT_GT(irf.dropped_leading, 0) << "the Gaussian's far flank is below 1e-3 of the peak";
+  EXPECT_GT(irf.dropped_tail, 0);
+}
+
+TEST(IrfModel, ExponentiallyModifiedGaussianPeaksAfterItsOriginWithALongTail) {
+  const PreparedIrf emg = prepare_irf(load_irf("emg:100,200"), 16e-12);
+  const PreparedIrf g = prepare_irf(load_irf("gauss:100"), 16e-12);
+  EXPECT_NEAR(sum(emg.h), 1.0, 1e-12);
+  EXPECT_GT(emg.peak, emg.origin);
+  EXPECT_GT(emg.length() - emg.origin, 3 * (g.length() - g.origin));
+}
+
+TEST(IrfModel, ResamplingPreservesAreaPerBin) {
+  // A 32 ps boxcar sampled every 1 ps from t = 0: capture bin j covers [(j - 1/2), (j + 1/2)) x 16 ps.
+  Irf box;
+  box.source = "boxcar";
+  for (int k = 0; k < 32; ++k) {
+    box.time_s.push_back((k + 0.5) * 1e-12);
+    box.counts.push_back(1.0);
+  }
+  const PreparedIrf irf = prepare_irf(box, 16e-12);
+  ASSERT_EQ(irf.length(), 3);
+  EXPECT_EQ(irf.origin, 0);
+  EXPECT_NEAR(irf.h[0], 0.25, 1e-12);
+  EXPECT_NEAR(irf.h[1], 0.50, 1e-12);
+  EXPECT_NEAR(irf.h[2], 0.25, 1e-12);
+}
+
+TEST(IrfModel, MeasuredSpadIrfIsReadyForTheCaptures) {
+  REQUIRE_SHARED_DATA();
+  for (double bin : {4e-12, 16e-12}) {
+    const PreparedIrf irf = prepare_irf(load_irf(test::shared_file("spad_jitter_4ps_system.mat")), bin);
+    EXPECT_NEAR(sum(irf.h), 1.0, 1e-12);
+    EXPECT_EQ(irf.origin, irf.peak) << "the measured histogram peaks at t = 0";
+    EXPECT_NEAR(irf.fwhm_bins * bin * 1e12, 36, bin * 1e12) << "FWHM about 36 ps";
+    EXPECT_GE(irf.dropped_leading + irf.dropped_tail, 1);
+  }
+}
+
+TEST(IrfModel, RejectsCoarserIrfThanCaptureAndBadSpecs) {
+  Irf coarse;
+  coarse.source = "coarse.csv";
+  coarse.time_s = {0, 32e-12, 64e-12};
+  coarse.counts = {1, 2, 1};
+  EXPECT_THROW(prepare_irf(coarse, 16e-12), InputError);
+  EXPECT_THROW(load_irf("gauss:-5"), InputError);
+  EXPECT_THROW(load_irf("gauss:abc"), InputError);
+  EXPECT_THROW(load_irf("emg:100"), InputError);
+  EXPECT_TRUE(is_synthetic_irf_spec("emg:1,2"));
+  EXPECT_FALSE(is_synthetic_irf_spec("irf.csv"));
+}
+
+}  // namespace
+}  // namespace nlos

@@ -1,0 +1,105 @@
+// The simulator: scene parsing, geometry of the first return, photon budget, background,
+// seeds, and ground truth.
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "sim/capture_simulator.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+
+SimulationSettings small_settings() {
+  SimulationSettings s;
+  s.scan.n = 16;
+  s.scan.nt = 256;
+  s.scan.bin_width_s = 16e-12;
+  s.scan.wall_half_width_m = 0.4;
+  s.irf = "none";
+  s.photons = 1e5;
+  s.background_per_bin = 0;
+  return s;
+}
+
+TEST(Simulator, PointAtDepthZReturnsFirstAtBinTwoZOverCDt) {
+  SimulationSettings s = small_settings();
+  const double z = 0.3;
+  const double x = wall_coordinate(5, 16, 0.4), y = wall_coordinate(9, 16, 0.4);
+  SceneObject p;
+  p.kind = SceneObject::Kind::Point;
+  p.x = x;
+  p.y = y;
+  p.depth = z;
+  const SimulatedCapture sim = simulate_capture({p}, s);
+  int first = -1;
+  for (int t = 0; t < 256 && first < 0; ++t)
+    if (sim.impulse.at(5, 9, t) > 0) first = t;
+  EXPECT_EQ(first, static_cast<int>(std::floor(2 * z / (3e8 * 16e-12))));
+  // Farther wall points see it later.
+  int first_far = -1;
+  for (int t = 0; t < 256 && first_far < 0; ++t)
+    if (sim.impulse.at(8, 12, t) > 0) first_far = t;
+  EXPECT_GT(first_far, first);
+}
+
+TEST(Simulator, MeetsThePhotonBudgetAndAddsBackground) {
+  SimulationSettings s = small_settings();
+  s.irf = "gauss:100";
+  s.background_per_bin = 0.05;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:T,depth=0.5,size=0.4"), s);
+  const double bg_total = 0.05 * 16 * 16 * 256;
+  EXPECT_NEAR(sim.expected.total_counts() - bg_total, 1e5, 1e5 * 1e-4);
+  // the impulse cube has the same scale; the blurred one loses a little light off its ends
+  EXPECT_NEAR(sim.impulse.total_counts(), 1e5, 1e5 * 3e-2);
+  const double mean = 1e5 + bg_total;
+  EXPECT_NEAR(sim.noisy.total_counts(), mean, 5 * std::sqrt(mean)) << "Poisson total";
+  EXPECT_FLOAT_EQ(sim.expected.at(0, 0, 0), 0.05f) << "bin 0 holds background only";
+}
+
+TEST(Simulator, SeedsMakeRunsRepeatable) {
+  SimulationSettings s = small_settings();
+  const auto scene = parse_scene("letter:E,depth=0.5");
+  const SimulatedCapture a = simulate_capture(scene, s), b = simulate_capture(scene, s);
+  EXPECT_EQ(a.noisy.counts, b.noisy.counts);
+  s.seed = 2;
+  EXPECT_NE(simulate_capture(scene, s).noisy.counts, a.noisy.counts);
+}
+
+TEST(Simulator, GroundTruthShowsTheLetterAtItsDepth) {
+  SimulationSettings s = small_settings();
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:L,depth=0.45,size=0.6"), s);
+  int lit = 0;
+  for (std::size_t i = 0; i < sim.truth.albedo.size(); ++i)
+    if (sim.truth.albedo[i] > 0) {
+      ++lit;
+      EXPECT_NEAR(sim.truth.depth_m[i], 0.45, 1e-6);
+    } else {
+      EXPECT_TRUE(std::isnan(sim.truth.depth_m[i]));
+    }
+  EXPECT_GT(lit, 10);
+  EXPECT_LT(lit, 16 * 16 / 2);
+  // A tilted plane spans a range of depths.
+  const SimulatedCapture tilted = simulate_capture(parse_scene("plane,depth=0.5,size=0.4,tilt_y=30"), s);
+  float lo = 10, hi = 0;
+  for (float d : tilted.truth.depth_m)
+    if (!std::isnan(d)) {
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+  EXPECT_NEAR(hi - lo, 0.4 * std::sin(M_PI / 6), 0.06);
+}
+
+TEST(Simulator, RejectsBadScenes) {
+  EXPECT_THROW(parse_scene(""), InputError);
+  EXPECT_THROW(parse_scene("letter:ab"), InputError);
+  EXPECT_THROW(parse_scene("cube,depth=1"), InputError);
+  EXPECT_THROW(parse_scene("letter:E,depth=-1"), InputError);
+  EXPECT_THROW(parse_scene("letter:E,colour=3"), InputError);
+  EXPECT_THROW(parse_scene("letter:E,depth=abc"), InputError);
+  SimulationSettings s = small_settings();
+  EXPECT_THROW(simulate_capture(parse_scene("letter:E,depth=5"), s), InputError) << "beyond the histogram";
+  EXPECT_EQ(parse_scene("letter:S,depth=0.5+letter:U,depth=0.9,x=0.1").size(), 2u);
+}
+
+}  // namespace
+}  // namespace nlos

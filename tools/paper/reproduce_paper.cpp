@@ -1,0 +1,268 @@
+// Our analogues of the paper's Tables 2 and 3 and Figure 5 (../shared/paper): simulated
+// letters E and F behind a broad IRF (a 500 ps FWHM laser pulse), restored by SBL, RL and
+// Tikhonov, reconstructed by LCT and f-k, scored against ground truth.
+//
+//   nlos_reproduce_paper [--out DIR] [--irf SPEC] [--photons N] [--background B]
+// Writes DIR/tables.md, DIR/figure5.png and DIR/results.json (default DIR: out/paper).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+#include "deconv/restoration.hpp"
+#include "io/atomic_output.hpp"
+#include "io/json_writer.hpp"
+#include "metrics/metrics.hpp"
+#include "recon/fk_migration.hpp"
+#include "recon/light_cone_transform.hpp"
+#include "render/plot.hpp"
+#include "render/projections.hpp"
+#include "sim/capture_simulator.hpp"
+
+namespace {
+using namespace nlos;
+
+std::vector<double> front_of(const Volume& v) {
+  std::vector<double> f(static_cast<std::size_t>(v.ny) * v.nx, 0.0);
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) f[static_cast<std::size_t>(y) * v.nx + x] = std::max<double>(f[y * v.nx + x], v.at(z, y, x));
+  return f;
+}
+
+RgbImage picture(const std::vector<double>& front, int n) {
+  Image2d img;
+  img.width = img.height = n;
+  img.values.resize(front.size());
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) img.at(n - 1 - x, y) = static_cast<float>(front[static_cast<std::size_t>(y) * n + x]);
+  RenderSettings r;
+  r.min_size = 160;
+  return render_intensity(img, r);
+}
+
+std::string fmt(double v, int digits = 4) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+struct SceneResult {
+  std::string letter;
+  Json json = Json::object();
+  std::string table2, table3;
+  std::vector<RgbImage> pictures;
+};
+
+SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_settings) {
+  SceneResult out;
+  out.letter = letter;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:" + letter + ",depth=0.6,size=0.5"), sim_settings);
+  const TransientCube& noisy = sim.noisy;
+  const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
+  const int n = noisy.nx;
+
+  // Restorations
+  struct Restored {
+    const char* name;
+    DeconvMethod method;
+    RestorationResult result;
+  };
+  std::vector<Restored> restored;
+  for (auto [name, m] : {std::pair{"SBL", DeconvMethod::Sbl}, {"RL", DeconvMethod::RichardsonLucy}, {"TK", DeconvMethod::Tikhonov}}) {
+    RestorationSettings s;
+    s.method = m;
+    restored.push_back({name, m, restore_cube(noisy, 0, sim.irf, s)});
+  }
+  const TemporalWindow w = restored[0].result.window;
+
+  // Table 2: the transient of the truth's brightest pixel over the window.
+  std::size_t best = 0;
+  double best_sum = -1;
+  for (std::size_t p = 0; p < noisy.pixel_count(); ++p) {
+    double s = 0;
+    for (int t = 0; t < noisy.nt; ++t) s += sim.impulse.counts[p * noisy.nt + t];
+    if (s > best_sum) { best_sum = s; best = p; }
+  }
+  auto window_of = [&](const TransientCube& c) {
+    return std::vector<double>(c.counts.begin() + best * c.nt + w.start, c.counts.begin() + best * c.nt + w.start + w.length);
+  };
+  const std::vector<double> truth_trace = window_of(sim.impulse);
+  std::ostringstream t2;
+  t2 << "| " << letter << " | Method | Peak location | Shift | FWHM | BG_STD | SNR (dB) | SSIM |\n|---|---|---|---|---|---|---|---|\n";
+  Json j2 = Json::object();
+  auto row2 = [&](const char* name, const std::vector<double>& trace) {
+    const TransientMetrics m = transient_metrics(trace, &truth_trace);
+    t2 << "| | " << name << " | " << m.peak + w.start << " | " << *m.shift << " | " << fmt(m.fwhm, 2) << " | " << fmt(m.bg_std, 5)
+       << " | " << fmt(m.snr_db, 2) << " | " << fmt(*m.ssim) << " |\n";
+    Json j = Json::object();
+    j["peak_bin"] = m.peak + w.start;
+    j["shift_bins"] = *m.shift;
+    j["fwhm_bins"] = m.fwhm;
+    j["bg_std"] = m.bg_std;
+    j["snr_db"] = m.snr_db;
+    j["ssim"] = *m.ssim;
+    j2[name] = j;
+  };
+  row2("GT", truth_trace);
+  row2("Raw", window_of(noisy));
+  for (const Restored& r : restored) row2(r.name, window_of(r.result.cube));
+  // The same measures averaged over the 64 brightest ground-truth pixels: one pixel's peak
+  // shift is at the mercy of its noise.
+  std::vector<std::pair<double, std::size_t>> bright;
+  for (std::size_t p = 0; p < noisy.pixel_count(); ++p) {
+    double sum = 0;
+    for (int t = 0; t < noisy.nt; ++t) sum += sim.impulse.counts[p * noisy.nt + t];
+    bright.emplace_back(sum, p);
+  }
+  std::sort(bright.rbegin(), bright.rend());
+  bright.resize(std::min<std::size_t>(64, bright.size()));
+  t2 << "\nMean over the 64 brightest pixels:\n\n| " << letter << " | Method | mean abs shift | mean FWHM | mean SSIM |\n|---|---|---|---|---|\n";
+  Json jm = Json::object();
+  auto mean_row = [&](const char* name, const TransientCube& c) {
+    double shift = 0, fwhm = 0, ssim = 0;
+    for (const auto& [sum, p] : bright) {
+      (void)sum;
+      const std::vector<double> tr(c.counts.begin() + p * c.nt + w.start, c.counts.begin() + p * c.nt + w.start + w.length);
+      const std::vector<double> gt(sim.impulse.counts.begin() + p * c.nt + w.start,
+                                   sim.impulse.counts.begin() + p * c.nt + w.start + w.length);
+      const TransientMetrics m = transient_metrics(tr, &gt);
+      shift += std::abs(*m.shift);
+      fwhm += m.fwhm;
+      ssim += *m.ssim;
+    }
+    const double k = static_cast<double>(bright.size());
+    t2 << "| | " << name << " | " << fmt(shift / k, 2) << " | " << fmt(fwhm / k, 2) << " | " << fmt(ssim / k) << " |\n";
+    Json j = Json::object();
+    j["mean_abs_shift_bins"] = shift / k;
+    j["mean_fwhm_bins"] = fwhm / k;
+    j["mean_ssim"] = ssim / k;
+    jm[name] = j;
+  };
+  mean_row("GT", sim.impulse);
+  mean_row("Raw", noisy);
+  for (const Restored& r : restored) mean_row(r.name, r.result.cube);
+  out.json["table2_mean_over_64_pixels"] = jm;
+  out.table2 = t2.str();
+  out.json["pixel"] = Json(Json::Array{static_cast<int>(best / n), static_cast<int>(best % n)});
+  out.json["table2"] = j2;
+
+  // Table 3: reconstructions.
+  const ConfocalGeometry g = ConfocalGeometry::of(noisy, "LCT");
+  LightConeTransform lct;
+  LctSettings ls;
+  ls.falloff = Falloff::Diffuse;
+  ls.snr = 0.08;
+  lct.prepare(g, ls);
+  FkMigration fk;
+  fk.prepare(g);
+  std::ostringstream t3;
+  Json j3 = Json::object();
+  auto row3 = [&](const std::string& name, const Volume& v) {
+    const std::vector<double> f = front_of(v);
+    const ImageMetrics m = image_metrics(f, &truth, n, n);
+    t3 << "| " << letter << " | " << name << " | " << fmt(*m.ssim) << " | " << fmt(*m.psnr_db) << " | " << fmt(m.std) << " |\n";
+    Json j = Json::object();
+    j["ssim"] = *m.ssim;
+    j["psnr_db"] = *m.psnr_db;
+    j["std"] = m.std;
+    j3[name] = j;
+    out.pictures.push_back(picture(f, n));
+  };
+  out.pictures.push_back(picture(truth, n));
+  row3("SBL-LCT", lct.run(restored[0].result.cube));
+  row3("LCT", lct.run(noisy));
+  row3("f-k", fk.run(noisy));
+  row3("RL-LCT", lct.run(restored[1].result.cube));
+  row3("TK-LCT", lct.run(restored[2].result.cube));
+  out.table3 = t3.str();
+  out.json["table3"] = j3;
+  const RestorationResult& sbl = restored[0].result;
+  Json timing = Json::object();
+  timing["sbl_wall_seconds"] = sbl.seconds;
+  timing["sbl_cpu_seconds_per_pixel"] = sbl.seconds_per_pixel;
+  timing["sbl_pixels"] = static_cast<long>(noisy.pixel_count() - sbl.empty);
+  timing["sbl_converged"] = sbl.converged;
+  timing["window_bins"] = w.length;
+  timing["rl_cpu_seconds_per_pixel"] = restored[1].result.seconds_per_pixel;
+  timing["tk_cpu_seconds_per_pixel"] = restored[2].result.seconds_per_pixel;
+  out.json["timing"] = timing;
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out_dir = "out/paper";
+  SimulationSettings s;
+  s.scan.n = 32;
+  s.scan.nt = 512;
+  s.scan.bin_width_s = 16e-12;
+  s.scan.wall_half_width_m = 0.5;
+  s.scan.falloff = Falloff::Diffuse;
+  s.irf = "gauss:500";
+  s.photons = 2e5;
+  s.background_per_bin = 0.01;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--out") out_dir = v;
+    else if (k == "--irf") s.irf = v;
+    else if (k == "--photons") s.photons = std::atof(v.c_str());
+    else if (k == "--background") s.background_per_bin = std::atof(v.c_str());
+    else {
+      std::fprintf(stderr, "nlos_reproduce_paper: error: unknown flag %s\n", k.c_str());
+      return 2;
+    }
+  }
+  try {
+    nlos::OutputFolder out(out_dir);
+    std::string table2, table3;
+    Json results = Json::object();
+    std::vector<RgbImage> pictures;
+    std::vector<std::string> captions;
+    unsigned seed = 1;
+    for (const char* letter : {"E", "F"}) {
+      std::printf("simulating and reconstructing letter %s...\n", letter);
+      std::fflush(stdout);
+      s.seed = seed++;
+      SceneResult r = run_scene(letter, s);
+      table2 += r.table2 + "\n";
+      table3 += r.table3;
+      results[letter] = r.json;
+      for (std::size_t i = 0; i < 4; ++i) {
+        pictures.push_back(r.pictures[i]);
+        captions.push_back(std::string(letter) + " " + std::vector<std::string>{"GT", "SBL-LCT", "LCT", "F-K"}[i]);
+      }
+    }
+    std::ostringstream md;
+    md << "# Reproduction of the paper's Tables 2 and 3\n\n"
+       << "Simulated letters E and F (0.5 m tall, 0.6 m from a 1 m x 1 m wall, 32 x 32 scan points, 512 bins of "
+       << "16 ps, diffuse 1/r^4 returns), IRF `" << s.irf << "`, " << s.photons << " signal photons, "
+       << s.background_per_bin << " background counts per bin and pixel, Poisson noise.\n\n"
+       << "## Table 2 analogue: one transient (the ground truth's brightest pixel), bins of the deconvolution window\n\n"
+       << table2
+       << "## Table 3 analogue: reconstructions (front view, normalised) against the ground-truth albedo\n\n"
+       << "| Target | Algorithm | SSIM | PSNR (dB) | STD |\n|---|---|---|---|---|\n"
+       << table3 << "\n";
+    {
+      std::ofstream f(out.stage("tables.md"));
+      f << md.str();
+    }
+    write_png(out.stage("figure5.png"), labelled_grid(pictures, captions, 4));
+    {
+      std::ofstream f(out.stage("results.json"));
+      f << results.dump();
+    }
+    for (const auto& f : out.commit()) std::printf("wrote %s\n", f.c_str());
+    std::printf("\n%s", md.str().c_str());
+  } catch (const nlos::InputError& e) {
+    std::fprintf(stderr, "nlos_reproduce_paper: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
