@@ -109,6 +109,56 @@ TEST(Cli, PicturesOfTheDiffuseSShowTheEchoDepths) {
   EXPECT_EQ(read_npy(out + "/volume.npy").shape[0], 512u) << "volume.npy keeps every slice";
 }
 
+// A small simulated scene shared by the workflow tests: simulate -> deconv / reconstruct -> metrics.
+std::string simulated_capture(const std::string& dir) {
+  const auto r = run_nlos({"simulate", "--scene", "letter:T,depth=0.35,size=0.4", "--grid", "16", "--bins", "256",
+                           "--wall-width", "0.3", "--irf", "gauss:200", "--photons", "1e5", "--out", dir + "/t.mat"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir + "/t.mat";
+}
+
+TEST(Cli, SimulateWritesCaptureAndGroundTruth) {
+  const std::string dir = test::scratch_dir("sim");
+  simulated_capture(dir);
+  for (const char* f : {"t.mat", "t_clean.npy", "t_impulse.npy", "t_albedo.npy", "t_albedo.png", "t_depth.npy",
+                        "t_depth.png", "t_irf.csv", "t_scene.json"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  EXPECT_EQ(test::count_files(dir), 9);
+  const auto info = run_nlos({"info", dir + "/t.mat"});
+  EXPECT_NE(info.out.find("16.000 ps"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("16 x 16 x 256"), std::string::npos);
+}
+
+TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
+  const std::string dir = test::scratch_dir("flow");
+  const std::string capture = simulated_capture(dir);
+  const auto dec = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/dec"});
+  ASSERT_EQ(dec.exit_code, 0) << dec.err;
+  for (const char* f : {"restored.npy", "transients.png", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/dec/" + f)) << f;
+  EXPECT_EQ(read_npy(dir + "/dec/restored.npy").shape, (std::vector<std::size_t>{16, 16, 256}));
+  std::ifstream rep(dir + "/dec/report.json");
+  const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"window\"", "\"skipped_empty\"", "\"converged\"", "\"cpu_seconds_per_pixel\"", "\"coupling\""})
+    EXPECT_NE(report.find(key), std::string::npos) << key;
+
+  for (const char* deconv : {"none", "sbl", "rl", "tikhonov"}) {
+    const auto r = run_nlos({"reconstruct", capture, "--deconv", deconv, "--irf", dir + "/t_irf.csv", "--diffuse",
+                             "--out", dir + "/rec_" + deconv, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << deconv << ": " << r.err;
+  }
+  const std::string json = dir + "/metrics.json";
+  const auto m = run_nlos({"metrics", "--truth", dir + "/t_albedo.npy", "--volume", "lct=" + dir + "/rec_none/volume.npy",
+                           "--volume", "sbl=" + dir + "/rec_sbl/volume.npy", "--truth-cube", dir + "/t_impulse.npy",
+                           "--cube", "raw=" + capture, "--cube", "sbl=" + dir + "/dec/restored.npy", "--json", json});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  for (const char* word : {"SSIM", "PSNR", "entropy", "FWHM", "BG_STD", "lct", "sbl", "raw"})
+    EXPECT_NE(m.out.find(word), std::string::npos) << word;
+  std::ifstream mj(json);
+  const std::string metrics((std::istreambuf_iterator<char>(mj)), std::istreambuf_iterator<char>());
+  EXPECT_NE(metrics.find("\"psnr_db\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"shift_bins\""), std::string::npos);
+}
+
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------
 
 struct BadCase {
@@ -146,6 +196,7 @@ TEST_P(BadInput, OneLineExitTwoNoOutput) {
     cube[3] = 1.0f;
     write_npy_f32(dir + "/ok.npy", {4, 4, 8}, cube.data());
     std::ofstream(dir + "/a_file") << "x";
+    std::ofstream(dir + "/coarse_irf.csv") << "0,1\n64e-12,3\n128e-12,1\n";
   }
   std::vector<std::string> args;
   for (std::string a : c.args) {
@@ -197,6 +248,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"BadBinning", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--binning", "3"}, true), "power of two"},
         BadCase{"NoOut", rec({"{dir}/ok.npy"}, true), "--out"},
         BadCase{"UnknownFlag", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--frobnicate"}, true), "unknown flag"},
+        BadCase{"UnknownDeconv", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "wiener"}, true), "unknown --deconv"},
+        BadCase{"BadIrfSpec", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:-3"}, true), "positive number"},
+        BadCase{"MissingIrfFile", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "{dir}/no_irf.csv"}, true), "no such file"},
+        BadCase{"MismatchedIrfBinWidth", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "rl", "--irf", "{dir}/coarse_irf.csv"}, true), "mismatched bin width"},
+        BadCase{"WindowOutOfRange", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:16", "--window", "4:100"}, true), "ends past"},
+        BadCase{"BadWindowSyntax", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--window", "4-100"}, true), "START:LEN"},
+        BadCase{"DeconvNone", {"deconv", "{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "none", "--bin-ps", "16", "--wall-width", "0.5"}, "needs --deconv"},
+        BadCase{"DeconvPixelOutside", {"deconv", "{dir}/ok.npy", "--out", "{dir}/out", "--irf", "gauss:16", "--pixels", "9,9", "--bin-ps", "16", "--wall-width", "0.5"}, "outside"},
+        BadCase{"SimulateNoScene", {"simulate", "--out", "{dir}/out/s.mat"}, "--scene"},
+        BadCase{"SimulateBadScene", {"simulate", "--scene", "cube,depth=1", "--out", "{dir}/out/s.mat"}, "unknown object"},
+        BadCase{"SimulateOutOfRange", {"simulate", "--scene", "letter:E,depth=9", "--irf", "none", "--out", "{dir}/out/s.mat"}, "beyond the histogram"},
+        BadCase{"MetricsNothing", {"metrics"}, "nothing to score"},
+        BadCase{"MetricsBadVolume", {"metrics", "--volume", "{dir}/ok.npy"}, "NAME=PATH"},
         BadCase{"InfoMissingFile", {"info", "{dir}/nope.mat"}, "no such file"},
         BadCase{"UnknownCommand", {"render"}, "unknown command"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
