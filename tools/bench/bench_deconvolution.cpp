@@ -1,0 +1,69 @@
+// Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
+// deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
+// 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
+// measured data_s_u capture with the measured IRF.
+//
+//   nlos_bench_deconvolution [--threads N]
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+#include "deconv/restoration.hpp"
+#include "pipeline/reconstruction.hpp"
+#include "sim/capture_simulator.hpp"
+
+namespace {
+using namespace nlos;
+constexpr double kPaperSblSecondsPerPixel = 0.016231;
+
+void bench(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
+  std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
+  std::printf("%-10s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
+  for (auto m : {DeconvMethod::Sbl, DeconvMethod::RichardsonLucy, DeconvMethod::Tikhonov}) {
+    RestorationSettings s;
+    s.method = m;
+    const RestorationResult r = restore_cube(cube, first_bin, irf, s);
+    const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
+    std::printf("%-10s %8d %8d %10.3f %10.1f %14.6f", deconv_method_name(m), pixels, r.window.length, r.seconds,
+                r.mean_iterations, r.seconds_per_pixel);
+    if (m == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; i += 2)
+    if (std::string(argv[i]) == "--threads") set_worker_threads(std::atoi(argv[i + 1]));
+  try {
+    std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
+                worker_threads());
+    SimulationSettings s;
+    s.scan.n = 32;
+    s.scan.nt = 512;
+    s.scan.bin_width_s = 16e-12;
+    s.scan.wall_half_width_m = 0.5;
+    s.irf = "gauss:500";
+    s.photons = 2e5;
+    s.background_per_bin = 0.01;
+    const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
+    bench("simulated E, gauss:500", sim.noisy, 0, sim.irf);
+
+    const std::string su = std::string(NLOS_SOURCE_DIR) + "/assets/data_s_u.mat";
+    const std::string irf_path = std::string(NLOS_SOURCE_DIR) + "/assets/spad_jitter_4ps_system.mat";
+    if (std::filesystem::exists(su) && std::filesystem::exists(irf_path)) {
+      ReconstructionJob job;
+      job.input = su;
+      const PreparedCapture p = read_and_preprocess(job, nullptr, nullptr);
+      bench("data_s_u (measured), measured SPAD IRF", p.cube, p.report.trimmed_bins,
+            prepare_irf(load_irf(irf_path), p.cube.bin_width_s));
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "nlos_bench_deconvolution: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
