@@ -43,6 +43,17 @@ Image2d project_front(const Volume& v) {
   return img;
 }
 
+std::vector<double> max_over_depth(const Volume& v) {
+  std::vector<double> f(static_cast<std::size_t>(v.ny) * v.nx, 0.0);
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        double& p = f[static_cast<std::size_t>(y) * v.nx + x];
+        p = std::max<double>(p, v.at(z, y, x));
+      }
+  return f;
+}
+
 Image2d project_top(const Volume& v) {
   Image2d img = make(v.nx, v.nz, 0.0f);
   for (int z = 0; z < v.nz; ++z)

@@ -32,6 +32,10 @@ Image2d project_side(const Volume& v);
 enum class DepthAxis { Rows, Columns };
 Image2d to_physical_aspect(const Image2d& image, DepthAxis axis, double depth_voxel_m, double lateral_voxel_m);
 
+// Maximum over depth in volume orientation (no flip), row-major [iy * nx + ix]: the front
+// view the image metrics score.
+std::vector<double> max_over_depth(const Volume& v);
+
 // Depth (metres) of the maximum of each (x, y) column; NaN where that maximum is below
 // `mask_fraction` of the volume's maximum.
 Image2d depth_of_maximum(const Volume& v, double mask_fraction);

@@ -17,6 +17,19 @@ void convolve_with_irf(const PreparedIrf& irf, const float* y, int n, float* out
   for (int t = 0; t < n; ++t) out[t] = static_cast<float>(acc[t]);
 }
 
+SimulationSettings paper_letter_settings() {
+  SimulationSettings s;
+  s.scan.n = 32;
+  s.scan.nt = 512;
+  s.scan.bin_width_s = 16e-12;
+  s.scan.wall_half_width_m = 0.5;
+  s.scan.falloff = Falloff::Diffuse;
+  s.irf = "gauss:500";
+  s.photons = 2e5;
+  s.background_per_bin = 0.01;
+  return s;
+}
+
 SimulatedCapture simulate_capture(const std::vector<SceneObject>& scene, const SimulationSettings& s) {
   if (!(s.photons > 0)) throw InputError("--photons must be > 0");
   if (s.background_per_bin < 0) throw InputError("--background must be >= 0");

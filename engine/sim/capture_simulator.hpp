@@ -30,6 +30,11 @@ struct SimulatedCapture {
   std::size_t scene_points = 0;
 };
 
+// The setting of our reproduction of the paper's simulated letters: 32 x 32 scan points over a
+// 1 m wall, 512 bins of 16 ps, diffuse returns, a 500 ps FWHM Gaussian IRF (the paper's laser
+// pulse), 2e5 signal photons and 0.01 background counts per bin and pixel.
+SimulationSettings paper_letter_settings();
+
 SimulatedCapture simulate_capture(const std::vector<SceneObject>& scene, const SimulationSettings& settings);
 
 // out = h * y with the IRF's time zero at `irf.origin` (the same model the deconvolution

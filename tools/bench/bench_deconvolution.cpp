@@ -41,14 +41,7 @@ int main(int argc, char** argv) {
   try {
     std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
                 worker_threads());
-    SimulationSettings s;
-    s.scan.n = 32;
-    s.scan.nt = 512;
-    s.scan.bin_width_s = 16e-12;
-    s.scan.wall_half_width_m = 0.5;
-    s.irf = "gauss:500";
-    s.photons = 2e5;
-    s.background_per_bin = 0.01;
+    const SimulationSettings s = paper_letter_settings();
     const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
     bench("simulated E, gauss:500", sim.noisy, 0, sim.irf);
 

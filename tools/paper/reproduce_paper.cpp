@@ -27,14 +27,6 @@
 namespace {
 using namespace nlos;
 
-std::vector<double> front_of(const Volume& v) {
-  std::vector<double> f(static_cast<std::size_t>(v.ny) * v.nx, 0.0);
-  for (int z = 0; z < v.nz; ++z)
-    for (int y = 0; y < v.ny; ++y)
-      for (int x = 0; x < v.nx; ++x) f[static_cast<std::size_t>(y) * v.nx + x] = std::max<double>(f[y * v.nx + x], v.at(z, y, x));
-  return f;
-}
-
 RgbImage picture(const std::vector<double>& front, int n) {
   Image2d img;
   img.width = img.height = n;
@@ -164,7 +156,7 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   std::ostringstream t3;
   Json j3 = Json::object();
   auto row3 = [&](const std::string& name, const Volume& v) {
-    const std::vector<double> f = front_of(v);
+    const std::vector<double> f = max_over_depth(v);
     const ImageMetrics m = image_metrics(f, &truth, n, n);
     t3 << "| " << letter << " | " << name << " | " << fmt(*m.ssim) << " | " << fmt(*m.psnr_db) << " | " << fmt(m.std) << " |\n";
     Json j = Json::object();
@@ -199,15 +191,7 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
 
 int main(int argc, char** argv) {
   std::string out_dir = "out/paper";
-  SimulationSettings s;
-  s.scan.n = 32;
-  s.scan.nt = 512;
-  s.scan.bin_width_s = 16e-12;
-  s.scan.wall_half_width_m = 0.5;
-  s.scan.falloff = Falloff::Diffuse;
-  s.irf = "gauss:500";
-  s.photons = 2e5;
-  s.background_per_bin = 0.01;
+  SimulationSettings s = paper_letter_settings();
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--out") out_dir = v;
