@@ -25,15 +25,7 @@ ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
   adjoint(ones.data(), kt_ones_.data());
 }
 
-void ConvolutionModel::forward(const double* y, double* tau) const {
-  std::fill(tau, tau + t_, 0.0);
-  const int l = static_cast<int>(h_.size());
-  for (int i = 0; i < t_; ++i) {
-    if (y[i] == 0) continue;
-    const int k_lo = std::max(0, origin_ - i), k_hi = std::min(l, t_ - i + origin_);
-    for (int k = k_lo; k < k_hi; ++k) tau[i + k - origin_] += y[i] * h_[k];
-  }
-}
+void ConvolutionModel::forward(const double* y, double* tau) const { convolve_with_kernel(h_, origin_, y, t_, tau); }
 
 void ConvolutionModel::adjoint(const double* tau, double* out) const {
   const int l = static_cast<int>(h_.size());

@@ -6,11 +6,26 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
 
 #include "deconv/irf_model.hpp"
 
 namespace nlos {
+
+// out[t] = sum_i y[i] h[t - i + origin] for t in [0, n): the forward model on n bins, shared by
+// the deconvolution and the simulator. Accumulates in double.
+template <typename T>
+void convolve_with_kernel(const std::vector<double>& h, int origin, const T* y, int n, T* out) {
+  std::vector<double> acc(n, 0.0);
+  const int l = static_cast<int>(h.size());
+  for (int i = 0; i < n; ++i) {
+    if (y[i] == 0) continue;
+    const int k_lo = std::max(0, origin - i), k_hi = std::min(l, n - i + origin);
+    for (int k = k_lo; k < k_hi; ++k) acc[i + k - origin] += y[i] * h[k];
+  }
+  for (int t = 0; t < n; ++t) out[t] = static_cast<T>(acc[t]);
+}
 
 class ConvolutionModel {
  public:

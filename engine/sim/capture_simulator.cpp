@@ -4,17 +4,12 @@
 #include <random>
 
 #include "core/errors.hpp"
+#include "deconv/convolution_model.hpp"
 
 namespace nlos {
 
 void convolve_with_irf(const PreparedIrf& irf, const float* y, int n, float* out) {
-  std::vector<double> acc(n, 0.0);
-  const int l = irf.length();
-  for (int i = 0; i < n; ++i) {
-    if (y[i] == 0) continue;
-    for (int k = std::max(0, irf.origin - i); k < l && i + k - irf.origin < n; ++k) acc[i + k - irf.origin] += y[i] * irf.h[k];
-  }
-  for (int t = 0; t < n; ++t) out[t] = static_cast<float>(acc[t]);
+  convolve_with_kernel(irf.h, irf.origin, y, n, out);
 }
 
 SimulationSettings paper_letter_settings() {
