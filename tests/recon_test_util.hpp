@@ -6,6 +6,7 @@
 
 #include "core/volume.hpp"
 #include "io/npy.hpp"
+#include "metrics/metrics.hpp"
 #include "sim/confocal_forward.hpp"
 
 namespace nlos::test {
@@ -28,15 +29,6 @@ inline ScenePoint point_at_voxel(const ScanSettings& scan, int ix, int iy, int d
   const double dz = 3e8 * scan.bin_width_s / 2;
   return {wall_coordinate(ix, scan.n, scan.wall_half_width_m), wall_coordinate(iy, scan.n, scan.wall_half_width_m),
           (depth_bin + 0.5) * dz, 1.0};
-}
-
-inline double relative_l2(const std::vector<float>& ours, const std::vector<double>& ref) {
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < ref.size(); ++i) {
-    num += (ours[i] - ref[i]) * (ours[i] - ref[i]);
-    den += ref[i] * ref[i];
-  }
-  return std::sqrt(num / den);
 }
 
 // Depth profile: the maximum of each z slice.

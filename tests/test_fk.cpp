@@ -44,7 +44,7 @@ TEST(FkOnMeasuredData, MatchesReferenceVolumeOfDataSU) {
   const Volume v = reconstruct_volume(job, nullptr, nullptr, nullptr);
   const NpyArray ref = read_npy(test::shared_file("reference/data_s_u_fk.npy"));
   ASSERT_EQ(ref.values.size(), v.data.size());
-  EXPECT_LE(test::relative_l2(v.data, ref.values), 1e-4);
+  EXPECT_LE(relative_l2(v.data, ref.values), 1e-4);
 }
 
 }  // namespace

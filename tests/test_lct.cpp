@@ -75,7 +75,7 @@ TEST(LctOnMeasuredData, MatchesReferenceVolumeOfDataSU) {
   const NpyArray ref = read_npy(test::shared_file("reference/data_s_u_lct.npy"));
   ASSERT_EQ(ref.shape, (std::vector<std::size_t>{static_cast<std::size_t>(v.nz), static_cast<std::size_t>(v.ny),
                                                  static_cast<std::size_t>(v.nx)}));
-  EXPECT_LE(test::relative_l2(v.data, ref.values), 1e-6);
+  EXPECT_LE(relative_l2(v.data, ref.values), 1e-6);
 }
 
 TEST(LctOnMeasuredData, FindsTheLettersOfDataSUAtTheirDepths) {

@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -121,5 +123,14 @@ class Json {
 
   std::variant<std::nullptr_t, bool, double, std::string, Array, Object> value_;
 };
+
+// Writes `json` to `path` (callers pass a staged path of an OutputFolder); throws
+// std::runtime_error naming the file if the write fails.
+inline void write_json_file(const std::string& path, const Json& json) {
+  std::ofstream f(path);
+  f << json.dump();
+  f.flush();
+  if (!f) throw std::runtime_error(path + ": cannot write (disk full?)");
+}
 
 }  // namespace nlos

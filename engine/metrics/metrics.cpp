@@ -81,6 +81,16 @@ double ssim_2d(const std::vector<double>& a, const std::vector<double>& b, int w
   return count ? sum / count : 1.0;
 }
 
+double relative_l2(const std::vector<float>& ours, const std::vector<double>& ref) {
+  if (ours.size() != ref.size()) throw InputError("relative L2: the volumes differ in size");
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    num += (ours[i] - ref[i]) * (ours[i] - ref[i]);
+    den += ref[i] * ref[i];
+  }
+  return std::sqrt(num / den);
+}
+
 double psnr_db(const std::vector<double>& a, const std::vector<double>& b) {
   double mse = 0;
   for (std::size_t i = 0; i < a.size(); ++i) mse += (a[i] - b[i]) * (a[i] - b[i]);

@@ -35,6 +35,9 @@ struct ImageMetrics {
 // Images row-major, width x height; `truth` may be null (no-reference metrics only).
 ImageMetrics image_metrics(const std::vector<double>& image, const std::vector<double>* truth, int width, int height);
 
+// ||ours - reference|| / ||reference|| (volumes against reference volumes).
+double relative_l2(const std::vector<float>& ours, const std::vector<double>& reference);
+
 // Building blocks, exposed for tests.
 std::vector<double> normalise_to_unit_range(const std::vector<double>& v);  // (v - min) / (max - min)
 double ssim_1d(const std::vector<double>& a, const std::vector<double>& b, int window = 11);

@@ -1,7 +1,6 @@
 #include "pipeline/deconvolution_job.hpp"
 
 #include <algorithm>
-#include <fstream>
 
 #include "core/errors.hpp"
 #include "io/atomic_output.hpp"
@@ -90,16 +89,8 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
   Json plotted = Json::array();
   for (const auto& [x, y] : pixels) plotted.push_back(Json(Json::Array{x, y}));
   rep["plotted_pixels"] = plotted;
-  Json st = Json::object();
-  for (const auto& [name, s] : times.entries) st[name] = s;
-  st["total"] = times.total();
-  rep["stage_seconds"] = st;
-  {
-    const std::string path = out.stage("report.json");
-    std::ofstream f(path);
-    f << rep.dump();
-    if (!f) throw InputError(path + ": cannot write report");
-  }
+  rep["stage_seconds"] = stage_times_report(times);
+  write_json_file(out.stage("report.json"), rep);
   result.files = out.commit();
   return result;
 }

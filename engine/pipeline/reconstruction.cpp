@@ -81,14 +81,14 @@ Json volume_facts(const Volume& v) {
   return j;
 }
 
-Json times_json(const StageTimes& t) {
+}  // namespace
+
+Json stage_times_report(const StageTimes& t) {
   Json j = Json::object();
   for (const auto& [name, s] : t.entries) j[name] = s;
   j["total"] = t.total();
   return j;
 }
-
-}  // namespace
 
 Method parse_method(const std::string& name) {
   if (name == "lct") return Method::Lct;
@@ -269,13 +269,8 @@ ReconstructionResult run_reconstruction(const ReconstructionJob& job, const Prog
     write_png(out.stage("side.png"), render_intensity(side, job.render));
     write_png(out.stage("depth.png"), render_depth(depth_of_maximum(v, job.render.depth_mask_fraction), job.render));
   }
-  result.report["stage_seconds"] = times_json(times);
-  {
-    const std::string path = out.stage("report.json");
-    std::ofstream f(path);
-    f << result.report.dump();
-    if (!f) throw InputError(path + ": cannot write report");
-  }
+  result.report["stage_seconds"] = stage_times_report(times);
+  write_json_file(out.stage("report.json"), result.report);
   result.files = out.commit();
   return result;
 }

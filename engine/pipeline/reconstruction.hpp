@@ -68,6 +68,7 @@ struct PreparedCapture {
 };
 PreparedCapture read_and_preprocess(const ReconstructionJob& job, const ProgressFn& progress, StageTimes* times);
 Json input_report(const PreparedCapture& prepared);
+Json stage_times_report(const StageTimes& times);  // seconds per stage and their total
 LctSettings resolve_lct(const ReconstructionJob& job);
 
 // Depth range the pictures show (metres); see ReconstructionJob::display_echo_window.

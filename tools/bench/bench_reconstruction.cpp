@@ -15,6 +15,7 @@
 #include "core/parallel.hpp"
 #include "io/capture_reader.hpp"
 #include "io/npy.hpp"
+#include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
 #include "recon/fk_migration.hpp"
 #include "recon/light_cone_transform.hpp"
@@ -40,16 +41,11 @@ double median_time(int repeats, F&& f) {
   return median(t);
 }
 
-double relative_l2(const nlos::Volume& v, const std::string& ref_path) {
+double error_against(const nlos::Volume& v, const std::string& ref_path) {
   if (!std::filesystem::exists(ref_path)) return NAN;
   const nlos::NpyArray ref = nlos::read_npy(ref_path);
   if (ref.values.size() != v.data.size()) return NAN;
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < ref.values.size(); ++i) {
-    num += (v.data[i] - ref.values[i]) * (v.data[i] - ref.values[i]);
-    den += ref.values[i] * ref.values[i];
-  }
-  return std::sqrt(num / den);
+  return nlos::relative_l2(v.data, ref.values);
 }
 
 }  // namespace
@@ -104,9 +100,9 @@ int main(int argc, char** argv) {
     std::printf("%-28s %10.3f  (%.2fx faster)\n", "pruned to the octant", fft_pair_pruned, fft_pair_full / fft_pair_pruned);
     std::printf("\n%-8s %10s %10s %16s %18s\n", "method", "prepare s", "run s", "run / FFT pair", "rel. L2 vs ref");
     std::printf("%-8s %10.3f %10.3f %16.2f %18.3g\n", "LCT", lct_prepare, lct_run, lct_run / fft_pair_pruned,
-                relative_l2(lct_vol, refs + "/" + stem + "_lct.npy"));
+                error_against(lct_vol, refs + "/" + stem + "_lct.npy"));
     std::printf("%-8s %10.3f %10.3f %16.2f %18.3g\n", "f-k", fk_prepare, fk_run, fk_run / fft_pair_pruned,
-                relative_l2(fk_vol, refs + "/" + stem + "_fk.npy"));
+                error_against(fk_vol, refs + "/" + stem + "_fk.npy"));
     std::printf("\nrel. L2 is nan where no reference volume exists for this capture.\n");
   } catch (const nlos::InputError& e) {
     std::fprintf(stderr, "nlos_bench_reconstruction: error: %s\n", e.what());

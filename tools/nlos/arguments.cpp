@@ -92,6 +92,32 @@ std::optional<int> Arguments::integer(const std::string& name) const {
   return static_cast<int>(v);
 }
 
+namespace {
+std::string bound_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+std::optional<double> Arguments::number_above(const std::string& name, double low) const {
+  const auto v = number(name);
+  if (v && !(*v > low)) throw InputError("--" + name + " must be > " + bound_text(low));
+  return v;
+}
+
+std::optional<double> Arguments::number_at_least(const std::string& name, double low) const {
+  const auto v = number(name);
+  if (v && !(*v >= low)) throw InputError("--" + name + " must be >= " + bound_text(low));
+  return v;
+}
+
+std::optional<int> Arguments::integer_at_least(const std::string& name, int low) const {
+  const auto v = integer(name);
+  if (v && *v < low) throw InputError("--" + name + " must be >= " + std::to_string(low));
+  return v;
+}
+
 std::string Arguments::describe(const std::vector<FlagSpec>& specs) {
   std::ostringstream out;
   for (const auto& s : specs) {

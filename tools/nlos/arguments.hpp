@@ -28,6 +28,10 @@ class Arguments {
   std::optional<double> number(const std::string& name) const;
   std::optional<int> integer(const std::string& name) const;
   std::vector<std::string> all(const std::string& name) const;  // every value of a repeatable flag
+  // The value, if given, checked against a lower bound ("--NAME must be > LOW" / ">= LOW").
+  std::optional<double> number_above(const std::string& name, double low) const;
+  std::optional<double> number_at_least(const std::string& name, double low) const;
+  std::optional<int> integer_at_least(const std::string& name, int low) const;
 
   static std::string describe(const std::vector<FlagSpec>& specs);
 

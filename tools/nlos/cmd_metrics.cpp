@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "arguments.hpp"
@@ -192,7 +191,7 @@ int run_metrics(const std::vector<std::string>& args) {
   if (auto json_path = a.text("json")) {
     const std::filesystem::path p(*json_path);
     OutputFolder out(p.parent_path().empty() ? "." : p.parent_path().string());
-    std::ofstream(out.stage(p.filename().string())) << report.dump();
+    write_json_file(out.stage(p.filename().string()), report);
     out.commit();
   }
   return 0;

@@ -68,10 +68,7 @@ int run_reconstruct(const std::vector<std::string>& args) {
   apply_capture_flags(a, job);
   apply_deconv_flags(a, job.deconv, DeconvMethod::None);
   job.diffuse = a.flag("diffuse");
-  if (auto s = a.number("snr")) {
-    if (!(*s > 0)) throw InputError("--snr must be > 0");
-    job.snr = *s;
-  }
+  if (auto s = a.number_above("snr", 0)) job.snr = *s;
   if (auto w = a.text("weighting")) {
     if (*w == "t2") job.falloff = Falloff::Retroreflective;
     else if (*w == "t4") job.falloff = Falloff::Diffuse;
@@ -80,10 +77,7 @@ int run_reconstruct(const std::vector<std::string>& args) {
   job.backprojection = a.flag("backprojection");
   job.zmin_m = a.number("zmin");
   job.zmax_m = a.number("zmax");
-  if (auto g = a.number("gamma")) {
-    if (!(*g > 0)) throw InputError("--gamma must be > 0");
-    job.render.gamma = *g;
-  }
+  if (auto g = a.number_above("gamma", 0)) job.render.gamma = *g;
   if (auto c = a.text("colormap")) job.render.colormap = parse_colormap(*c);
   if (auto d = a.number("depth-mask")) {
     if (*d < 0 || *d > 1) throw InputError("--depth-mask must be between 0 and 1");

@@ -144,7 +144,7 @@ int run_simulate(const std::vector<std::string>& args) {
     j["seed"] = static_cast<double>(s.seed);
     j["scene_points"] = static_cast<double>(sim.scene_points);
     j["noisy_total_counts"] = c.total_counts();
-    std::ofstream(out.stage(stem + "_scene.json")) << j.dump();
+    write_json_file(out.stage(stem + "_scene.json"), j);
   }
   const auto files = out.commit();
   if (progress) {

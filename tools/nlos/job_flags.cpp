@@ -57,24 +57,12 @@ std::vector<FlagSpec> run_flag_specs() {
 
 void apply_capture_flags(const Arguments& a, ReconstructionJob& job) {
   if (auto f = a.text("format")) job.read.format = parse_capture_format(*f);
-  if (auto b = a.number("bin-ps")) {
-    if (!(*b > 0)) throw InputError("--bin-ps must be > 0 picoseconds");
-    job.read.bin_width_ps = *b;
-  }
-  if (auto w = a.number("wall-width")) {
-    if (!(*w > 0)) throw InputError("--wall-width must be > 0 metres");
-    job.read.wall_half_width_m = *w;
-  }
+  if (auto b = a.number_above("bin-ps", 0)) job.read.bin_width_ps = *b;
+  if (auto w = a.number_above("wall-width", 0)) job.read.wall_half_width_m = *w;
   job.read.tof_path = a.text("tof").value_or("");
   if (auto f = a.integer("binning")) job.binning_log2 = binning_log2(*f);
-  if (auto t = a.integer("trim-bins")) {
-    if (*t < 0) throw InputError("--trim-bins must be >= 0");
-    job.trim_native_bins = *t;
-  }
-  if (auto k = a.integer("keep-bins")) {
-    if (*k <= 0) throw InputError("--keep-bins must be > 0");
-    job.keep_bins = *k;
-  }
+  if (auto t = a.integer_at_least("trim-bins", 0)) job.trim_native_bins = *t;
+  if (auto k = a.integer_at_least("keep-bins", 1)) job.keep_bins = *k;
 }
 
 void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMethod default_method) {
@@ -85,39 +73,18 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   if (auto w = a.text("window")) s.window = parse_window(*w);
   if (auto u = a.text("sbl-update")) s.sbl.update = parse_sbl_update(*u);
   if (auto n = a.text("sbl-noise")) s.sbl.noise = parse_noise_model(*n);
-  if (auto c = a.number("sbl-coupling")) {
-    if (*c < 0) throw InputError("--sbl-coupling must be >= 0");
-    s.sbl.coupling = *c;
-  }
-  if (auto i = a.integer("sbl-iterations")) {
-    if (*i < 1) throw InputError("--sbl-iterations must be >= 1");
-    s.sbl.max_iterations = *i;
-  }
-  if (auto t = a.number("sbl-tolerance")) {
-    if (!(*t > 0)) throw InputError("--sbl-tolerance must be > 0");
-    s.sbl.tolerance = *t;
-  }
-  if (auto i = a.integer("rl-iterations")) {
-    if (*i < 1) throw InputError("--rl-iterations must be >= 1");
-    s.rl.iterations = *i;
-  }
-  if (auto l = a.number("tikhonov-lambda")) {
-    if (!(*l > 0)) throw InputError("--tikhonov-lambda must be > 0");
-    s.tikhonov.lambda = *l;
-  }
-  if (auto k = a.number("empty-sigma")) {
-    if (*k < 0) throw InputError("--empty-sigma must be >= 0");
-    s.empty_sigma = *k;
-  }
+  if (auto c = a.number_at_least("sbl-coupling", 0)) s.sbl.coupling = *c;
+  if (auto i = a.integer_at_least("sbl-iterations", 1)) s.sbl.max_iterations = *i;
+  if (auto t = a.number_above("sbl-tolerance", 0)) s.sbl.tolerance = *t;
+  if (auto i = a.integer_at_least("rl-iterations", 1)) s.rl.iterations = *i;
+  if (auto l = a.number_above("tikhonov-lambda", 0)) s.tikhonov.lambda = *l;
+  if (auto k = a.number_at_least("empty-sigma", 0)) s.empty_sigma = *k;
   s.nonnegative = !a.flag("allow-negative");
   s.sbl.nonnegative = s.nonnegative;
 }
 
 ProgressFn apply_run_flags(const Arguments& a) {
-  if (auto t = a.integer("threads")) {
-    if (*t < 1) throw InputError("--threads must be >= 1");
-    set_worker_threads(*t);
-  }
+  if (auto t = a.integer_at_least("threads", 1)) set_worker_threads(*t);
   // Progress goes to stdout: stderr carries nothing but the one line that names a problem.
   if (a.flag("quiet")) return nullptr;
   return [](const std::string& s) { std::cout << "nlos: " << s << std::endl; };

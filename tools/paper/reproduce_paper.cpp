@@ -238,10 +238,7 @@ int main(int argc, char** argv) {
       f << md.str();
     }
     write_png(out.stage("figure5.png"), labelled_grid(pictures, captions, 4));
-    {
-      std::ofstream f(out.stage("results.json"));
-      f << results.dump();
-    }
+    write_json_file(out.stage("results.json"), results);
     for (const auto& f : out.commit()) std::printf("wrote %s\n", f.c_str());
     std::printf("\n%s", md.str().c_str());
   } catch (const nlos::InputError& e) {
