@@ -138,7 +138,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_EQ(read_npy(dir + "/dec/restored.npy").shape, (std::vector<std::size_t>{16, 16, 256}));
   std::ifstream rep(dir + "/dec/report.json");
   const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"window\"", "\"skipped_empty\"", "\"converged\"", "\"cpu_seconds_per_pixel\"", "\"coupling\""})
+  for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"converged\"", "\"cpu_seconds_per_pixel\"", "\"coupling\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
 
   for (const char* deconv : {"none", "sbl", "rl", "tikhonov"}) {
@@ -253,6 +253,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"MissingIrfFile", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "{dir}/no_irf.csv"}, true), "no such file"},
         BadCase{"MismatchedIrfBinWidth", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "rl", "--irf", "{dir}/coarse_irf.csv"}, true), "mismatched bin width"},
         BadCase{"WindowOutOfRange", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:16", "--window", "4:100"}, true), "ends past"},
+        BadCase{"OverlappingWindows", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:16", "--window", "1:3,2:3"}, true), "overlaps"},
         BadCase{"BadWindowSyntax", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--window", "4-100"}, true), "START:LEN"},
         BadCase{"DeconvNone", {"deconv", "{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "none", "--bin-ps", "16", "--wall-width", "0.5"}, "needs --deconv"},
         BadCase{"DeconvPixelOutside", {"deconv", "{dir}/ok.npy", "--out", "{dir}/out", "--irf", "gauss:16", "--pixels", "9,9", "--bin-ps", "16", "--wall-width", "0.5"}, "outside"},

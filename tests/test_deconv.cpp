@@ -198,23 +198,76 @@ TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
   s.method = DeconvMethod::Sbl;
   const RestorationResult r = restore_cube(cube, 0, irf, s);
   EXPECT_EQ(r.window_chosen_by, "echo window");
-  EXPECT_LE(r.window.start, 240);
-  EXPECT_GE(r.window.start + r.window.length, 260);
+  ASSERT_EQ(r.windows.size(), 1u) << "one echo: one window";
+  EXPECT_LE(r.windows[0].start, 240);
+  EXPECT_GE(r.windows[0].start + r.windows[0].length, 260);
   EXPECT_EQ(r.pixels[1].state, PixelState::Empty);
   EXPECT_NE(r.pixels[0].state, PixelState::Empty);
   EXPECT_NEAR(r.pixels[0].background, 2.0, 0.5);
   EXPECT_EQ(r.empty, 1);
   // Outside the window the restored cube is zero; the echo is back at bin 250.
-  EXPECT_EQ(r.cube.at(0, 0, r.window.start - 1), 0.0f);
+  EXPECT_EQ(r.cube.at(0, 0, r.windows[0].start - 1), 0.0f);
   int peak = 0;
   for (int t = 0; t < 400; ++t)
     if (r.cube.at(0, 0, t) > r.cube.at(0, 0, peak)) peak = t;
   EXPECT_NEAR(peak, 250, 1);
   // An explicit window is used as given and checked.
-  s.window = TemporalWindow{100, 200};
-  EXPECT_EQ(restore_cube(cube, 0, irf, s).window.start, 100);
-  s.window = TemporalWindow{300, 200};
+  s.windows = {TemporalWindow{100, 200}};
+  EXPECT_EQ(restore_cube(cube, 0, irf, s).windows[0].start, 100);
+  s.windows = {TemporalWindow{300, 200}};
   EXPECT_THROW(restore_cube(cube, 0, irf, s), InputError);
+  s.windows = {TemporalWindow{100, 100}, TemporalWindow{150, 50}};
+  EXPECT_THROW(restore_cube(cube, 0, irf, s), InputError) << "overlapping windows";
+}
+
+// Two surfaces far apart in depth (bins 300 and 1300 of 1600) with a quiet gap between them:
+// each gets a window of its own, both echoes come back at their bins, the gap stays zero,
+// and pixels that see one surface only are restored in that surface's window.
+TEST(Restoration, SplitsEchoGroupsSeparatedByAQuietGapIntoWindows) {
+  const PreparedIrf irf = prepare_irf(load_irf("gauss:64"), 16e-12);
+  constexpr int kBins = 1600;
+  TransientCube cube(4, 1, kBins, 16e-12, 0.5);
+  std::mt19937_64 rng(9);
+  const ConvolutionModel full(irf, kBins);
+  auto fill = [&](int x, std::vector<std::pair<int, double>> spikes) {
+    std::vector<double> y(kBins, 0.0), clean(kBins);
+    for (auto [t, a] : spikes) y[t] = a;
+    full.forward(y.data(), clean.data());
+    for (int t = 0; t < kBins; ++t) {
+      std::poisson_distribution<long> counts(clean[t] + 1.0);
+      cube.at(x, 0, t) = static_cast<float>(counts(rng));
+    }
+  };
+  fill(0, {{300, 3000}, {1300, 1000}});
+  fill(1, {{300, 3000}});
+  fill(2, {{1300, 1000}});
+  fill(3, {});
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  const RestorationResult r = restore_cube(cube, 0, irf, s);
+  EXPECT_EQ(r.window_chosen_by, "echo groups");
+  ASSERT_EQ(r.windows.size(), 2u);
+  EXPECT_LT(r.windows[0].start, 300);
+  EXPECT_GT(r.windows[0].start + r.windows[0].length, 300);
+  EXPECT_LT(r.windows[1].start, 1300);
+  EXPECT_GT(r.windows[1].start + r.windows[1].length, 1300);
+  const int gap_begin = r.windows[0].start + r.windows[0].length, gap_end = r.windows[1].start;
+  EXPECT_GT(gap_end - gap_begin, 500) << "the empty bins between the surfaces are not deconvolved";
+  auto peak_in = [&](int x, const TemporalWindow& w) {
+    int best = w.start;
+    for (int t = w.start; t < w.start + w.length; ++t)
+      if (r.cube.at(x, 0, t) > r.cube.at(x, 0, best)) best = t;
+    return best;
+  };
+  EXPECT_NEAR(peak_in(0, r.windows[0]), 300, 1);
+  EXPECT_NEAR(peak_in(0, r.windows[1]), 1300, 1);
+  EXPECT_NEAR(peak_in(1, r.windows[0]), 300, 1);
+  EXPECT_NEAR(peak_in(2, r.windows[1]), 1300, 1);
+  for (int t = gap_begin; t < gap_end; ++t) ASSERT_EQ(r.cube.at(0, 0, t), 0.0f) << t;
+  EXPECT_NE(r.pixels[1].state, PixelState::Empty);
+  EXPECT_NE(r.pixels[2].state, PixelState::Empty);
+  EXPECT_EQ(r.pixels[3].state, PixelState::Empty);
+  EXPECT_NEAR(r.pixels[0].background, 1.0, 0.3);
 }
 
 }  // namespace

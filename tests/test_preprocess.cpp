@@ -93,6 +93,22 @@ TEST(EchoWindow, SpansNearAndWeakerFarSurfaceAboveBackground) {
   EXPECT_EQ(w.end, 260);
 }
 
+TEST(EchoWindow, SplitsIntoGroupsAtQuietGapsOfTheGivenLength) {
+  std::vector<double> profile(400, 10.0);
+  for (int t = 100; t < 120; ++t) profile[t] = 200;
+  profile[125] = 200;                                // a 5-bin dip: same group
+  for (int t = 250; t < 260; ++t) profile[t] = 40;  // 124 quiet bins before it
+  const EchoWindow w = find_echo_window(profile, 50);
+  const std::vector<BinRange> groups = split_echo_groups(profile, w, 50);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].begin, 100);
+  EXPECT_EQ(groups[0].end, 126);
+  EXPECT_EQ(groups[1].begin, 250);
+  EXPECT_EQ(groups[1].end, 260);
+  EXPECT_EQ(split_echo_groups(profile, w, 200).size(), 1u) << "no gap that long";
+  EXPECT_TRUE(split_echo_groups(std::vector<double>(100, 3.0), find_echo_window(std::vector<double>(100, 3.0), 0), 5).empty());
+}
+
 TEST(EchoWindow, FlatProfileHasNoEcho) {
   EXPECT_FALSE(find_echo_window(std::vector<double>(100, 3.0), 10).found);
   EXPECT_FALSE(find_echo_window(std::vector<double>(100, 3.0), 200).found);

@@ -53,67 +53,132 @@ TemporalWindow parse_window(const std::string& text) {
   return w;
 }
 
-TemporalWindow choose_window(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
-                             const RestorationSettings& s, std::string* chosen_by) {
-  const int nt = cube.nt;
-  if (s.window) {
-    const TemporalWindow w = *s.window;
+std::vector<TemporalWindow> parse_windows(const std::string& list) {
+  std::vector<TemporalWindow> out;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', from);
+    out.push_back(parse_window(list.substr(from, comma == std::string::npos ? std::string::npos : comma - from)));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return out;
+}
+
+TemporalWindow RestorationResult::span() const {
+  if (windows.empty()) return {};
+  return {windows.front().start, windows.back().start + windows.back().length - windows.front().start};
+}
+
+namespace {
+
+std::vector<TemporalWindow> checked_given_windows(std::vector<TemporalWindow> ws, int nt) {
+  std::sort(ws.begin(), ws.end(), [](auto& a, auto& b) { return a.start < b.start; });
+  for (std::size_t k = 0; k < ws.size(); ++k) {
+    const TemporalWindow& w = ws[k];
+    std::ostringstream msg;
+    msg << "--window " << w.start << ":" << w.length;
     if (w.start + w.length > nt) {
-      std::ostringstream msg;
-      msg << "--window " << w.start << ":" << w.length << " ends past the " << nt << " time bins of the (binned) cube";
+      msg << " ends past the " << nt << " time bins of the (binned) cube";
       throw InputError(msg.str());
     }
-    if (chosen_by) *chosen_by = "--window";
-    return w;
+    if (k > 0 && ws[k - 1].start + ws[k - 1].length > w.start) {
+      msg << " overlaps --window " << ws[k - 1].start << ":" << ws[k - 1].length;
+      throw InputError(msg.str());
+    }
   }
-  const EchoWindow echo = find_echo_window(cube.temporal_profile(), first_valid_bin);
+  return ws;
+}
+
+// The window for echoes in bins [begin, end): room for the IRF's rise before, its tail after.
+TemporalWindow window_around(int begin, int end, int min_length, int first_valid_bin, int nt, const PreparedIrf& irf) {
   TemporalWindow w;
-  if (!echo.found) {
-    w.start = first_valid_bin;
-    w.length = nt - first_valid_bin;
-    if (chosen_by) *chosen_by = "no echo found: all bins after the direct return";
-    return w;
-  }
-  w.start = std::max(first_valid_bin, echo.begin - irf.origin - kMarginBins);
+  w.start = std::max(first_valid_bin, begin - irf.origin - kMarginBins);
   const int tail = irf.length() - irf.origin;
-  w.length = std::max(s.default_window_bins, echo.end - w.start + tail + kMarginBins);
+  w.length = std::max(min_length, end - w.start + tail + kMarginBins);
   if (w.start + w.length > nt) {
     w.start = std::max(first_valid_bin, nt - w.length);
     w.length = nt - w.start;
   }
-  if (chosen_by) *chosen_by = "echo window";
   return w;
+}
+
+}  // namespace
+
+std::vector<TemporalWindow> choose_windows(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
+                                           const RestorationSettings& s, std::string* chosen_by) {
+  const int nt = cube.nt;
+  if (!s.windows.empty()) {
+    if (chosen_by) *chosen_by = "--window";
+    return checked_given_windows(s.windows, nt);
+  }
+  const std::vector<double> profile = cube.temporal_profile();
+  const EchoWindow echo = find_echo_window(profile, first_valid_bin);
+  if (!echo.found) {
+    if (chosen_by) *chosen_by = "no echo found: all bins after the direct return";
+    return {TemporalWindow{first_valid_bin, nt - first_valid_bin}};
+  }
+  if (chosen_by) *chosen_by = "echo window";
+  // A quiet gap is worth a split when the two windows around it, with their IRF margins,
+  // would still leave bins between them.
+  const int min_gap = 2 * (irf.length() + kMarginBins);
+  const int smooth = std::max(4, static_cast<int>(std::lround(irf.fwhm_bins)));
+  const std::vector<BinRange> groups = find_echo_groups(profile, first_valid_bin, echo, smooth, min_gap);
+  const TemporalWindow single =
+      window_around(groups.front().begin, groups.back().end, s.default_window_bins, first_valid_bin, nt, irf);
+  if (groups.size() == 1 || single.length <= s.default_window_bins) return {single};
+  std::vector<TemporalWindow> ws;
+  for (const BinRange& g : groups) {
+    TemporalWindow w = window_around(g.begin, g.end, 0, first_valid_bin, nt, irf);
+    if (!ws.empty() && ws.back().start + ws.back().length >= w.start) {
+      const int end = std::max(ws.back().start + ws.back().length, w.start + w.length);
+      ws.back().length = end - ws.back().start;
+    } else {
+      ws.push_back(w);
+    }
+  }
+  if (ws.size() <= 1) return {single};
+  if (chosen_by) *chosen_by = "echo groups";
+  return ws;
 }
 
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& s, const PixelProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   RestorationResult r;
-  r.window = choose_window(cube, first_valid_bin, irf, s, &r.window_chosen_by);
-  const TemporalWindow w = r.window;
-  if (w.length < irf.length())
-    r.notes.push_back("window is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
+  r.windows = choose_windows(cube, first_valid_bin, irf, s, &r.window_chosen_by);
+  for (const TemporalWindow& w : r.windows)
+    if (w.length < irf.length())
+      r.notes.push_back("window " + std::to_string(w.start) + ":" + std::to_string(w.length) +
+                        " is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
 
   // Where the background is measured.
-  int bg_begin = first_valid_bin, bg_end = w.start;
+  const TemporalWindow span = r.span();
+  int bg_begin = first_valid_bin, bg_end = span.start;
   if (bg_end - bg_begin < kMinBackgroundBins) {
-    bg_begin = w.start + w.length;
+    bg_begin = span.start + span.length;
     bg_end = cube.nt;
   }
   const bool have_background = bg_end - bg_begin >= kMinBackgroundBins;
-  if (!have_background) r.notes.push_back("no room outside the window to measure background: taken as 0");
+  if (!have_background) r.notes.push_back("no room outside the windows to measure background: taken as 0");
 
   r.cube = TransientCube(cube.nx, cube.ny, cube.nt, cube.bin_width_s, cube.wall_half_width_m);
   r.cube.confocal = cube.confocal;
   r.pixels.assign(cube.pixel_count(), {});
-  const ConvolutionModel model(irf, w.length);
-  const SblDeconvolver sbl(model, s.sbl);
+  std::vector<ConvolutionModel> models;
+  std::vector<SblDeconvolver> deconvolvers;
+  models.reserve(r.windows.size());  // the deconvolvers keep references to the models
+  deconvolvers.reserve(r.windows.size());
+  for (const TemporalWindow& w : r.windows) {
+    models.emplace_back(irf, w.length);
+    deconvolvers.emplace_back(models.back(), s.sbl);
+  }
 
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   const std::size_t total = cube.pixel_count();
   parallel_for(total, [&](std::size_t begin, std::size_t end) {
-    std::vector<double> tau(w.length), raw(w.length), y(w.length);
+    std::vector<double> tau, raw, y;
     for (std::size_t p = begin; p < end; ++p) {
       const float* in = cube.counts.data() + p * cube.nt;
       float* out = r.cube.counts.data() + p * cube.nt;
@@ -124,18 +189,26 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         bg /= (bg_end - bg_begin);
       }
       st.background = static_cast<float>(bg);
-      double counts = 0;
-      for (int t = 0; t < w.length; ++t) {
-        raw[t] = in[w.start + t];
-        tau[t] = raw[t] - bg;
-        counts += raw[t];
-      }
-      const double expected = bg * w.length;
-      const bool empty = !(counts - expected > s.empty_sigma * std::sqrt(expected + 1.0));
-      if (empty || s.method == DeconvMethod::None) {
-        st.state = empty ? PixelState::Empty : PixelState::Restored;
-        for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(std::max(0.0, tau[t]));
-      } else {
+      double strongest_counts = -1;
+      for (std::size_t k = 0; k < r.windows.size(); ++k) {
+        const TemporalWindow& w = r.windows[k];
+        tau.resize(w.length);
+        raw.resize(w.length);
+        y.resize(w.length);
+        double counts = 0;
+        for (int t = 0; t < w.length; ++t) {
+          raw[t] = in[w.start + t];
+          tau[t] = raw[t] - bg;
+          counts += raw[t];
+        }
+        const double expected = bg * w.length;
+        const bool empty = !(counts - expected > s.empty_sigma * std::sqrt(expected + 1.0));
+        if (empty || s.method == DeconvMethod::None) {
+          if (!empty && st.state == PixelState::Empty) st.state = PixelState::Restored;
+          for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(std::max(0.0, tau[t]));
+          continue;
+        }
+        PixelState state = PixelState::Restored;
         switch (s.method) {
           case DeconvMethod::Sbl: {
             // Poisson counts: a bin's variance is its mean. One sigma^2 for the window is the
@@ -145,28 +218,32 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
             double sum_c2 = 0;
             for (int t = 0; t < w.length; ++t) sum_c2 += raw[t] * raw[t];
             const double variance = counts > 0 ? sum_c2 / counts : 1.0;
-            const SblStatus status = sbl.run(tau.data(), std::max(variance, 1e-12), y.data());
-            st.iterations = status.iterations;
-            st.active_bins = status.active_bins;
-            st.sigma2 = static_cast<float>(status.sigma2);
-            st.state = status.fallback ? PixelState::Fallback
-                       : status.converged ? PixelState::Converged
-                                          : PixelState::NotConverged;
+            const SblStatus status = deconvolvers[k].run(tau.data(), std::max(variance, 1e-12), y.data());
+            st.iterations += status.iterations;
+            st.active_bins += status.active_bins;
+            if (counts > strongest_counts) st.sigma2 = static_cast<float>(status.sigma2);
+            state = status.fallback ? PixelState::Fallback
+                    : status.converged ? PixelState::Converged
+                                       : PixelState::NotConverged;
             if (status.fallback)
               for (int t = 0; t < w.length; ++t) y[t] = std::max(0.0, tau[t]);
             break;
           }
           case DeconvMethod::RichardsonLucy:
-            richardson_lucy(model, raw.data(), bg, s.rl, y.data());
-            st.iterations = s.rl.iterations;
-            st.state = PixelState::Restored;
+            richardson_lucy(models[k], raw.data(), bg, s.rl, y.data());
+            st.iterations += s.rl.iterations;
             break;
           case DeconvMethod::Tikhonov:
-            tikhonov(model, tau.data(), s.tikhonov, s.nonnegative, y.data());
-            st.state = PixelState::Restored;
+            tikhonov(models[k], tau.data(), s.tikhonov, s.nonnegative, y.data());
             break;
           case DeconvMethod::None: break;
         }
+        strongest_counts = std::max(strongest_counts, counts);
+        // Worst state wins: Fallback, then NotConverged, then Converged / Restored.
+        auto rank = [](PixelState x) {
+          return x == PixelState::Fallback ? 3 : x == PixelState::NotConverged ? 2 : x == PixelState::Empty ? 0 : 1;
+        };
+        if (rank(state) > rank(st.state)) st.state = state;
         for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(y[t]);
       }
       const std::size_t n = ++done;

@@ -1,21 +1,23 @@
 // Restoring a whole cube: temporal gating, per-pixel background, then the chosen
 // deconvolution of every pixel that has an echo, in parallel.
 //
-// Gating: one window of bins around the cube's echo energy (the paper deconvolves a 256-bin
-// window around the dominant return), chosen from the temporal profile unless given. The
-// window's start leaves room for the IRF's rise and its length for the IRF's tail.
+// Gating: windows of bins around the cube's echo energy, chosen from the temporal profile
+// unless given. The paper deconvolves one 256-bin window around the dominant return; we do
+// the same whenever the echoes fit such a window. When they span more (surfaces at very
+// different depths) and the profile falls quiet between them for longer than the IRF, each
+// echo group gets a window of its own, so the empty bins between them cost nothing. Every
+// window's start leaves room for the IRF's rise and its end for the IRF's tail.
 // Background: per pixel, the mean of the bins between the trimmed direct return and the
-// window (or after the window when there is no room before it).
-// Empty pixels: window counts not above the background by `empty_sigma` Poisson standard
-// deviations. They are not deconvolved; like every pixel they are gated and have their
-// background removed.
-// The restored cube is zero outside the window; inside it holds the restored transients
-// (restored pixels) or max(0, counts - background) (empty pixels).
+// first window (or after the last window when there is no room before the first).
+// Empty: a pixel's window whose counts are not above the background by `empty_sigma`
+// Poisson standard deviations is not deconvolved; like every window it is gated and has
+// its background removed. A pixel is empty when all its windows are.
+// The restored cube is zero outside the windows; inside it holds the restored transients
+// (restored windows) or max(0, counts - background) (empty windows).
 #pragma once
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,20 +37,24 @@ struct TemporalWindow {
   int length = 0;
 };
 TemporalWindow parse_window(const std::string& start_colon_length);  // "START:LEN", throws InputError
+// "START:LEN[,START:LEN...]", throws InputError.
+std::vector<TemporalWindow> parse_windows(const std::string& list);
 
 struct RestorationSettings {
   DeconvMethod method = DeconvMethod::None;  // None: gating and background removal only
   SblSettings sbl;
   RichardsonLucySettings rl;
   TikhonovSettings tikhonov;
-  std::optional<TemporalWindow> window;  // in working (binned) bins; none = automatic
-  int default_window_bins = 256;
+  std::vector<TemporalWindow> windows;  // in working (binned) bins; empty = automatic
+  int default_window_bins = 256;       // one window of at least this length holds echoes that fit it
   double empty_sigma = 3.0;
   bool nonnegative = true;
 };
 
 enum class PixelState : std::uint8_t { Empty, Converged, NotConverged, Fallback, Restored };
 
+// Over all windows of the pixel: the worst state of its non-empty windows (Fallback, then
+// NotConverged), iterations and active bins summed, sigma^2 of its strongest window.
 struct PixelRestoration {
   PixelState state = PixelState::Empty;
   int iterations = 0;
@@ -59,8 +65,9 @@ struct PixelRestoration {
 
 struct RestorationResult {
   TransientCube cube;
-  TemporalWindow window;
+  std::vector<TemporalWindow> windows;  // sorted, disjoint
   std::string window_chosen_by;
+  TemporalWindow span() const;          // first window's start to last window's end
   std::vector<PixelRestoration> pixels;  // indexed like the cube's pixels
   int empty = 0, converged = 0, not_converged = 0, fallback = 0, restored = 0;
   double seconds = 0;
@@ -76,8 +83,8 @@ using PixelProgressFn = std::function<void(std::size_t done, std::size_t total)>
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& settings, const PixelProgressFn& progress = nullptr);
 
-// The window restore_cube would choose (exposed for `nlos info`-style reporting and tests).
-TemporalWindow choose_window(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
-                             const RestorationSettings& settings, std::string* chosen_by = nullptr);
+// The windows restore_cube would choose (exposed for reporting and tests); checks given ones.
+std::vector<TemporalWindow> choose_windows(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
+                                           const RestorationSettings& settings, std::string* chosen_by = nullptr);
 
 }  // namespace nlos

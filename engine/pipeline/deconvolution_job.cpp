@@ -15,7 +15,8 @@ std::vector<std::pair<int, int>> default_pixels(const TransientCube& cube, const
   for (std::size_t p = 0; p < cube.pixel_count(); ++p) {
     if (r.pixels[p].state == PixelState::Empty) continue;
     double c = 0;
-    for (int t = r.window.start; t < r.window.start + r.window.length; ++t) c += cube.counts[p * cube.nt + t];
+    for (const TemporalWindow& w : r.windows)
+      for (int t = w.start; t < w.start + w.length; ++t) c += cube.counts[p * cube.nt + t];
     strength.emplace_back(c, p);
   }
   std::sort(strength.rbegin(), strength.rend());
@@ -65,9 +66,10 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
       const PixelRestoration& st = r.pixels[p];
       panel.title = "PIXEL " + std::to_string(x) + "," + std::to_string(y) +
                     (st.state == PixelState::Empty ? " EMPTY" : "");
-      panel.x0 = r.window.start;
+      const TemporalWindow span = r.span();
+      panel.x0 = span.start;
       PlotSeries raw{{}, {120, 120, 120}, "RAW"}, restored{{}, {210, 30, 30}, "RESTORED"};
-      for (int t = r.window.start; t < r.window.start + r.window.length; ++t) {
+      for (int t = span.start; t < span.start + span.length; ++t) {
         raw.values.push_back(cube.counts[p * cube.nt + t]);
         restored.values.push_back(r.cube.counts[p * cube.nt + t]);
       }

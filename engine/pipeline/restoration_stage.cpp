@@ -69,11 +69,15 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   ji["dropped_tail_bins"] = irf.dropped_tail;
   ji["background_removed_fraction_of_peak"] = irf.background_fraction;
   j["irf"] = ji;
-  Json jw = Json::object();
-  jw["start_bin"] = r.window.start;
-  jw["length_bins"] = r.window.length;
-  jw["chosen_by"] = r.window_chosen_by;
-  j["window"] = jw;
+  Json jws = Json::array();
+  for (const TemporalWindow& w : r.windows) {
+    Json jw = Json::object();
+    jw["start_bin"] = w.start;
+    jw["length_bins"] = w.length;
+    jws.push_back(jw);
+  }
+  j["windows"] = jws;
+  j["windows_chosen_by"] = r.window_chosen_by;
   Json settings = Json::object();
   const RestorationSettings& s = o.settings;
   settings["empty_sigma"] = s.empty_sigma;

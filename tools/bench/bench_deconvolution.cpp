@@ -26,7 +26,9 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     s.method = m;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
-    std::printf("%-10s %8d %8d %10.3f %10.1f %14.6f", deconv_method_name(m), pixels, r.window.length, r.seconds,
+    int window_bins = 0;
+    for (const TemporalWindow& w : r.windows) window_bins += w.length;
+    std::printf("%-10s %8d %8d %10.3f %10.1f %14.6f", deconv_method_name(m), pixels, window_bins, r.seconds,
                 r.mean_iterations, r.seconds_per_pixel);
     if (m == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");

@@ -73,8 +73,9 @@ int run_deconv(const std::vector<std::string>& args) {
   const DeconvolutionJobResult r = run_deconvolution_job(job, pixels, progress);
   if (progress) {
     const RestorationResult& res = r.outcome.result;
-    std::cout << "window bins " << res.window.start << "-" << res.window.start + res.window.length - 1 << "; "
-              << res.pixels.size() - res.empty << " pixels restored (" << res.converged << " converged, "
+    std::cout << (res.windows.size() > 1 ? "windows, bins" : "window, bins");
+    for (const TemporalWindow& w : res.windows) std::cout << " " << w.start << "-" << w.start + w.length - 1;
+    std::cout << "; " << res.pixels.size() - res.empty << " pixels restored (" << res.converged << " converged, "
               << res.not_converged << " at the iteration cap, " << res.fallback << " fallbacks), " << res.empty
               << " empty; " << res.seconds << " s\n";
     for (const auto& f : r.files) std::cout << "wrote " << f << "\n";

@@ -35,7 +35,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"deconv", "none|sbl|rl|tikhonov",
        deconv_required ? "transient restoration (default sbl)" : "transient restoration before reconstruction (default none)"},
       {"irf", "SPEC", "FILE (.mat t_1/counts_1, CSV, .npy), gauss:FWHM_PS or emg:FWHM_PS,TAIL_PS (default: bundled measured SPAD IRF)"},
-      {"window", "START:LEN", "deconvolve bins START..START+LEN-1 of the binned cube (default: around the echoes, >= 256 bins)"},
+      {"window", "START:LEN[,...]", "deconvolve bins START..START+LEN-1 of the binned cube; several windows comma-separated (default: one window of >= 256 bins around the echoes, or one per echo group when they span more and quiet gaps separate them)"},
       {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
       {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
@@ -70,7 +70,7 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   s.method = default_method;
   if (auto d = a.text("deconv")) s.method = parse_deconv_method(*d);
   o.irf = a.text("irf").value_or("");
-  if (auto w = a.text("window")) s.window = parse_window(*w);
+  if (auto w = a.text("window")) s.windows = parse_windows(*w);
   if (auto u = a.text("sbl-update")) s.sbl.update = parse_sbl_update(*u);
   if (auto n = a.text("sbl-noise")) s.sbl.noise = parse_noise_model(*n);
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.sbl.coupling = *c;

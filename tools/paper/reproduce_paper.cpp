@@ -71,7 +71,7 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
     s.method = m;
     restored.push_back({name, m, restore_cube(noisy, 0, sim.irf, s)});
   }
-  const TemporalWindow w = restored[0].result.window;
+  const TemporalWindow w = restored[0].result.span();
 
   // Table 2: the transient of the truth's brightest pixel over the window.
   std::size_t best = 0;
