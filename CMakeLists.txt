@@ -1,6 +1,6 @@
 # NLOS reconstruction engine: build entry point.
 # engine/  data model, file formats, CPU reference algorithms (Eigen, double precision; no Vulkan)
-# host/    Vulkan context and GPU stages (grows in later milestones)
+# host/    Vulkan context, buffers, kernels, FFT plans and the GPU stages (GPU twins of engine/)
 # shaders/ GLSL compute shaders, compiled to SPIR-V at build time
 # tools/   the `nlos` command-line program and scripts
 # tests/   GoogleTest suites registered with CTest
@@ -30,6 +30,7 @@ set(HDF5_PREFER_PARALLEL OFF)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_subdirectory(engine)
+add_subdirectory(shaders)
 add_subdirectory(host)
 add_subdirectory(tools)
 

@@ -11,6 +11,7 @@ add_library(nlos_engine STATIC
   io/atomic_output.cpp
   metrics/metrics.cpp
   metrics/signal_stats.cpp
+  pipeline/cpu_backend.cpp
   pipeline/deconvolution_job.cpp
   pipeline/reconstruction.cpp
   pipeline/restoration_stage.cpp

@@ -29,3 +29,19 @@ foreach(name IN LISTS NLOS_TESTS)
   add_dependencies(${name} nlos)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# GPU tests: every GPU stage against its CPU twin, on the Vulkan device (lavapipe in CI) with
+# validation layers on. Labelled `gpu`.
+set(NLOS_GPU_TESTS
+  test_gpu_recon
+)
+foreach(name IN LISTS NLOS_GPU_TESTS)
+  add_executable(${name} ${name}.cpp test_support.cpp)
+  target_link_libraries(${name} PRIVATE nlos_host nlos_engine GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${HDF5_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    NLOS_EXE="$<TARGET_FILE:nlos>")
+  add_dependencies(${name} nlos)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS gpu)
+endforeach()

@@ -12,7 +12,6 @@
 #include "io/npy.hpp"
 #include "io/png_writer.hpp"
 #include "preprocess/echo_window.hpp"
-#include "recon/fk_migration.hpp"
 
 namespace nlos {
 namespace {
@@ -20,38 +19,6 @@ namespace {
 constexpr int kStanfordBinningLog2 = 2;  // 4 ps -> 16 ps
 constexpr int kStanfordTrimBins = 600;   // direct return, native bins
 constexpr int kFkKeepBins = 512;         // the reference's crop after the tof shift
-
-std::string format_bytes(double bytes) {
-  std::ostringstream s;
-  s.precision(3);
-  s << bytes / (1024.0 * 1024 * 1024) << " GiB";
-  return s.str();
-}
-
-// Memory the kernel could hand out now (MemAvailable counts reclaimable page cache, which
-// the free-page count does not); falls back to free pages where /proc is missing.
-double available_memory_bytes() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  double kib = 0;
-  std::string unit;
-  while (meminfo >> key >> kib >> unit)
-    if (key == "MemAvailable:") return kib * 1024;
-  return static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
-}
-
-// The padded work grid plus (for LCT) the filter spectrum, complex double each.
-void check_memory(const ConfocalGeometry& g, Method method) {
-  const double grid = 8.0 * g.nt * g.n * g.n * sizeof(Complex);
-  const double need = grid * (method == Method::Lct ? 2.0 : 1.0) + grid / 4;
-  const double available = available_memory_bytes();
-  if (available > 0 && need > available) {
-    std::ostringstream msg;
-    msg << "reconstruction of " << g.n << " x " << g.n << " x " << g.nt << " needs about " << format_bytes(need)
-        << " of memory, " << format_bytes(available) << " is free; bin in time (--binning) or crop the capture";
-    throw InputError(msg.str());
-  }
-}
 
 Json cube_facts(const TransientCube& c) {
   Json j = Json::object();
@@ -154,7 +121,9 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
   const PreprocessReport& pre_report = prepared.report;
   TransientCube& cube = prepared.cube;
   const ConfocalGeometry geometry = ConfocalGeometry::of(cube, job.method == Method::Lct ? "LCT" : "f-k");
-  check_memory(geometry, job.method);
+  CpuBackend cpu;
+  ReconstructionBackend& backend = job.backend ? *job.backend : cpu;
+  backend.check_fits(geometry, job.method == Method::Lct);
 
   std::optional<RestorationOutcome> restoration;
   if (job.deconv.settings.method != DeconvMethod::None) {
@@ -165,25 +134,13 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
 
   Volume volume;
   const LctSettings lct_settings = resolve_lct(job);
+  const std::string grid = std::to_string(geometry.n) + "x" + std::to_string(geometry.n) + "x" + std::to_string(geometry.nt);
   if (job.method == Method::Lct) {
-    LightConeTransform lct;
-    say("LCT: preparing resampling operator and PSF filter for " + std::to_string(geometry.n) + "x" +
-        std::to_string(geometry.n) + "x" + std::to_string(geometry.nt));
-    {
-      ScopedStage stage(times, "lct.prepare");
-      lct.prepare(geometry, lct_settings);
-    }
-    say("LCT: reconstructing");
-    volume = lct.run(cube, times);
+    say("LCT (" + backend.name() + "): preparing the resampling operator and PSF filter, reconstructing " + grid);
+    volume = backend.lct(cube, lct_settings, times);
   } else {
-    FkMigration fk;
-    {
-      ScopedStage stage(times, "fk.prepare");
-      fk.prepare(geometry);
-    }
-    say("f-k: migrating " + std::to_string(geometry.n) + "x" + std::to_string(geometry.n) + "x" +
-        std::to_string(geometry.nt));
-    volume = fk.run(cube, times);
+    say("f-k (" + backend.name() + "): migrating " + grid);
+    volume = backend.fk(cube, times);
   }
   if (job.zmin_m || job.zmax_m) {
     volume = crop_depth(volume, job.zmin_m.value_or(0.0), job.zmax_m.value_or(volume.depth_of_slice(volume.nz - 1)));
@@ -240,6 +197,7 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
     recon["range_m"] = geometry.range_m();
     recon["counts_after_preprocessing"] = pre_report.counts_after;
     r["reconstruction_grid"] = recon;
+    r["backend"] = backend.report();
     r["volume"] = volume_facts(volume);
   }
   return volume;

@@ -12,6 +12,7 @@
 #include "core/volume.hpp"
 #include "io/capture_reader.hpp"
 #include "io/json_writer.hpp"
+#include "pipeline/reconstruction_backend.hpp"
 #include "pipeline/restoration_stage.hpp"
 #include "preprocess/preprocess.hpp"
 #include "recon/light_cone_transform.hpp"
@@ -43,6 +44,8 @@ struct ReconstructionJob {
   // Ignored when zmin/zmax are given; volume.npy always holds the full (or cropped) volume.
   bool display_echo_window = true;
   std::string out_dir;
+  // Where LCT / f-k run; null: the CPU reference. Not owned.
+  ReconstructionBackend* backend = nullptr;
 };
 
 using ProgressFn = std::function<void(const std::string&)>;

@@ -42,20 +42,24 @@ double cone_value(int n, int m, double slope) {
 
 }  // namespace
 
-void write_lct_psf(int n, int m, double slope, std::complex<double>* grid) {
+void visit_lct_psf(int n, int m, double slope, const std::function<void(int, int, int, double)>& visit) {
   const int nx = 2 * n;
   const double value = cone_value(n, m, slope);
-  for_each_cone_sample(n, m, slope, [&](int z, int y, int x) {
-    grid[(static_cast<std::size_t>(z) * nx + (y + n) % nx) * nx + (x + n) % nx] = value;
+  for_each_cone_sample(n, m, slope, [&](int z, int y, int x) { visit(z, (y + n) % nx, (x + n) % nx, value); });
+}
+
+void write_lct_psf(int n, int m, double slope, std::complex<double>* grid) {
+  const int nx = 2 * n;
+  visit_lct_psf(n, m, slope, [&](int z, int y, int x, double value) {
+    grid[(static_cast<std::size_t>(z) * nx + y) * nx + x] = value;
   });
 }
 
 std::vector<double> make_lct_psf(int n, int m, double slope) {
   const int nx = 2 * n;
   std::vector<double> psf(static_cast<std::size_t>(2 * m) * nx * nx, 0.0);
-  const double value = cone_value(n, m, slope);
-  for_each_cone_sample(n, m, slope, [&](int z, int y, int x) {
-    psf[(static_cast<std::size_t>(z) * nx + (y + n) % nx) * nx + (x + n) % nx] = value;
+  visit_lct_psf(n, m, slope, [&](int z, int y, int x, double value) {
+    psf[(static_cast<std::size_t>(z) * nx + y) * nx + x] = value;
   });
   return psf;
 }

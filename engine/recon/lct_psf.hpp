@@ -7,9 +7,14 @@
 #pragma once
 
 #include <complex>
+#include <functional>
 #include <vector>
 
 namespace nlos {
+
+// Calls visit(z, y, x, value) for every non-zero of the kernel, in shifted grid coordinates
+// (the layouts below, and the GPU's padded real layout, are written from this).
+void visit_lct_psf(int n, int m, double slope, const std::function<void(int z, int y, int x, double value)>& visit);
 
 // Returns psf[(z * 2N + y) * 2N + x].
 std::vector<double> make_lct_psf(int n, int m, double slope);

@@ -39,6 +39,24 @@ ResamplingOperator::ResamplingOperator(int m) : m_(m) {
   }
 }
 
+ResamplingOperator ResamplingOperator::transposed() const {
+  ResamplingOperator t;
+  t.m_ = m_;
+  t.row_start_.assign(m_ + 1, 0);
+  for (int c : cols_) ++t.row_start_[c + 1];
+  for (int j = 0; j < m_; ++j) t.row_start_[j + 1] += t.row_start_[j];
+  t.cols_.resize(cols_.size());
+  t.values_.resize(values_.size());
+  std::vector<int> next(t.row_start_.begin(), t.row_start_.end() - 1);
+  for (int i = 0; i < m_; ++i)
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+      const int slot = next[cols_[k]]++;
+      t.cols_[slot] = i;
+      t.values_[slot] = values_[k];
+    }
+  return t;
+}
+
 Eigen::MatrixXd ResamplingOperator::dense() const {
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m_, m_);
   for (int i = 0; i < m_; ++i)

@@ -44,6 +44,13 @@ class ResamplingOperator {
 
   Eigen::MatrixXd dense() const;
 
+  // The compressed-row arrays (row i holds entries row_start[i] .. row_start[i+1]-1), for
+  // uploading to a device; transposed() is mtx^T in the same form.
+  const std::vector<int>& row_start() const { return row_start_; }
+  const std::vector<int>& cols() const { return cols_; }
+  const std::vector<double>& values() const { return values_; }
+  ResamplingOperator transposed() const;
+
  private:
   int m_ = 0;
   std::vector<int> row_start_, cols_;

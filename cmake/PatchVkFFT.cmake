@@ -1,0 +1,35 @@
+# Debian's VkFFT 1.2.26 fills glslang_resource_t by position, and Debian's glslang 12 has
+# since added nine fields to that struct, so vkFFT.h does not compile as C++. We write a
+# patched copy into the build tree (first on the include path) in which both positional
+# initialisers become a copy of glslang's own default resource limits.
+function(nlos_patch_vkfft out_dir)
+  find_file(NLOS_VKFFT_HEADER vkFFT.h REQUIRED)
+  file(READ "${NLOS_VKFFT_HEADER}" text)
+  set(opening "const glslang_resource_t default_resource = {")
+  set(patched 0)
+  while(TRUE)
+    string(FIND "${text}" "${opening}" begin)
+    if(begin EQUAL -1)
+      break()
+    endif()
+    string(SUBSTRING "${text}" ${begin} -1 rest)
+    string(FIND "${rest}" "} };" close)
+    if(close EQUAL -1)
+      message(FATAL_ERROR "vkFFT.h: no end to the default_resource initialiser")
+    endif()
+    math(EXPR after "${begin} + ${close} + 4")
+    string(SUBSTRING "${text}" 0 ${begin} head)
+    string(SUBSTRING "${text}" ${after} -1 tail)
+    set(text "${head}const glslang_resource_t default_resource = *glslang_default_resource();${tail}")
+    math(EXPR patched "${patched} + 1")
+  endwhile()
+  if(patched EQUAL 0)
+    message(STATUS "vkFFT.h needs no patch")
+  else()
+    string(REPLACE "#include <glslang/Include/glslang_c_interface.h>"
+                   "#include <glslang/Include/glslang_c_interface.h>\n#include <glslang/Public/resource_limits_c.h>"
+                   text "${text}")
+    message(STATUS "vkFFT.h: ${patched} glslang resource initialisers patched into ${out_dir}")
+  endif()
+  file(WRITE "${out_dir}/vkFFT.h" "${text}")
+endfunction()

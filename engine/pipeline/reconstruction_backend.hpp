@@ -1,0 +1,38 @@
+// Where the geometric reconstruction runs. The engine's CPU reference (Eigen, double) is one
+// backend; the Vulkan engine in host/ provides the other. A job holds a pointer to one (none:
+// the CPU reference), so the pipeline, the CLI and the tests are the same for both.
+#pragma once
+
+#include <string>
+
+#include "core/stage_timer.hpp"
+#include "core/transient_cube.hpp"
+#include "core/volume.hpp"
+#include "io/json_writer.hpp"
+#include "recon/geometry.hpp"
+#include "recon/light_cone_transform.hpp"
+
+namespace nlos {
+
+class ReconstructionBackend {
+ public:
+  virtual ~ReconstructionBackend() = default;
+  virtual std::string name() const = 0;  // "cpu" or "gpu"
+  // Refuses (InputError) a geometry the backend cannot hold, before any work.
+  virtual void check_fits(const ConfocalGeometry& g, bool lct) const = 0;
+  virtual Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) = 0;
+  virtual Volume fk(const TransientCube& cube, StageTimes* times) = 0;
+  // What the report says about the backend: device, per-stage device times and the like.
+  virtual Json report() const = 0;
+};
+
+class CpuBackend : public ReconstructionBackend {
+ public:
+  std::string name() const override { return "cpu"; }
+  void check_fits(const ConfocalGeometry& g, bool lct) const override;
+  Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
+  Volume fk(const TransientCube& cube, StageTimes* times) override;
+  Json report() const override;
+};
+
+}  // namespace nlos

@@ -1,0 +1,75 @@
+// The only translation unit that includes vkFFT.h (a 30 000-line header that takes ~13 s to
+// compile); the build puts a patched copy of it first on this file's include path.
+#include "fft_plan.hpp"
+
+#define VKFFT_BACKEND 0
+#include <vkFFT.h>
+
+#include <string>
+
+#include "buffer.hpp"
+#include "commands.hpp"
+#include "context.hpp"
+#include "vk_error.hpp"
+
+namespace nlos::gpu {
+
+struct FftPlan::Impl {
+  // VkFFT's configuration holds pointers to these: they live as long as the plan.
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  std::uint64_t buffer_size = 0;
+  VkFFTApplication app{};
+  bool initialised = false;
+};
+
+namespace {
+void fft_check(VkFFTResult r, const char* what) {
+  if (r != VKFFT_SUCCESS) throw DeviceError(std::string(what) + " failed: VkFFT error " + std::to_string(static_cast<int>(r)));
+}
+}  // namespace
+
+FftPlan::FftPlan(VulkanContext& ctx, const FftShape& shape) : shape_(shape), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.physical = ctx.physical_device();
+  m.device = ctx.device();
+  m.queue = ctx.queue();
+  m.pool = ctx.command_pool();
+  m.buffer_size = shape.buffer_bytes();
+  VkFFTConfiguration c{};
+  c.FFTdim = 3;
+  c.size[0] = static_cast<std::uint64_t>(shape.nx);
+  c.size[1] = static_cast<std::uint64_t>(shape.ny);
+  c.size[2] = static_cast<std::uint64_t>(shape.nz);
+  c.performR2C = shape.real_to_complex ? 1 : 0;
+  c.normalize = 1;
+  c.physicalDevice = &m.physical;
+  c.device = &m.device;
+  c.queue = &m.queue;
+  c.commandPool = &m.pool;
+  c.fence = ctx.fence();
+  c.bufferSize = &m.buffer_size;
+  fft_check(initializeVkFFT(&m.app, c), "initializeVkFFT");
+  m.initialised = true;
+}
+
+FftPlan::~FftPlan() {
+  if (impl_ && impl_->initialised) deleteVkFFT(&impl_->app);
+}
+
+void FftPlan::record(CommandRecorder& rec, const DeviceBuffer& buffer, int direction) const {
+  if (buffer.bytes() < shape_.buffer_bytes()) throw DeviceError("FFT buffer " + buffer.name() + " is too small for its plan");
+  VkCommandBuffer cmd = rec.handle();
+  VkBuffer handle = buffer.handle();
+  VkFFTLaunchParams launch{};
+  launch.commandBuffer = &cmd;
+  launch.buffer = &handle;
+  fft_check(VkFFTAppend(&impl_->app, direction, &launch), direction < 0 ? "VkFFTAppend (forward)" : "VkFFTAppend (inverse)");
+}
+
+void FftPlan::record_forward(CommandRecorder& rec, const DeviceBuffer& buffer) const { record(rec, buffer, -1); }
+void FftPlan::record_inverse(CommandRecorder& rec, const DeviceBuffer& buffer) const { record(rec, buffer, 1); }
+
+}  // namespace nlos::gpu

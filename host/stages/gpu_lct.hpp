@@ -1,0 +1,50 @@
+// The light-cone transform on the device: the GPU twin of engine/recon/light_cone_transform,
+// same algorithm (algorithms.md §2), float32.
+//   prepare(): resampling operator and its transpose as sparse rows, PSF -> FFT -> filter
+//              spectrum, all kept on the device for every run of that geometry.
+//   record():  weight+resample+pad (one gather) -> R2C FFT -> filter multiply -> C2R FFT ->
+//              unpad+inverse resample+clamp, from a device cube into a device volume, with
+//              barriers between the steps and timestamp marks named like the CPU stages.
+// Real-to-complex transforms are exact here: the input is real and the filter is the
+// spectrum of a real kernel, so the product stays Hermitian and the inverse is real.
+#pragma once
+
+#include <memory>
+
+#include "buffer.hpp"
+#include "fft_plan.hpp"
+#include "pipeline.hpp"
+#include "recon/geometry.hpp"
+#include "recon/light_cone_transform.hpp"
+
+namespace nlos::gpu {
+
+class CommandRecorder;
+
+class GpuLightConeTransform {
+ public:
+  explicit GpuLightConeTransform(VulkanContext& ctx);
+
+  void prepare(const ConfocalGeometry& geometry, const LctSettings& settings);
+  const ConfocalGeometry& geometry() const { return geometry_; }
+
+  // cube: n*n*m floats, layout of TransientCube::counts; volume: m*n*n floats [z][y][x].
+  void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume);
+
+  // Bytes of device memory a geometry needs (work grid, filter, operators).
+  static std::size_t device_bytes(const ConfocalGeometry& g);
+  // The largest single storage binding it needs (the work grid).
+  static std::size_t largest_binding(const ConfocalGeometry& g);
+
+ private:
+  VulkanContext& ctx_;
+  ConfocalGeometry geometry_;
+  FftShape shape_;
+  std::unique_ptr<FftPlan> plan_;
+  ComputeKernel pad_, wiener_, filter_, unpad_;
+  DeviceBuffer row_start_, cols_, values_, t_row_start_, t_cols_, t_values_;
+  DeviceBuffer work_, filter_spectrum_;
+  std::unique_ptr<KernelBindings> filter_bindings_;
+};
+
+}  // namespace nlos::gpu

@@ -1,0 +1,24 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// f-k step 1: amplitude sqrt(max(0, tau * s(t)^2)) of every bin, padded into the first octant
+// of the complex 2M x 2N x 2N grid (zeroed before this dispatch). Work layout [z][y][x].
+#include "common.glsl"
+
+layout(std430, binding = 0) readonly buffer Cube { float cube[]; };
+layout(std430, binding = 1) writeonly buffer Work { vec2 work[]; };
+
+layout(push_constant) uniform Push {
+  uint n, m;
+  uint pad0, pad1;
+} pc;
+
+void main() {
+  const uint id = flat_index();
+  if (id >= pc.n * pc.n * pc.m) return;
+  const uint ix = id % pc.n;
+  const uint iy = (id / pc.n) % pc.n;
+  const uint t = id / (pc.n * pc.n);
+  const float s = pc.m > 1u ? float(t) / float(pc.m - 1u) : 0.0;
+  const float v = cube[(ix * pc.n + iy) * pc.m + t] * s * s;
+  work[(t * 2u * pc.n + iy) * 2u * pc.n + ix] = vec2(sqrt(max(v, 0.0)), 0.0);
+}

@@ -1,0 +1,50 @@
+// C++ mirrors of the shaders' push-constant blocks (std430 scalars, padded to 16 bytes).
+// A field added on one side only is caught by the size checks here and by the size the
+// kernel declares when it is dispatched.
+#pragma once
+
+#include <cstdint>
+
+namespace nlos::shaders {
+
+// lct_pad.comp, lct_unpad.comp
+struct LctGridPush {
+  std::uint32_t n, m, line_floats, pad0;
+};
+static_assert(sizeof(LctGridPush) == 16);
+
+// lct_filter.comp
+struct ElementCountPush {
+  std::uint32_t count, pad0, pad1, pad2;
+};
+static_assert(sizeof(ElementCountPush) == 16);
+
+// lct_wiener.comp
+struct WienerPush {
+  std::uint32_t count;
+  float inv_snr;
+  std::uint32_t pad0, pad1;
+};
+static_assert(sizeof(WienerPush) == 16);
+
+// volume_projections.comp
+struct ProjectionsPush {
+  std::uint32_t nx, ny, nz, z0, z1, pad0, pad1, pad2;
+};
+static_assert(sizeof(ProjectionsPush) == 32);
+
+// fk_pad.comp, fk_unpad.comp
+struct FkGridPush {
+  std::uint32_t n, m, pad0, pad1;
+};
+static_assert(sizeof(FkGridPush) == 16);
+
+// fk_stolt.comp
+struct StoltPush {
+  std::uint32_t n, m;
+  float c;
+  std::uint32_t pad0;
+};
+static_assert(sizeof(StoltPush) == 16);
+
+}  // namespace nlos::shaders

@@ -1,0 +1,42 @@
+#include "shader_library.hpp"
+
+#include "fk_pad_spv.h"
+#include "fk_stolt_spv.h"
+#include "fk_unpad_spv.h"
+#include "lct_filter_spv.h"
+#include "lct_pad_spv.h"
+#include "lct_unpad_spv.h"
+#include "lct_wiener_spv.h"
+#include "volume_projections_spv.h"
+
+namespace nlos::shaders {
+
+std::span<const std::uint32_t> spirv(Shader s) {
+  switch (s) {
+    case Shader::LctPad: return lct_pad_spv;
+    case Shader::LctWiener: return lct_wiener_spv;
+    case Shader::LctFilter: return lct_filter_spv;
+    case Shader::LctUnpad: return lct_unpad_spv;
+    case Shader::VolumeProjections: return volume_projections_spv;
+    case Shader::FkPad: return fk_pad_spv;
+    case Shader::FkStolt: return fk_stolt_spv;
+    case Shader::FkUnpad: return fk_unpad_spv;
+  }
+  return {};
+}
+
+const char* name(Shader s) {
+  switch (s) {
+    case Shader::LctPad: return "lct_pad";
+    case Shader::LctWiener: return "lct_wiener";
+    case Shader::LctFilter: return "lct_filter";
+    case Shader::LctUnpad: return "lct_unpad";
+    case Shader::VolumeProjections: return "volume_projections";
+    case Shader::FkPad: return "fk_pad";
+    case Shader::FkStolt: return "fk_stolt";
+    case Shader::FkUnpad: return "fk_unpad";
+  }
+  return "?";
+}
+
+}  // namespace nlos::shaders
