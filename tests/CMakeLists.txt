@@ -34,6 +34,7 @@ endforeach()
 # validation layers on. Labelled `gpu`.
 set(NLOS_GPU_TESTS
   test_gpu_recon
+  test_gpu_cli
 )
 foreach(name IN LISTS NLOS_GPU_TESTS)
   add_executable(${name} ${name}.cpp test_support.cpp)

@@ -5,10 +5,11 @@ add_executable(nlos
   nlos/cmd_deconv.cpp
   nlos/cmd_metrics.cpp
   nlos/cmd_reconstruct.cpp
+  nlos/cmd_devices.cpp
   nlos/cmd_simulate.cpp
   nlos/job_flags.cpp
 )
-target_link_libraries(nlos PRIVATE nlos_engine)
+target_link_libraries(nlos PRIVATE nlos_host nlos_engine)
 
 add_executable(nlos_bench_reconstruction bench/bench_reconstruction.cpp)
 target_link_libraries(nlos_bench_reconstruction PRIVATE nlos_engine)

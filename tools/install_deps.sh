@@ -9,6 +9,10 @@ packages=(
   libmatio-dev libhdf5-dev    # MATLAB .mat (v5, v7.3) and HDF5 captures
   libpng-dev                  # pictures
   libgtest-dev                # tests
+  libvulkan-dev glslang-tools glslang-dev spirv-tools libvkfft-dev  # Vulkan engine, shaders, FFTs
+  mesa-vulkan-drivers         # lavapipe: the software Vulkan device of CI and GPU-less machines
+  vulkan-validationlayers     # validation layers, on in every GPU test
+  vulkan-tools                # vulkaninfo, for diagnosing a device
 )
 
 missing=()

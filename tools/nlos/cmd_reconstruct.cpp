@@ -32,7 +32,7 @@ const std::vector<FlagSpec>& reconstruct_flags() {
           {"display", "auto|full", "pictures: depths with echoes (auto, default) or the whole volume"},
           {"depth-mask", "F", "depth.png: hide pixels whose maximum is below F x the volume maximum (default 0.2)"},
       },
-      run_flag_specs());
+      backend_flag_specs(), run_flag_specs());
   return flags;
 }
 
@@ -88,6 +88,8 @@ int run_reconstruct(const std::vector<std::string>& args) {
     job.display_echo_window = *d == "auto";
   }
   const ProgressFn progress = apply_run_flags(a);
+  const std::unique_ptr<ReconstructionBackend> backend = make_backend(a);
+  job.backend = backend.get();
   const bool quiet = !progress;
   const ReconstructionResult result = run_reconstruction(job, progress);
   if (!quiet) {

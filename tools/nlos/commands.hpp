@@ -12,6 +12,7 @@ int run_info(const std::vector<std::string>& args);
 int run_deconv(const std::vector<std::string>& args);
 int run_simulate(const std::vector<std::string>& args);
 int run_metrics(const std::vector<std::string>& args);
+int run_devices(const std::vector<std::string>& args);
 
 extern const char* const kReconstructUsage;
 extern const char* const kInfoUsage;

@@ -4,6 +4,8 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "stages/gpu_backend.hpp"
+#include "vk_error.hpp"
 
 namespace nlos::cli {
 namespace {
@@ -53,6 +55,32 @@ std::vector<FlagSpec> run_flag_specs() {
       {"threads", "N", "worker threads (default: all cores)"},
       {"quiet", "", "no progress lines"},
   };
+}
+
+std::vector<FlagSpec> backend_flag_specs() {
+  return {
+      {"backend", "gpu|cpu", "where LCT / f-k run: the Vulkan engine or the CPU reference (default gpu if a Vulkan device exists)"},
+      {"device", "INDEX|NAME", "Vulkan device: index or part of the name in `nlos devices` (default: $NLOS_DEVICE, else discrete > integrated > cpu)"},
+  };
+}
+
+std::unique_ptr<ReconstructionBackend> make_backend(const Arguments& a) {
+  const std::optional<std::string> backend = a.text("backend");
+  if (backend && *backend != "gpu" && *backend != "cpu")
+    throw InputError("--backend must be gpu or cpu, got '" + *backend + "'");
+  if (backend && *backend == "cpu") {
+    if (a.text("device")) throw InputError("--device chooses a Vulkan device and needs --backend gpu");
+    return nullptr;
+  }
+  gpu::ContextOptions options;
+  options.device_selector = a.text("device").value_or("");
+  try {
+    return std::make_unique<gpu::GpuBackend>(options);
+  } catch (const gpu::DeviceError& e) {
+    if (backend) throw InputError(std::string("--backend gpu: ") + e.what());
+    std::cerr << "nlos: notice: no usable Vulkan device (" << e.what() << "); using the CPU backend\n";
+    return nullptr;
+  }
 }
 
 void apply_capture_flags(const Arguments& a, ReconstructionJob& job) {

@@ -2,6 +2,7 @@
 // preprocess it, and how to restore its transients.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "arguments.hpp"
@@ -12,11 +13,15 @@ namespace nlos::cli {
 std::vector<FlagSpec> capture_flag_specs();
 std::vector<FlagSpec> deconv_flag_specs(bool deconv_required);
 std::vector<FlagSpec> run_flag_specs();  // --threads, --quiet
+std::vector<FlagSpec> backend_flag_specs();  // --backend, --device
 
 void apply_capture_flags(const Arguments& a, ReconstructionJob& job);
 void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& options, DeconvMethod default_method);
 // Applies --threads; returns the progress printer (null with --quiet).
 ProgressFn apply_run_flags(const Arguments& a);
+// --backend gpu|cpu and --device: the Vulkan backend, or null for the CPU reference. Without
+// --backend: the GPU where a Vulkan device exists, else the CPU with a one-line notice.
+std::unique_ptr<ReconstructionBackend> make_backend(const Arguments& a);
 
 template <typename... Lists>
 std::vector<FlagSpec> join(Lists... lists) {

@@ -26,6 +26,7 @@ const char* const kUsage =
     "                   simulate a noisy capture with ground truth (albedo, depth, clean cubes)\n"
     "  metrics [--truth ALBEDO.npy --volume NAME=VOLUME.npy ...] [--truth-cube C.npy --cube NAME=C.npy --pixel X,Y ...]\n"
     "                   image and transient quality against ground truth; table and JSON\n"
+    "  devices          the Vulkan devices (type, memory and the limits that matter here)\n"
     "  info FILE        describe a capture (format, shape, bin width, counts, where the echoes\n"
     "                   are) or an instrument response file\n"
     "\n"
@@ -48,8 +49,9 @@ int main(int argc, char** argv) {
     if (command == "deconv") return nlos::cli::run_deconv(args);
     if (command == "simulate") return nlos::cli::run_simulate(args);
     if (command == "metrics") return nlos::cli::run_metrics(args);
+    if (command == "devices") return nlos::cli::run_devices(args);
     throw nlos::InputError("unknown command '" + command +
-                           "' (expected reconstruct, deconv, simulate, metrics or info; see nlos --help)");
+                           "' (expected reconstruct, deconv, simulate, metrics, devices or info; see nlos --help)");
   } catch (const nlos::InputError& e) {
     std::cerr << "nlos: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,114 @@
+// The Vulkan backend from the command line: device listing, --backend / --device, the report's
+// device facts and device stage times, agreement of the two backends, and the one-line errors
+// for a bad flag or a cube the device cannot hold.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "gpu_test_support.hpp"
+#include "io/npy.hpp"
+#include "metrics/metrics.hpp"
+#include "sim/confocal_forward.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+namespace fs = std::filesystem;
+
+using test::run_nlos;
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+std::string point_capture(const std::string& dir, int n, int nt) {
+  ScanSettings scan;
+  scan.n = n;
+  scan.nt = nt;
+  const TransientCube c = simulate_confocal({{0.1, -0.1, 0.2, 1.0}, {-0.1, 0.05, 0.3, 0.5}}, scan);
+  const std::string path = dir + "/capture.npy";
+  write_npy_f32(path, {static_cast<std::size_t>(n), static_cast<std::size_t>(n), static_cast<std::size_t>(nt)},
+                c.counts.data());
+  return path;
+}
+
+class GpuCli : public test::GpuTest {};
+
+TEST_F(GpuCli, DevicesListsTheDeviceAndItsLimits) {
+  const auto r = run_nlos({"devices"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("0: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(gpu().context().info().name), std::string::npos) << r.out;
+  for (const char* what : {"storage binding", "shared memory", "subgroup", "device-local memory"})
+    EXPECT_NE(r.out.find(what), std::string::npos) << what;
+}
+
+TEST_F(GpuCli, BothBackendsGiveTheSameVolumesAndTheReportNamesTheDevice) {
+  const std::string dir = test::scratch_dir("gpu_cli");
+  const std::string input = point_capture(dir, 16, 128);
+  for (const char* method : {"lct", "fk"}) {
+    std::vector<NpyArray> volumes;
+    for (const char* backend : {"cpu", "gpu"}) {
+      const std::string out = dir + "/" + method + "_" + backend;
+      std::vector<std::string> args = {"reconstruct", input, "--method", method, "--backend", backend,
+                                       "--bin-ps", "16", "--wall-width", "0.5", "--out", out, "--quiet"};
+      if (std::string(backend) == "gpu") {
+        args.push_back("--device");
+        args.push_back("0");
+      }
+      const auto run = run_nlos(args);
+      ASSERT_EQ(run.exit_code, 0) << run.err;
+      volumes.push_back(read_npy(out + "/volume.npy"));
+      const std::string report = read_text(out + "/report.json");
+      EXPECT_NE(report.find(std::string("\"name\": \"") + backend + "\""), std::string::npos) << report;
+      if (std::string(backend) == "gpu") {
+        EXPECT_NE(report.find("\"device\": \"" + gpu().context().info().name + "\""), std::string::npos);
+        EXPECT_NE(report.find("\"device_stage_seconds\""), std::string::npos);
+        EXPECT_NE(report.find("\"stage_to_own_ffts_ratio\""), std::string::npos);
+      }
+    }
+    std::vector<double> cpu(volumes[0].values.begin(), volumes[0].values.end());
+    std::vector<float> gpu_values(volumes[1].values.begin(), volumes[1].values.end());
+    EXPECT_LE(relative_l2(gpu_values, cpu), 1e-5) << method;
+  }
+}
+
+struct BadFlag {
+  std::vector<std::string> extra;
+  const char* expect;
+};
+
+TEST_F(GpuCli, BadBackendFlagsAndOversizedCubesGetOneLineAndNoOutput) {
+  const std::string dir = test::scratch_dir("gpu_cli_bad");
+  const std::string small = point_capture(dir, 8, 64);
+  // 128 x 128 x 512: the LCT work grid (258 x 256 x 1024 floats, 258 MiB) exceeds one storage
+  // binding on lavapipe (128 MiB) and the f-k grid (512 MiB) too.
+  std::vector<float> big(static_cast<std::size_t>(128) * 128 * 512, 0.0f);
+  big[1000] = 5.0f;
+  write_npy_f32(dir + "/big.npy", {128, 128, 512}, big.data());
+  const bool small_binding = gpu().context().info().max_storage_buffer_range < (std::uint64_t{1} << 28);
+  std::vector<BadFlag> cases = {
+      {{small, "--backend", "fpga"}, "--backend must be gpu or cpu"},
+      {{small, "--backend", "gpu", "--device", "99"}, "--device 99"},
+      {{small, "--backend", "gpu", "--device", "no-such-device"}, "no Vulkan device has that"},
+      {{small, "--backend", "cpu", "--device", "0"}, "needs --backend gpu"},
+  };
+  if (small_binding) cases.push_back({{dir + "/big.npy", "--backend", "gpu"}, "storage binding"});
+  for (const BadFlag& c : cases) {
+    std::vector<std::string> args = {"reconstruct"};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    for (const char* f : {"--bin-ps", "16", "--wall-width", "0.5", "--out"}) args.push_back(f);
+    args.push_back(dir + "/out");
+    const auto r = run_nlos(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out")) << c.expect;
+  }
+}
+
+}  // namespace
+}  // namespace nlos
