@@ -16,6 +16,7 @@ add_library(nlos_host STATIC
   context.cpp
   fft_plan.cpp
   pipeline.cpp
+  split_buffer.cpp
   vk_error.cpp
   stages/gpu_backend.cpp
   stages/gpu_fk.cpp

@@ -22,9 +22,9 @@ std::string mib(std::size_t bytes) {
 
 void check_bindable(const VulkanContext& ctx, std::size_t bytes, const std::string& what) {
   const DeviceInfo& d = ctx.info();
-  if (bytes > d.max_storage_buffer_range)
+  if (bytes > ctx.binding_limit())
     throw DeviceLimitError(what + " needs " + mib(bytes) + " in one storage binding; " + d.name + " allows " +
-                           mib(d.max_storage_buffer_range) + " (bin the time axis or crop the scan)");
+                           mib(ctx.binding_limit()) + " (bin the time axis or crop the scan)");
 }
 
 DeviceBuffer::DeviceBuffer(VulkanContext& ctx, std::size_t bytes, const std::string& what)

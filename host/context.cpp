@@ -98,6 +98,7 @@ DeviceInfo describe(VkPhysicalDevice pd, int index) {
   d.max_storage_buffer_range = p.limits.maxStorageBufferRange;
   d.max_allocation_bytes = maint3.maxMemoryAllocationSize;
   d.max_shared_memory = p.limits.maxComputeSharedMemorySize;
+  d.max_storage_buffers_per_stage = p.limits.maxPerStageDescriptorStorageBuffers;
   d.max_workgroup_invocations = p.limits.maxComputeWorkGroupInvocations;
   d.subgroup_size = subgroup.subgroupSize;
   d.timestamp_period_ns = p.limits.timestampPeriod;
@@ -206,6 +207,10 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
     const int chosen = choose_device(infos, pds, selector);
     physical_ = pds[chosen];
     info_ = infos[chosen];
+    binding_limit_ = info_.max_storage_buffer_range;
+    std::size_t cap = options.max_binding_bytes;
+    if (const char* env = std::getenv("NLOS_MAX_BINDING_BYTES")) cap = std::strtoull(env, nullptr, 10);
+    if (cap > 0) binding_limit_ = std::min(binding_limit_, cap);
 
     std::uint32_t nq = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &nq, nullptr);

@@ -25,6 +25,7 @@ struct DeviceInfo {
   std::uint64_t max_storage_buffer_range = 0;
   std::uint64_t max_allocation_bytes = 0;
   std::uint32_t max_shared_memory = 0;
+  std::uint32_t max_storage_buffers_per_stage = 0;
   std::uint32_t max_workgroup_invocations = 0;
   std::uint32_t subgroup_size = 0;
   double timestamp_period_ns = 0;
@@ -36,6 +37,9 @@ struct DeviceInfo {
 struct ContextOptions {
   std::string device_selector;  // empty: NLOS_DEVICE, then the automatic choice
   bool validation = false;      // also switched on by NLOS_VULKAN_VALIDATION=1
+  // Largest storage binding the engine uses, if below the device's own limit (0: the device's).
+  // Also NLOS_MAX_BINDING_BYTES. Lets tests exercise split buffers on small volumes.
+  std::size_t max_binding_bytes = 0;
 };
 
 // All devices the loader reports; empty when there is no Vulkan driver at all.
@@ -55,6 +59,8 @@ class VulkanContext {
   std::uint32_t queue_family() const { return queue_family_; }
   VkCommandPool command_pool() const { return pool_; }
   const DeviceInfo& info() const { return info_; }
+  // The per-binding size the engine respects: the device's, or less if asked for.
+  std::size_t binding_limit() const { return binding_limit_; }
   bool validation_enabled() const { return validation_; }
 
   // Error-severity validation messages seen so far.
@@ -84,6 +90,7 @@ class VulkanContext {
   std::uint32_t queue_family_ = 0;
   DeviceInfo info_;
   bool validation_ = false;
+  std::size_t binding_limit_ = 0;
   std::atomic<int> validation_errors_{0};
   std::vector<std::string> messages_;
 };

@@ -6,8 +6,9 @@
 #include <vkFFT.h>
 
 #include <string>
+#include <vector>
 
-#include "buffer.hpp"
+#include "split_buffer.hpp"
 #include "commands.hpp"
 #include "context.hpp"
 #include "vk_error.hpp"
@@ -20,7 +21,7 @@ struct FftPlan::Impl {
   VkDevice device = VK_NULL_HANDLE;
   VkQueue queue = VK_NULL_HANDLE;
   VkCommandPool pool = VK_NULL_HANDLE;
-  std::uint64_t buffer_size = 0;
+  std::vector<std::uint64_t> buffer_sizes;
   VkFFTApplication app{};
   bool initialised = false;
 };
@@ -31,13 +32,16 @@ void fft_check(VkFFTResult r, const char* what) {
 }
 }  // namespace
 
-FftPlan::FftPlan(VulkanContext& ctx, const FftShape& shape) : shape_(shape), impl_(std::make_unique<Impl>()) {
+FftPlan::FftPlan(VulkanContext& ctx, const FftShape& shape, int chunk_count, std::size_t chunk_bytes)
+    : shape_(shape), chunk_count_(chunk_count), chunk_bytes_(chunk_bytes), impl_(std::make_unique<Impl>()) {
+  if (static_cast<std::size_t>(chunk_count) * chunk_bytes < shape.buffer_bytes())
+    throw DeviceError("FFT plan: the buffers are smaller than the transform");
   Impl& m = *impl_;
   m.physical = ctx.physical_device();
   m.device = ctx.device();
   m.queue = ctx.queue();
   m.pool = ctx.command_pool();
-  m.buffer_size = shape.buffer_bytes();
+  m.buffer_sizes.assign(chunk_count, chunk_bytes);
   VkFFTConfiguration c{};
   c.FFTdim = 3;
   c.size[0] = static_cast<std::uint64_t>(shape.nx);
@@ -50,7 +54,8 @@ FftPlan::FftPlan(VulkanContext& ctx, const FftShape& shape) : shape_(shape), imp
   c.queue = &m.queue;
   c.commandPool = &m.pool;
   c.fence = ctx.fence();
-  c.bufferSize = &m.buffer_size;
+  c.bufferNum = static_cast<std::uint64_t>(chunk_count);
+  c.bufferSize = m.buffer_sizes.data();
   fft_check(initializeVkFFT(&m.app, c), "initializeVkFFT");
   m.initialised = true;
 }
@@ -59,17 +64,21 @@ FftPlan::~FftPlan() {
   if (impl_ && impl_->initialised) deleteVkFFT(&impl_->app);
 }
 
-void FftPlan::record(CommandRecorder& rec, const DeviceBuffer& buffer, int direction) const {
-  if (buffer.bytes() < shape_.buffer_bytes()) throw DeviceError("FFT buffer " + buffer.name() + " is too small for its plan");
+bool FftPlan::fits(const FftShape& shape, const SplitBuffer& buffer) const {
+  return shape_ == shape && chunk_count_ == buffer.chunk_count() && chunk_bytes_ == buffer.chunk_bytes();
+}
+
+void FftPlan::record(CommandRecorder& rec, const SplitBuffer& buffer, int direction) const {
+  if (!fits(shape_, buffer)) throw DeviceError("FFT plan recorded on buffers of another layout");
   VkCommandBuffer cmd = rec.handle();
-  VkBuffer handle = buffer.handle();
+  std::vector<VkBuffer> handles = buffer.handles();
   VkFFTLaunchParams launch{};
   launch.commandBuffer = &cmd;
-  launch.buffer = &handle;
+  launch.buffer = handles.data();
   fft_check(VkFFTAppend(&impl_->app, direction, &launch), direction < 0 ? "VkFFTAppend (forward)" : "VkFFTAppend (inverse)");
 }
 
-void FftPlan::record_forward(CommandRecorder& rec, const DeviceBuffer& buffer) const { record(rec, buffer, -1); }
-void FftPlan::record_inverse(CommandRecorder& rec, const DeviceBuffer& buffer) const { record(rec, buffer, 1); }
+void FftPlan::record_forward(CommandRecorder& rec, const SplitBuffer& buffer) const { record(rec, buffer, -1); }
+void FftPlan::record_inverse(CommandRecorder& rec, const SplitBuffer& buffer) const { record(rec, buffer, 1); }
 
 }  // namespace nlos::gpu

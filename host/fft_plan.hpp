@@ -3,8 +3,10 @@
 // Layout: x fastest. Real-to-complex plans work in place on the padded real layout VkFFT
 // expects: each x line holds 2 * (nx / 2 + 1) floats, i.e. nx / 2 + 1 complex values after the
 // forward transform. The inverse is normalised (scaled by 1 / (nx ny nz)).
-// Buffers are passed at record time only: handing VkFFT the same buffer in its configuration
-// and in the launch makes its Bluestein path (sizes with prime factors above 13) return zeros.
+// The data may span several equal buffers (a SplitBuffer): VkFFT addresses them as one
+// sequence. Buffers are passed at record time only: handing VkFFT the same buffer in its
+// configuration and in the launch makes its Bluestein path (sizes with prime factors above
+// 13) return zeros.
 #pragma once
 
 #include <cstddef>
@@ -13,7 +15,7 @@
 namespace nlos::gpu {
 
 class VulkanContext;
-class DeviceBuffer;
+class SplitBuffer;
 class CommandRecorder;
 
 struct FftShape {
@@ -28,20 +30,25 @@ struct FftShape {
 
 class FftPlan {
  public:
-  FftPlan(VulkanContext& ctx, const FftShape& shape);
+  // For data stored in `chunk_count` buffers of `chunk_bytes` each.
+  FftPlan(VulkanContext& ctx, const FftShape& shape, int chunk_count, std::size_t chunk_bytes);
   ~FftPlan();
   FftPlan(const FftPlan&) = delete;
   FftPlan& operator=(const FftPlan&) = delete;
 
   const FftShape& shape() const { return shape_; }
+  // Whether this plan serves data laid out as `buffer`.
+  bool fits(const FftShape& shape, const SplitBuffer& buffer) const;
   // In place on `buffer` (at least shape().buffer_bytes()); barriers are the caller's.
-  void record_forward(CommandRecorder& rec, const DeviceBuffer& buffer) const;
-  void record_inverse(CommandRecorder& rec, const DeviceBuffer& buffer) const;
+  void record_forward(CommandRecorder& rec, const SplitBuffer& buffer) const;
+  void record_inverse(CommandRecorder& rec, const SplitBuffer& buffer) const;
 
  private:
   struct Impl;
-  void record(CommandRecorder& rec, const DeviceBuffer& buffer, int direction) const;
+  void record(CommandRecorder& rec, const SplitBuffer& buffer, int direction) const;
   FftShape shape_;
+  int chunk_count_ = 1;
+  std::size_t chunk_bytes_ = 0;
   std::unique_ptr<Impl> impl_;
 };
 

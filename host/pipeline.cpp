@@ -13,6 +13,9 @@ ComputeKernel::ComputeKernel(VulkanContext& ctx, std::string name, std::span<con
   if (workgroup_size > ctx.info().max_workgroup_invocations)
     throw DeviceError(name_ + ": work-group size " + std::to_string(workgroup_size) + " exceeds the device's " +
                       std::to_string(ctx.info().max_workgroup_invocations));
+  if (static_cast<std::uint32_t>(storage_buffers) > ctx.info().max_storage_buffers_per_stage)
+    throw DeviceError(name_ + ": " + std::to_string(storage_buffers) + " storage buffers, the device allows " +
+                      std::to_string(ctx.info().max_storage_buffers_per_stage) + " per shader stage");
   try {
     VkShaderModuleCreateInfo mi{};
     mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;

@@ -3,13 +3,16 @@
 // f-k step 1: amplitude sqrt(max(0, tau * s(t)^2)) of every bin, padded into the first octant
 // of the complex 2M x 2N x 2N grid (zeroed before this dispatch). Work layout [z][y][x].
 #include "common.glsl"
+#include "chunked.glsl"
 
 layout(std430, binding = 0) readonly buffer Cube { float cube[]; };
-layout(std430, binding = 1) writeonly buffer Work { vec2 work[]; };
+CHUNKED_BUFFER(work, 1, writeonly)
+CHUNKED_WRITER(work)
 
 layout(push_constant) uniform Push {
   uint n, m;
-  uint pad0, pad1;
+  uint chunk_floats;
+  uint pad0;
 } pc;
 
 void main() {
@@ -20,5 +23,5 @@ void main() {
   const uint t = id / (pc.n * pc.n);
   const float s = pc.m > 1u ? float(t) / float(pc.m - 1u) : 0.0;
   const float v = cube[(ix * pc.n + iy) * pc.m + t] * s * s;
-  work[(t * 2u * pc.n + iy) * 2u * pc.n + ix] = vec2(sqrt(max(v, 0.0)), 0.0);
+  work_store2((t * 2u * pc.n + iy) * 2u * pc.n + ix, pc.chunk_floats, vec2(sqrt(max(v, 0.0)), 0.0));
 }

@@ -5,14 +5,17 @@
 // sqrt(c^2 (kx^2 + ky^2) + kz^2), scaled by kz / kz_new; zero for kz <= 0 and past the grid.
 // Indices: centred index k <-> stored index (k + size/2) % size (sizes are even).
 #include "common.glsl"
+#include "chunked.glsl"
 
-layout(std430, binding = 0) readonly buffer Spectrum { vec2 spectrum[]; };
-layout(std430, binding = 1) writeonly buffer Migrated { vec2 migrated[]; };
+CHUNKED_BUFFER(spectrum, 0, readonly)
+CHUNKED_READER(spectrum)
+CHUNKED_BUFFER(migrated, 8, writeonly)
+CHUNKED_WRITER(migrated)
 
 layout(push_constant) uniform Push {
   uint n, m;
   float c;  // n * range / (m * wall_half_width * 4)
-  uint pad0;
+  uint chunk_floats;
 } pc;
 
 void main() {
@@ -34,10 +37,10 @@ void main() {
     if (pos <= float(nz - 1u)) {
       const uint i0 = uint(floor(pos));
       const float frac = pos - float(i0);
-      value = spectrum[((i0 + pc.m) % nz) * plane + column] * (1.0 - frac);
-      if (frac > 0.0) value += spectrum[((i0 + 1u + pc.m) % nz) * plane + column] * frac;
+      value = spectrum_load2(((i0 + pc.m) % nz) * plane + column, pc.chunk_floats) * (1.0 - frac);
+      if (frac > 0.0) value += spectrum_load2(((i0 + 1u + pc.m) % nz) * plane + column, pc.chunk_floats) * frac;
     }
     value *= kz / max(kz_new, 1e-6);
   }
-  migrated[((sz + pc.m) % nz) * plane + column] = value;
+  migrated_store2(((sz + pc.m) % nz) * plane + column, pc.chunk_floats, value);
 }

@@ -1,6 +1,6 @@
 // C++ mirrors of the shaders' push-constant blocks (std430 scalars, padded to 16 bytes).
 // A field added on one side only is caught by the size checks here and by the size the
-// kernel declares when it is dispatched.
+// kernel declares when it is dispatched. `chunk_floats`: floats per chunk of a split buffer.
 #pragma once
 
 #include <cstdint>
@@ -9,21 +9,23 @@ namespace nlos::shaders {
 
 // lct_pad.comp, lct_unpad.comp
 struct LctGridPush {
-  std::uint32_t n, m, line_floats, pad0;
+  std::uint32_t n, m, line_floats, chunk_floats;
+  std::uint32_t x_stride;  // floats between neighbouring x: 1 real layout, 2 complex layout
+  std::uint32_t pad0, pad1, pad2;
 };
-static_assert(sizeof(LctGridPush) == 16);
+static_assert(sizeof(LctGridPush) == 32);
 
 // lct_filter.comp
-struct ElementCountPush {
-  std::uint32_t count, pad0, pad1, pad2;
+struct ChunkedCountPush {
+  std::uint32_t count, chunk_floats, pad0, pad1;
 };
-static_assert(sizeof(ElementCountPush) == 16);
+static_assert(sizeof(ChunkedCountPush) == 16);
 
 // lct_wiener.comp
 struct WienerPush {
   std::uint32_t count;
   float inv_snr;
-  std::uint32_t pad0, pad1;
+  std::uint32_t chunk_floats, pad0;
 };
 static_assert(sizeof(WienerPush) == 16);
 
@@ -35,7 +37,7 @@ static_assert(sizeof(ProjectionsPush) == 32);
 
 // fk_pad.comp, fk_unpad.comp
 struct FkGridPush {
-  std::uint32_t n, m, pad0, pad1;
+  std::uint32_t n, m, chunk_floats, pad0;
 };
 static_assert(sizeof(FkGridPush) == 16);
 
@@ -43,7 +45,7 @@ static_assert(sizeof(FkGridPush) == 16);
 struct StoltPush {
   std::uint32_t n, m;
   float c;
-  std::uint32_t pad0;
+  std::uint32_t chunk_floats;
 };
 static_assert(sizeof(StoltPush) == 16);
 

@@ -84,19 +84,12 @@ struct BadFlag {
 TEST_F(GpuCli, BadBackendFlagsAndOversizedCubesGetOneLineAndNoOutput) {
   const std::string dir = test::scratch_dir("gpu_cli_bad");
   const std::string small = point_capture(dir, 8, 64);
-  // 128 x 128 x 512: the LCT work grid (258 x 256 x 1024 floats, 258 MiB) exceeds one storage
-  // binding on lavapipe (128 MiB) and the f-k grid (512 MiB) too.
-  std::vector<float> big(static_cast<std::size_t>(128) * 128 * 512, 0.0f);
-  big[1000] = 5.0f;
-  write_npy_f32(dir + "/big.npy", {128, 128, 512}, big.data());
-  const bool small_binding = gpu().context().info().max_storage_buffer_range < (std::uint64_t{1} << 28);
-  std::vector<BadFlag> cases = {
+  const std::vector<BadFlag> cases = {
       {{small, "--backend", "fpga"}, "--backend must be gpu or cpu"},
       {{small, "--backend", "gpu", "--device", "99"}, "--device 99"},
       {{small, "--backend", "gpu", "--device", "no-such-device"}, "no Vulkan device has that"},
       {{small, "--backend", "cpu", "--device", "0"}, "needs --backend gpu"},
   };
-  if (small_binding) cases.push_back({{dir + "/big.npy", "--backend", "gpu"}, "storage binding"});
   for (const BadFlag& c : cases) {
     std::vector<std::string> args = {"reconstruct"};
     args.insert(args.end(), c.extra.begin(), c.extra.end());
@@ -108,6 +101,22 @@ TEST_F(GpuCli, BadBackendFlagsAndOversizedCubesGetOneLineAndNoOutput) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/out")) << c.expect;
   }
+}
+
+// A work grid that needs more than the 8 bindings a split buffer may use: one line, exit 2,
+// no output. The per-binding limit is lowered to 1 MiB so that a small capture shows it (the
+// 32 x 32 x 256 LCT grid, complex once it must be split, is 64 x 64 x 512 complex floats, 16 MiB).
+TEST_F(GpuCli, AGridBeyondEightBindingsIsRefusedWithTheSizes) {
+  const std::string dir = test::scratch_dir("gpu_cli_limit");
+  const std::string input = point_capture(dir, 32, 256);
+  setenv("NLOS_MAX_BINDING_BYTES", "1048576", 1);
+  const auto r = run_nlos({"reconstruct", input, "--backend", "gpu", "--bin-ps", "16", "--wall-width", "0.5", "--out",
+                           dir + "/out"});
+  unsetenv("NLOS_MAX_BINDING_BYTES");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("the LCT work grid needs 16 MiB, more than 8 storage bindings of 1 MiB"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "gpu_test_support.hpp"
 #include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
+#include "split_buffer.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -86,6 +87,47 @@ INSTANTIATE_TEST_SUITE_P(Cases, GpuFk,
                          ::testing::Values(FkCase{16, 64, "Pow2"}, FkCase{12, 34, "Prime17Bluestein"},
                                            FkCase{10, 38, "Prime19Bluestein"}),
                          [](const auto& info) { return std::string(info.param.label); });
+
+// Work grids split over several storage bindings (and VkFFT buffers): a second backend whose
+// per-binding limit is lowered to 96 KiB, so that small volumes take 3 to 8 chunks.
+class GpuSplitBindings : public test::GpuTest {
+ protected:
+  static gpu::GpuBackend& split_backend() {
+    static gpu::GpuBackend backend([] {
+      gpu::ContextOptions o;
+      o.validation = true;
+      o.max_binding_bytes = 96 * 1024;
+      return o;
+    }());
+    return backend;
+  }
+  void TearDown() override {
+    EXPECT_EQ(split_backend().context().validation_errors(), 0) << "Vulkan validation reported errors";
+    test::GpuTest::TearDown();
+  }
+};
+
+TEST_F(GpuSplitBindings, LctAndFkOnSplitGridsMatchTheCpu) {
+  if (!split_backend().context().validation_enabled()) GTEST_SKIP();
+  struct Case {
+    int n, m;
+  };
+  for (Case c : {Case{12, 40}, Case{10, 34}}) {  // 2m = 80 (pow-2 x 5) and 68 (17: Bluestein)
+    const TransientCube cube = random_cube(c.n, c.m, 3u + c.m);
+    const ConfocalGeometry g = ConfocalGeometry::of(cube, "LCT");
+    CpuBackend cpu;
+    LctSettings s;
+    const Volume lct_ref = cpu.lct(cube, s, nullptr);
+    const Volume lct = split_backend().lct(cube, s, nullptr);
+    EXPECT_LE(relative_l2(lct.data, as_double(lct_ref)), kVolumeTolerance) << c.n << "x" << c.m;
+    const Volume fk_ref = cpu.fk(cube, nullptr);
+    const Volume fk = split_backend().fk(cube, nullptr);
+    EXPECT_LE(relative_l2(fk.data, as_double(fk_ref)), kVolumeTolerance) << c.n << "x" << c.m;
+    // The grids really were split: the f-k grid is 2m x 2n x 2n complex floats.
+    const std::size_t fk_grid = static_cast<std::size_t>(8) * 2 * g.nt * 2 * g.n * 2 * g.n;
+    EXPECT_GE(gpu::SplitBuffer::chunks_needed(split_backend().context(), fk_grid), 3);
+  }
+}
 
 // The measured capture through the pipeline, once per backend.
 class GpuOnMeasuredData : public test::GpuTest {};

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "buffer.hpp"
+#include "split_buffer.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
 #include "recon/padded_volume.hpp"
@@ -59,14 +60,18 @@ GpuBackend::~GpuBackend() = default;
 
 void GpuBackend::check_fits(const ConfocalGeometry& g, bool lct) const {
   const DeviceInfo& d = ctx_->info();
-  const std::size_t need = lct ? GpuLightConeTransform::device_bytes(g) : GpuFkMigration::device_bytes(g);
+  const std::size_t need = lct ? GpuLightConeTransform::device_bytes(*ctx_, g) : GpuFkMigration::device_bytes(g);
   const std::size_t io = 2 * static_cast<std::size_t>(g.n) * g.n * g.nt * sizeof(float);
   if (d.device_local_bytes && need + io > d.device_local_bytes)
     throw DeviceLimitError("reconstruction of " + std::to_string(g.n) + " x " + std::to_string(g.n) + " x " +
                            std::to_string(g.nt) + " needs " + mib(need + io) + " of device memory; " + d.name +
                            " has " + mib(d.device_local_bytes) + " (bin in time or use --backend cpu)");
-  check_bindable(*ctx_, lct ? GpuLightConeTransform::largest_binding(g) : GpuFkMigration::largest_binding(g),
-                 lct ? "the LCT work grid" : "the f-k work grid");
+  const std::size_t grid = lct ? GpuLightConeTransform::largest_array(*ctx_, g) : GpuFkMigration::largest_array(g);
+  if (SplitBuffer::chunks_needed(*ctx_, grid) > SplitBuffer::kMaxChunks)
+    throw DeviceLimitError(std::string(lct ? "the LCT" : "the f-k") + " work grid needs " + mib(grid) + ", more than " +
+                           std::to_string(SplitBuffer::kMaxChunks) + " storage bindings of " + mib(ctx_->binding_limit()) +
+                           " on " + d.name + " (bin the time axis or crop the scan)");
+  check_bindable(*ctx_, io / 2, "the capture cube");
 }
 
 Volume GpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) {

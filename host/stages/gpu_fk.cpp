@@ -10,6 +10,12 @@ namespace nlos::gpu {
 namespace {
 
 using shaders::Shader;
+constexpr int kChunks = SplitBuffer::kMaxChunks;
+
+std::vector<BufferRange> concat(std::vector<BufferRange> a, const std::vector<BufferRange>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
 
 FftShape fk_fft_shape(const ConfocalGeometry& g) { return FftShape{2 * g.n, 2 * g.n, 2 * g.nt, false}; }
 
@@ -17,20 +23,20 @@ FftShape fk_fft_shape(const ConfocalGeometry& g) { return FftShape{2 * g.n, 2 * 
 
 GpuFkMigration::GpuFkMigration(VulkanContext& ctx)
     : ctx_(ctx),
-      pad_(make_kernel(ctx, Shader::FkPad, 2, sizeof(shaders::FkGridPush))),
-      stolt_(make_kernel(ctx, Shader::FkStolt, 2, sizeof(shaders::StoltPush))),
-      unpad_(make_kernel(ctx, Shader::FkUnpad, 2, sizeof(shaders::FkGridPush))) {}
+      pad_(make_kernel(ctx, Shader::FkPad, 1 + kChunks, sizeof(shaders::FkGridPush))),
+      stolt_(make_kernel(ctx, Shader::FkStolt, 2 * kChunks, sizeof(shaders::StoltPush))),
+      unpad_(make_kernel(ctx, Shader::FkUnpad, kChunks + 1, sizeof(shaders::FkGridPush))) {}
 
 std::size_t GpuFkMigration::device_bytes(const ConfocalGeometry& g) { return 2 * fk_fft_shape(g).buffer_bytes(); }
-std::size_t GpuFkMigration::largest_binding(const ConfocalGeometry& g) { return fk_fft_shape(g).buffer_bytes(); }
+std::size_t GpuFkMigration::largest_array(const ConfocalGeometry& g) { return fk_fft_shape(g).buffer_bytes(); }
 
 void GpuFkMigration::prepare(const ConfocalGeometry& g) {
   geometry_ = g;
   shape_ = fk_fft_shape(g);
-  check_bindable(ctx_, shape_.buffer_bytes(), "the f-k work grid");
-  spectrum_ = DeviceBuffer(ctx_, shape_.buffer_bytes(), "the f-k spectrum");
-  migrated_ = DeviceBuffer(ctx_, shape_.buffer_bytes(), "the f-k migrated spectrum");
-  if (!plan_ || !(plan_->shape() == shape_)) plan_ = std::make_unique<FftPlan>(ctx_, shape_);
+  spectrum_ = SplitBuffer(ctx_, shape_.buffer_bytes(), "the f-k spectrum");
+  migrated_ = SplitBuffer(ctx_, shape_.buffer_bytes(), "the f-k migrated spectrum");
+  if (!plan_ || !plan_->fits(shape_, spectrum_))
+    plan_ = std::make_unique<FftPlan>(ctx_, shape_, spectrum_.chunk_count(), spectrum_.chunk_bytes());
 }
 
 void GpuFkMigration::record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume) {
@@ -39,16 +45,18 @@ void GpuFkMigration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
   const std::size_t voxels = static_cast<std::size_t>(g.n) * g.n * g.nt;
   if (cube.bytes() < voxels * 4 || volume.bytes() < voxels * 4)
     throw DeviceError("GPU f-k: cube or volume buffer smaller than the prepared geometry");
-  const shaders::FkGridPush grid{static_cast<std::uint32_t>(g.n), static_cast<std::uint32_t>(g.nt), 0, 0};
+  const auto chunk_floats = static_cast<std::uint32_t>(spectrum_.chunk_bytes() / 4);
+  const shaders::FkGridPush grid{static_cast<std::uint32_t>(g.n), static_cast<std::uint32_t>(g.nt), chunk_floats, 0};
   const float c = static_cast<float>(g.n * g.range_m() / (g.nt * g.wall_half_width_m * 4));
-  const KernelBindings& pad = rec.hold(std::make_unique<KernelBindings>(ctx_, pad_, std::vector<BufferRange>{{&cube}, {&spectrum_}}));
+  const KernelBindings& pad =
+      rec.hold(std::make_unique<KernelBindings>(ctx_, pad_, concat({{&cube}}, spectrum_.bindings())));
   const KernelBindings& stolt =
-      rec.hold(std::make_unique<KernelBindings>(ctx_, stolt_, std::vector<BufferRange>{{&spectrum_}, {&migrated_}}));
+      rec.hold(std::make_unique<KernelBindings>(ctx_, stolt_, concat(spectrum_.bindings(), migrated_.bindings())));
   const KernelBindings& unpad =
-      rec.hold(std::make_unique<KernelBindings>(ctx_, unpad_, std::vector<BufferRange>{{&migrated_}, {&volume}}));
+      rec.hold(std::make_unique<KernelBindings>(ctx_, unpad_, concat(migrated_.bindings(), {{&volume}})));
 
   rec.mark("");
-  rec.fill_zero(spectrum_.handle(), spectrum_.bytes());
+  spectrum_.fill_zero(rec);
   rec.barrier();
   rec.dispatch_items(pad_, pad, grid, voxels);
   rec.barrier();
@@ -57,7 +65,7 @@ void GpuFkMigration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
   rec.barrier();
   rec.mark("fk.fft_forward");
   const std::size_t frequencies = shape_.buffer_bytes() / 8;
-  rec.dispatch_items(stolt_, stolt, shaders::StoltPush{grid.n, grid.m, c, 0}, frequencies);
+  rec.dispatch_items(stolt_, stolt, shaders::StoltPush{grid.n, grid.m, c, chunk_floats}, frequencies);
   rec.barrier();
   rec.mark("fk.stolt");
   plan_->record_inverse(rec, migrated_);

@@ -9,6 +9,7 @@
 #include "buffer.hpp"
 #include "fft_plan.hpp"
 #include "pipeline.hpp"
+#include "split_buffer.hpp"
 #include "recon/geometry.hpp"
 
 namespace nlos::gpu {
@@ -24,7 +25,7 @@ class GpuFkMigration {
   void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume);
 
   static std::size_t device_bytes(const ConfocalGeometry& g);
-  static std::size_t largest_binding(const ConfocalGeometry& g);
+  static std::size_t largest_array(const ConfocalGeometry& g);
 
  private:
   VulkanContext& ctx_;
@@ -32,7 +33,7 @@ class GpuFkMigration {
   FftShape shape_;
   std::unique_ptr<FftPlan> plan_;
   ComputeKernel pad_, stolt_, unpad_;
-  DeviceBuffer spectrum_, migrated_;
+  SplitBuffer spectrum_, migrated_;
 };
 
 }  // namespace nlos::gpu

@@ -6,7 +6,8 @@
 //              unpad+inverse resample+clamp, from a device cube into a device volume, with
 //              barriers between the steps and timestamp marks named like the CPU stages.
 // Real-to-complex transforms are exact here: the input is real and the filter is the
-// spectrum of a real kernel, so the product stays Hermitian and the inverse is real.
+// spectrum of a real kernel, so the product stays Hermitian and the inverse is real. A grid
+// split over several bindings is transformed complex-to-complex (see choose_shape).
 #pragma once
 
 #include <memory>
@@ -14,6 +15,7 @@
 #include "buffer.hpp"
 #include "fft_plan.hpp"
 #include "pipeline.hpp"
+#include "split_buffer.hpp"
 #include "recon/geometry.hpp"
 #include "recon/light_cone_transform.hpp"
 
@@ -32,9 +34,9 @@ class GpuLightConeTransform {
   void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume);
 
   // Bytes of device memory a geometry needs (work grid, filter, operators).
-  static std::size_t device_bytes(const ConfocalGeometry& g);
-  // The largest single storage binding it needs (the work grid).
-  static std::size_t largest_binding(const ConfocalGeometry& g);
+  static std::size_t device_bytes(const VulkanContext& ctx, const ConfocalGeometry& g);
+  // Bytes of its largest array (the work grid), which may be split over several bindings.
+  static std::size_t largest_array(const VulkanContext& ctx, const ConfocalGeometry& g);
 
  private:
   VulkanContext& ctx_;
@@ -43,7 +45,7 @@ class GpuLightConeTransform {
   std::unique_ptr<FftPlan> plan_;
   ComputeKernel pad_, wiener_, filter_, unpad_;
   DeviceBuffer row_start_, cols_, values_, t_row_start_, t_cols_, t_values_;
-  DeviceBuffer work_, filter_spectrum_;
+  SplitBuffer work_, filter_spectrum_;
   std::unique_ptr<KernelBindings> filter_bindings_;
 };
 
