@@ -12,6 +12,9 @@ set(NLOS_SHADERS
   fk_pad
   fk_stolt
   fk_unpad
+  restore_facts
+  rl_deconvolve
+  tikhonov_deconvolve
 )
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated_dir})

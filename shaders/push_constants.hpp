@@ -49,4 +49,19 @@ struct StoltPush {
 };
 static_assert(sizeof(StoltPush) == 16);
 
+// restore_facts.comp, rl_deconvolve.comp, tikhonov_deconvolve.comp (restoration_push.glsl)
+struct RestorationPush {
+  std::uint32_t nt, window_start, window_bins, bg_begin;
+  std::uint32_t bg_end, irf_length, irf_origin, band;
+  std::uint32_t pixel_offset, pixel_count, max_iterations, update;
+  std::uint32_t learned_noise, nonnegative, stride, status_offset;
+  float empty_sigma, tolerance, prune_threshold, coupling;
+  float noise_floor, param, pad1, pad2;
+};
+static_assert(sizeof(RestorationPush) == 96);
+
+// Words per (window, pixel) in the restoration status buffer (restoration_common.glsl):
+// state, iterations, active bins, sigma^2, background, window counts, positive signal, unused.
+constexpr std::uint32_t kRestorationStatusWords = 8;
+
 }  // namespace nlos::shaders

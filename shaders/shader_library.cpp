@@ -7,6 +7,9 @@
 #include "lct_pad_spv.h"
 #include "lct_unpad_spv.h"
 #include "lct_wiener_spv.h"
+#include "rl_deconvolve_spv.h"
+#include "restore_facts_spv.h"
+#include "tikhonov_deconvolve_spv.h"
 #include "volume_projections_spv.h"
 
 namespace nlos::shaders {
@@ -21,6 +24,9 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::FkPad: return fk_pad_spv;
     case Shader::FkStolt: return fk_stolt_spv;
     case Shader::FkUnpad: return fk_unpad_spv;
+    case Shader::RestoreFacts: return restore_facts_spv;
+    case Shader::RlDeconvolve: return rl_deconvolve_spv;
+    case Shader::TikhonovDeconvolve: return tikhonov_deconvolve_spv;
   }
   return {};
 }
@@ -35,6 +41,9 @@ const char* name(Shader s) {
     case Shader::FkPad: return "fk_pad";
     case Shader::FkStolt: return "fk_stolt";
     case Shader::FkUnpad: return "fk_unpad";
+    case Shader::RestoreFacts: return "restore_facts";
+    case Shader::RlDeconvolve: return "rl_deconvolve";
+    case Shader::TikhonovDeconvolve: return "tikhonov_deconvolve";
   }
   return "?";
 }

@@ -6,7 +6,8 @@
 
 namespace nlos::shaders {
 
-enum class Shader { LctPad, LctWiener, LctFilter, LctUnpad, VolumeProjections, FkPad, FkStolt, FkUnpad };
+enum class Shader { LctPad, LctWiener, LctFilter, LctUnpad, VolumeProjections, FkPad, FkStolt, FkUnpad, RestoreFacts, RlDeconvolve,
+                    TikhonovDeconvolve };
 
 std::span<const std::uint32_t> spirv(Shader s);
 const char* name(Shader s);

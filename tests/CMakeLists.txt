@@ -35,6 +35,7 @@ endforeach()
 set(NLOS_GPU_TESTS
   test_gpu_recon
   test_gpu_cli
+  test_gpu_deconv
 )
 foreach(name IN LISTS NLOS_GPU_TESTS)
   add_executable(${name} ${name}.cpp test_support.cpp)

@@ -142,6 +142,61 @@ std::vector<TemporalWindow> choose_windows(const TransientCube& cube, int first_
   return ws;
 }
 
+BackgroundBins background_bins(const std::vector<TemporalWindow>& windows, int first_valid_bin, int nt) {
+  BackgroundBins b;
+  if (windows.empty()) return b;
+  const int span_begin = windows.front().start, span_end = windows.back().start + windows.back().length;
+  b.begin = first_valid_bin;
+  b.end = span_begin;
+  if (b.end - b.begin < kMinBackgroundBins) {
+    b.begin = span_end;
+    b.end = nt;
+  }
+  b.valid = b.end - b.begin >= kMinBackgroundBins;
+  return b;
+}
+
+void add_window_status(PixelRestoration& st, PixelState state, int iterations, int active_bins, float sigma2,
+                       double counts, double& strongest_counts) {
+  if (state == PixelState::Empty) return;
+  st.iterations += iterations;
+  st.active_bins += active_bins;
+  if (counts > strongest_counts) {
+    st.sigma2 = sigma2;
+    strongest_counts = counts;
+  }
+  // Worst state wins: Fallback, then NotConverged, then Converged / Restored.
+  auto rank = [](PixelState x) {
+    return x == PixelState::Fallback ? 3 : x == PixelState::NotConverged ? 2 : x == PixelState::Empty ? 0 : 1;
+  };
+  if (rank(state) > rank(st.state)) st.state = state;
+}
+
+void summarise_restoration(RestorationResult& r, double seconds, double workers) {
+  r.empty = r.converged = r.not_converged = r.fallback = r.restored = 0;
+  double iters = 0, active = 0, bg_sum = 0;
+  int deconvolved = 0;
+  for (const PixelRestoration& st : r.pixels) {
+    bg_sum += st.background;
+    switch (st.state) {
+      case PixelState::Empty: ++r.empty; continue;
+      case PixelState::Converged: ++r.converged; break;
+      case PixelState::NotConverged: ++r.not_converged; break;
+      case PixelState::Fallback: ++r.fallback; break;
+      case PixelState::Restored: ++r.restored; break;
+    }
+    ++deconvolved;
+    iters += st.iterations;
+    active += st.active_bins;
+  }
+  const std::size_t total = r.pixels.size();
+  r.mean_iterations = deconvolved ? iters / deconvolved : 0;
+  r.mean_active_bins = deconvolved ? active / deconvolved : 0;
+  r.mean_background = total ? bg_sum / total : 0;
+  r.seconds = seconds;
+  r.seconds_per_pixel = deconvolved ? r.seconds * workers / deconvolved : 0;
+}
+
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& s, const PixelProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -152,14 +207,9 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
       r.notes.push_back("window " + std::to_string(w.start) + ":" + std::to_string(w.length) +
                         " is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
 
-  // Where the background is measured.
-  const TemporalWindow span = r.span();
-  int bg_begin = first_valid_bin, bg_end = span.start;
-  if (bg_end - bg_begin < kMinBackgroundBins) {
-    bg_begin = span.start + span.length;
-    bg_end = cube.nt;
-  }
-  const bool have_background = bg_end - bg_begin >= kMinBackgroundBins;
+  const BackgroundBins bgb = background_bins(r.windows, first_valid_bin, cube.nt);
+  const int bg_begin = bgb.begin, bg_end = bgb.end;
+  const bool have_background = bgb.valid;
   if (!have_background) r.notes.push_back("no room outside the windows to measure background: taken as 0");
 
   r.cube = TransientCube(cube.nx, cube.ny, cube.nt, cube.bin_width_s, cube.wall_half_width_m);
@@ -209,6 +259,8 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
           continue;
         }
         PixelState state = PixelState::Restored;
+        int iterations = 0, active_bins = 0;
+        float sigma2 = 0;
         switch (s.method) {
           case DeconvMethod::Sbl: {
             // Poisson counts: a bin's variance is its mean. One sigma^2 for the window is the
@@ -219,9 +271,9 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
             for (int t = 0; t < w.length; ++t) sum_c2 += raw[t] * raw[t];
             const double variance = counts > 0 ? sum_c2 / counts : 1.0;
             const SblStatus status = deconvolvers[k].run(tau.data(), std::max(variance, 1e-12), y.data());
-            st.iterations += status.iterations;
-            st.active_bins += status.active_bins;
-            if (counts > strongest_counts) st.sigma2 = static_cast<float>(status.sigma2);
+            iterations = status.iterations;
+            active_bins = status.active_bins;
+            sigma2 = static_cast<float>(status.sigma2);
             state = status.fallback ? PixelState::Fallback
                     : status.converged ? PixelState::Converged
                                        : PixelState::NotConverged;
@@ -231,19 +283,14 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
           }
           case DeconvMethod::RichardsonLucy:
             richardson_lucy(models[k], raw.data(), bg, s.rl, y.data());
-            st.iterations += s.rl.iterations;
+            iterations = s.rl.iterations;
             break;
           case DeconvMethod::Tikhonov:
             tikhonov(models[k], tau.data(), s.tikhonov, s.nonnegative, y.data());
             break;
           case DeconvMethod::None: break;
         }
-        strongest_counts = std::max(strongest_counts, counts);
-        // Worst state wins: Fallback, then NotConverged, then Converged / Restored.
-        auto rank = [](PixelState x) {
-          return x == PixelState::Fallback ? 3 : x == PixelState::NotConverged ? 2 : x == PixelState::Empty ? 0 : 1;
-        };
-        if (rank(state) > rank(st.state)) st.state = state;
+        add_window_status(st, state, iterations, active_bins, sigma2, counts, strongest_counts);
         for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(y[t]);
       }
       const std::size_t n = ++done;
@@ -254,26 +301,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     }
   });
 
-  double iters = 0, active = 0, bg_sum = 0;
-  int deconvolved = 0;
-  for (const PixelRestoration& st : r.pixels) {
-    bg_sum += st.background;
-    switch (st.state) {
-      case PixelState::Empty: ++r.empty; continue;
-      case PixelState::Converged: ++r.converged; break;
-      case PixelState::NotConverged: ++r.not_converged; break;
-      case PixelState::Fallback: ++r.fallback; break;
-      case PixelState::Restored: ++r.restored; break;
-    }
-    ++deconvolved;
-    iters += st.iterations;
-    active += st.active_bins;
-  }
-  r.mean_iterations = deconvolved ? iters / deconvolved : 0;
-  r.mean_active_bins = deconvolved ? active / deconvolved : 0;
-  r.mean_background = total ? bg_sum / total : 0;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.seconds_per_pixel = deconvolved ? r.seconds * worker_threads() / deconvolved : 0;
+  summarise_restoration(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), worker_threads());
   return r;
 }
 

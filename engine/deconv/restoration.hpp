@@ -71,7 +71,7 @@ struct RestorationResult {
   std::vector<PixelRestoration> pixels;  // indexed like the cube's pixels
   int empty = 0, converged = 0, not_converged = 0, fallback = 0, restored = 0;
   double seconds = 0;
-  double seconds_per_pixel = 0;  // over the pixels actually deconvolved
+  double seconds_per_pixel = 0;  // over the pixels actually deconvolved (CPU-seconds on the CPU path)
   double mean_iterations = 0, mean_active_bins = 0;
   double mean_background = 0;
   std::vector<std::string> notes;
@@ -82,6 +82,24 @@ using PixelProgressFn = std::function<void(std::size_t done, std::size_t total)>
 // `first_valid_bin`: bins before it were zeroed (direct return) and hold no information.
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& settings, const PixelProgressFn& progress = nullptr);
+
+// Where each pixel's background is measured: between the trimmed direct return and the first
+// window, or after the last window when there is no room before it; `valid` is false when
+// neither leaves kMinBackgroundBins (the background is then taken as 0).
+struct BackgroundBins {
+  int begin = 0, end = 0;
+  bool valid = false;
+};
+BackgroundBins background_bins(const std::vector<TemporalWindow>& windows, int first_valid_bin, int nt);
+
+// The whole-cube summary (counts per state, means, time per deconvolved pixel) from the
+// per-pixel statuses; used by the CPU path and the GPU twin alike. `workers`: the parallel
+// workers the seconds were spent on (per-pixel time is seconds x workers / pixels).
+void summarise_restoration(RestorationResult& r, double seconds, double workers);
+
+// The rule that folds one window's outcome into its pixel's status (see PixelRestoration).
+void add_window_status(PixelRestoration& pixel, PixelState window_state, int iterations, int active_bins, float sigma2,
+                       double window_counts, double& strongest_counts);
 
 // The windows restore_cube would choose (exposed for reporting and tests); checks given ones.
 std::vector<TemporalWindow> choose_windows(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,

@@ -64,6 +64,21 @@ Volume CpuBackend::fk(const TransientCube& cube, StageTimes* times) {
   return fk.run(cube, times);
 }
 
+RestorationResult CpuBackend::restore(const TransientCube& cube, const RestorationRequest& r, StageTimes* times) {
+  ScopedStage stage(times, std::string("deconvolution.") + deconv_method_name(r.settings->method));
+  return restore_cube(cube, r.first_valid_bin, *r.irf, *r.settings, r.progress);
+}
+
+Volume CpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
+                               bool lct_method, const LctSettings& settings, StageTimes* times) {
+  if (!request) return lct_method ? lct(cube, settings, times) : fk(cube, times);
+  RestorationResult r = restore(cube, *request, times);
+  const Volume v = lct_method ? lct(r.cube, settings, times) : fk(r.cube, times);
+  r.cube = TransientCube();
+  if (restoration) *restoration = std::move(r);
+  return v;
+}
+
 Json CpuBackend::report() const {
   Json j = Json::object();
   j["name"] = "cpu";

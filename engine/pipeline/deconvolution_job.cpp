@@ -45,10 +45,9 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
     if (x < 0 || y < 0 || x >= cube.nx || y >= cube.ny)
       throw InputError("--pixels " + std::to_string(x) + "," + std::to_string(y) + " lies outside the " +
                        std::to_string(cube.nx) + " x " + std::to_string(cube.ny) + " scan grid");
-  {
-    ScopedStage stage(&times, "deconvolution");
-    result.outcome = run_restoration(cube, prepared.report.trimmed_bins, job.deconv, progress);
-  }
+  CpuBackend cpu;
+  ReconstructionBackend& backend = job.backend ? *job.backend : cpu;
+  result.outcome = run_restoration(cube, prepared.report.trimmed_bins, job.deconv, progress, backend, &times);
   const RestorationResult& r = result.outcome.result;
   if (pixels.empty()) pixels = default_pixels(cube, r);
   result.plotted_pixels = pixels;
@@ -88,6 +87,7 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
   params["output_bin_width_ps"] = cube.bin_width_s * 1e12;
   rep["parameters"] = params;
   rep["deconvolution"] = restoration_report(result.outcome, job.deconv);
+  rep["backend"] = backend.report();
   Json plotted = Json::array();
   for (const auto& [x, y] : pixels) plotted.push_back(Json(Json::Array{x, y}));
   rep["plotted_pixels"] = plotted;

@@ -126,22 +126,20 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
   backend.check_fits(geometry, job.method == Method::Lct);
 
   std::optional<RestorationOutcome> restoration;
+  RestorationRequest request;
   if (job.deconv.settings.method != DeconvMethod::None) {
-    ScopedStage stage(times, "deconvolution");
-    restoration = run_restoration(cube, pre_report.trimmed_bins, job.deconv, progress);
-    cube = restoration->result.cube;
+    restoration.emplace();
+    restoration->irf = prepare_deconvolution_irf(cube, job.deconv, progress);
+    request = make_restoration_request(pre_report.trimmed_bins, restoration->irf, job.deconv, progress);
   }
 
-  Volume volume;
   const LctSettings lct_settings = resolve_lct(job);
   const std::string grid = std::to_string(geometry.n) + "x" + std::to_string(geometry.n) + "x" + std::to_string(geometry.nt);
-  if (job.method == Method::Lct) {
-    say("LCT (" + backend.name() + "): preparing the resampling operator and PSF filter, reconstructing " + grid);
-    volume = backend.lct(cube, lct_settings, times);
-  } else {
-    say("f-k (" + backend.name() + "): migrating " + grid);
-    volume = backend.fk(cube, times);
-  }
+  const std::string chain = (restoration ? std::string(deconv_method_name(job.deconv.settings.method)) + " + " : "") +
+                            (job.method == Method::Lct ? "LCT" : "f-k");
+  say(chain + " on " + backend.name() + ": " + grid);
+  Volume volume = backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
+                                      job.method == Method::Lct, lct_settings, times);
   if (job.zmin_m || job.zmax_m) {
     volume = crop_depth(volume, job.zmin_m.value_or(0.0), job.zmax_m.value_or(volume.depth_of_slice(volume.nz - 1)));
   }

@@ -8,11 +8,20 @@
 #include "core/stage_timer.hpp"
 #include "core/transient_cube.hpp"
 #include "core/volume.hpp"
+#include "deconv/restoration.hpp"
 #include "io/json_writer.hpp"
 #include "recon/geometry.hpp"
 #include "recon/light_cone_transform.hpp"
 
 namespace nlos {
+
+// Transient restoration in front of the reconstruction (engine/deconv/restoration.hpp).
+struct RestorationRequest {
+  int first_valid_bin = 0;
+  const PreparedIrf* irf = nullptr;
+  const RestorationSettings* settings = nullptr;
+  PixelProgressFn progress;  // the CPU path reports pixels done
+};
 
 class ReconstructionBackend {
  public:
@@ -22,6 +31,12 @@ class ReconstructionBackend {
   virtual void check_fits(const ConfocalGeometry& g, bool lct) const = 0;
   virtual Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) = 0;
   virtual Volume fk(const TransientCube& cube, StageTimes* times) = 0;
+  // Restoration alone; the result holds the restored cube.
+  virtual RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) = 0;
+  // Restoration (if requested; its status into *restoration, without the restored cube) and
+  // then LCT (lct = true) or f-k, as one chain of stages.
+  virtual Volume reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
+                             bool lct, const LctSettings& settings, StageTimes* times) = 0;
   // What the report says about the backend: device, per-stage device times and the like.
   virtual Json report() const = 0;
 };
@@ -32,6 +47,9 @@ class CpuBackend : public ReconstructionBackend {
   void check_fits(const ConfocalGeometry& g, bool lct) const override;
   Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
   Volume fk(const TransientCube& cube, StageTimes* times) override;
+  RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) override;
+  Volume reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
+                     bool lct, const LctSettings& settings, StageTimes* times) override;
   Json report() const override;
 };
 

@@ -31,25 +31,41 @@ std::string default_irf_path() {
   throw InputError("no --irf given and the bundled measured IRF (assets/spad_jitter_4ps_system.mat) was not found; pass --irf FILE|gauss:FWHM_PS|emg:FWHM_PS,TAIL_PS");
 }
 
-RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bin, const DeconvolutionOptions& o,
-                                   const std::function<void(const std::string&)>& progress) {
-  RestorationOutcome out;
+PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const DeconvolutionOptions& o, const MessageFn& progress) {
   const std::string spec = o.irf.empty() ? default_irf_path() : o.irf;
-  out.irf = prepare_irf(load_irf(spec), cube.bin_width_s);
-  if (out.irf.length() >= cube.nt)
-    throw InputError("the IRF (" + std::to_string(out.irf.length()) + " bins) is as long as the whole capture");
+  PreparedIrf irf = prepare_irf(load_irf(spec), cube.bin_width_s);
+  if (irf.length() >= cube.nt)
+    throw InputError("the IRF (" + std::to_string(irf.length()) + " bins) is as long as the whole capture");
   if (progress) {
     std::ostringstream msg;
     msg.precision(3);
-    msg << deconv_method_name(o.settings.method) << ": IRF " << spec << " -> " << out.irf.length() << " bins of "
-        << cube.bin_width_s * 1e12 << " ps, FWHM " << out.irf.fwhm_bins << " bins";
+    msg << deconv_method_name(o.settings.method) << ": IRF " << spec << " -> " << irf.length() << " bins of "
+        << cube.bin_width_s * 1e12 << " ps, FWHM " << irf.fwhm_bins << " bins";
     progress(msg.str());
   }
-  auto pixel_progress = [&](std::size_t done, std::size_t total) {
-    if (progress) progress(std::string(deconv_method_name(o.settings.method)) + ": " + std::to_string(done) + "/" +
-                           std::to_string(total) + " pixels");
-  };
-  out.result = restore_cube(cube, first_valid_bin, out.irf, o.settings, pixel_progress);
+  return irf;
+}
+
+RestorationRequest make_restoration_request(int first_valid_bin, const PreparedIrf& irf, const DeconvolutionOptions& o,
+                                            const MessageFn& progress) {
+  RestorationRequest r;
+  r.first_valid_bin = first_valid_bin;
+  r.irf = &irf;
+  r.settings = &o.settings;
+  if (progress) {
+    const std::string name = deconv_method_name(o.settings.method);
+    r.progress = [progress, name](std::size_t done, std::size_t total) {
+      progress(name + ": " + std::to_string(done) + "/" + std::to_string(total) + " pixels");
+    };
+  }
+  return r;
+}
+
+RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bin, const DeconvolutionOptions& o,
+                                   const MessageFn& progress, ReconstructionBackend& backend, StageTimes* times) {
+  RestorationOutcome out;
+  out.irf = prepare_deconvolution_irf(cube, o, progress);
+  out.result = backend.restore(cube, make_restoration_request(first_valid_bin, out.irf, o, progress), times);
   return out;
 }
 

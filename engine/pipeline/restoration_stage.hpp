@@ -6,6 +6,7 @@
 #include <string>
 
 #include "deconv/restoration.hpp"
+#include "pipeline/reconstruction_backend.hpp"
 #include "io/json_writer.hpp"
 
 namespace nlos {
@@ -24,8 +25,19 @@ struct RestorationOutcome {
 // executable's build tree); throws InputError if it cannot be found.
 std::string default_irf_path();
 
+using MessageFn = std::function<void(const std::string&)>;
+
+// Loads and prepares the IRF for the cube's bin width (reported through `progress`).
+PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const DeconvolutionOptions& options,
+                                      const MessageFn& progress);
+
+// The request a backend restores with; `irf` and `options` must outlive it.
+RestorationRequest make_restoration_request(int first_valid_bin, const PreparedIrf& irf,
+                                            const DeconvolutionOptions& options, const MessageFn& progress);
+
+// IRF preparation and restoration on `backend`; the outcome holds the restored cube.
 RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bin, const DeconvolutionOptions& options,
-                                   const std::function<void(const std::string&)>& progress);
+                                   const MessageFn& progress, ReconstructionBackend& backend, StageTimes* times);
 
 Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOptions& options);
 

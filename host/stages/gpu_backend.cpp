@@ -1,5 +1,6 @@
 #include "stages/gpu_backend.hpp"
 
+#include <chrono>
 #include <sstream>
 
 #include "buffer.hpp"
@@ -9,6 +10,7 @@
 #include "recon/padded_volume.hpp"
 #include "stages/gpu_fk.hpp"
 #include "stages/gpu_lct.hpp"
+#include "stages/gpu_restoration.hpp"
 #include "vk_error.hpp"
 
 namespace nlos::gpu {
@@ -74,29 +76,119 @@ void GpuBackend::check_fits(const ConfocalGeometry& g, bool lct) const {
   check_bindable(*ctx_, io / 2, "the capture cube");
 }
 
-Volume GpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) {
-  const ConfocalGeometry g = ConfocalGeometry::of(cube, "LCT");
+GpuLightConeTransform& GpuBackend::prepared_lct(const ConfocalGeometry& g, const LctSettings& settings,
+                                                StageTimes* times) {
   if (!lct_) lct_ = std::make_unique<GpuLightConeTransform>(*ctx_);
   if (!lct_prepared_for_ || !(lct_prepared_for_->first == g) || !same_settings(lct_prepared_for_->second, settings)) {
     ScopedStage s(times, "lct.prepare");
     lct_->prepare(g, settings);
     lct_prepared_for_ = std::make_pair(g, settings);
   }
-  last_method_ = "lct";
-  return run_on_device(*ctx_, cube, g, times, device_times_,
-                       [&](CommandRecorder& rec, const DeviceBuffer& in, const DeviceBuffer& out) { lct_->record(rec, in, out); });
+  return *lct_;
 }
 
-Volume GpuBackend::fk(const TransientCube& cube, StageTimes* times) {
-  const ConfocalGeometry g = ConfocalGeometry::of(cube, "f-k");
+GpuFkMigration& GpuBackend::prepared_fk(const ConfocalGeometry& g, StageTimes* times) {
   if (!fk_) fk_ = std::make_unique<GpuFkMigration>(*ctx_);
   if (!(fk_->geometry() == g)) {
     ScopedStage s(times, "fk.prepare");
     fk_->prepare(g);
   }
-  last_method_ = "fk";
-  return run_on_device(*ctx_, cube, g, times, device_times_,
-                       [&](CommandRecorder& rec, const DeviceBuffer& in, const DeviceBuffer& out) { fk_->record(rec, in, out); });
+  return *fk_;
+}
+
+GpuRestoration& GpuBackend::prepared_restoration(const TransientCube& cube, const RestorationRequest& r,
+                                                 StageTimes* times) {
+  if (!restoration_) restoration_ = std::make_unique<GpuRestoration>(*ctx_);
+  ScopedStage s(times, "deconvolution.prepare");
+  restoration_->prepare(cube, r.first_valid_bin, *r.irf, *r.settings);
+  return *restoration_;
+}
+
+Volume GpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) {
+  return reconstruct(cube, nullptr, nullptr, true, settings, times);
+}
+
+Volume GpuBackend::fk(const TransientCube& cube, StageTimes* times) {
+  return reconstruct(cube, nullptr, nullptr, false, LctSettings{}, times);
+}
+
+Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request,
+                               RestorationResult* restoration, bool lct_method, const LctSettings& settings,
+                               StageTimes* times) {
+  const ConfocalGeometry g = ConfocalGeometry::of(cube, lct_method ? "LCT" : "f-k");
+  if (request && !GpuRestoration::supports(request->settings->method)) {
+    // No device twin for this method: restore on the CPU, reconstruct on the device.
+    cpu_restoration_ = deconv_method_name(request->settings->method);
+    RestorationResult r = CpuBackend().restore(cube, *request, times);
+    Volume v = reconstruct(r.cube, nullptr, nullptr, lct_method, settings, times);
+    cpu_restoration_ = deconv_method_name(request->settings->method);
+    r.cube = TransientCube();
+    if (restoration) *restoration = std::move(r);
+    return v;
+  }
+  cpu_restoration_.clear();
+  GpuRestoration* restore = request ? &prepared_restoration(cube, *request, times) : nullptr;
+  GpuLightConeTransform* lct_stage = lct_method ? &prepared_lct(g, settings, times) : nullptr;
+  GpuFkMigration* fk_stage = lct_method ? nullptr : &prepared_fk(g, times);
+  last_method_ = lct_method ? "lct" : "fk";
+  std::optional<DeviceBuffer> restored;
+  if (restore) restored.emplace(*ctx_, cube.counts.size() * sizeof(float), "the restored cube");
+  const auto submitted = std::chrono::steady_clock::now();
+  Volume vol = run_on_device(*ctx_, cube, g, times, device_times_,
+                             [&](CommandRecorder& rec, const DeviceBuffer& in, const DeviceBuffer& out) {
+                               const DeviceBuffer* source = &in;
+                               if (restore) {
+                                 restore->record(rec, in, *restored);
+                                 rec.barrier();
+                                 source = &*restored;
+                               }
+                               if (lct_stage) lct_stage->record(rec, *source, out);
+                               else fk_stage->record(rec, *source, out);
+                             });
+  if (restore && restoration) {
+    double seconds = 0;
+    for (const auto& [name, t] : device_times_)
+      if (name.rfind("deconvolution.", 0) == 0) seconds += t;
+    if (seconds == 0) seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - submitted).count();
+    *restoration = restore->collect(seconds);
+  }
+  return vol;
+}
+
+RestorationResult GpuBackend::restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) {
+  if (!GpuRestoration::supports(request.settings->method)) {
+    cpu_restoration_ = deconv_method_name(request.settings->method);
+    device_times_.clear();
+    return CpuBackend().restore(cube, request, times);
+  }
+  cpu_restoration_.clear();
+  GpuRestoration& stage = prepared_restoration(cube, request, times);
+  DeviceBuffer in(*ctx_, cube.counts.size() * sizeof(float), "the capture cube");
+  DeviceBuffer out(*ctx_, cube.counts.size() * sizeof(float), "the restored cube");
+  {
+    ScopedStage s(times, "gpu.upload");
+    in.upload(cube.counts.data(), cube.counts.size() * sizeof(float));
+  }
+  const auto submitted = std::chrono::steady_clock::now();
+  {
+    ScopedStage s(times, "gpu.submit_wait");
+    CommandRecorder rec(*ctx_, kMaxMarks);
+    stage.record(rec, in, out);
+    rec.submit_and_wait();
+    device_times_ = rec.stage_times();
+  }
+  last_method_ = "deconvolution";
+  double seconds = 0;
+  for (const auto& [name, t] : device_times_) seconds += t;
+  if (seconds == 0) seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - submitted).count();
+  RestorationResult r = stage.collect(seconds);
+  r.cube = TransientCube(cube.nx, cube.ny, cube.nt, cube.bin_width_s, cube.wall_half_width_m);
+  r.cube.confocal = cube.confocal;
+  {
+    ScopedStage s(times, "gpu.download");
+    out.download(r.cube.counts.data(), r.cube.counts.size() * sizeof(float));
+  }
+  return r;
 }
 
 Json GpuBackend::report() const {
@@ -108,19 +200,25 @@ Json GpuBackend::report() const {
   j["vulkan_api"] = d.api_version;
   j["validation_layers"] = ctx_->validation_enabled();
   Json stages = Json::object();
-  double total = 0, ffts = 0;
+  double total = 0, recon = 0, ffts = 0;
+  const std::string prefix = last_method_ == "lct" ? "lct." : "fk.";
   for (const auto& [name, seconds] : device_times_) {
     stages[name] = seconds;
     total += seconds;
-    if (name.find("fft") != std::string::npos) ffts += seconds;
+    if (name.rfind(prefix, 0) == 0) recon += seconds;
+    if (name.rfind(prefix, 0) == 0 && name.find("fft") != std::string::npos) ffts += seconds;
   }
   j["device_stage_seconds"] = stages;
   j["device_seconds_total"] = total;
-  if (!device_times_.empty() && ffts > 0) {
-    j["stage_to_own_ffts_ratio"] = total / ffts;
-    j["ratio_of"] = last_method_ + " device time / its forward + inverse FFT device time";
+  if (ffts > 0) {
+    j["stage_to_own_ffts_ratio"] = recon / ffts;
+    j["ratio_of"] = (last_method_ == "lct" ? std::string("LCT") : std::string("f-k")) +
+                    " stage device time / its own forward + inverse FFT device time";
   }
   if (!d.timestamps) j["note"] = "the device has no timestamp queries: no device stage times";
+  if (!cpu_restoration_.empty())
+    j["deconvolution_on_cpu"] = cpu_restoration_ + " has no device implementation yet: it ran on the CPU and its "
+                                "result was uploaded (one host round trip)";
   return j;
 }
 

@@ -1,7 +1,8 @@
 // The Vulkan backend of the reconstruction pipeline: one context for the process, stages
 // prepared once per geometry and reused, every stage of a reconstruction recorded into one
 // submission (cube upload -> stages -> volume download; no host round trip in between).
-// Device times come from timestamp queries and go into the report with the device's name and
+// With restoration in front, the restored cube never leaves the device: it is the input
+// buffer of the reconstruction. Device times come from timestamp queries and go into the report with the device's name and
 // the ratio of the LCT stage to its own two FFTs.
 #pragma once
 
@@ -17,6 +18,7 @@ namespace nlos::gpu {
 
 class GpuLightConeTransform;
 class GpuFkMigration;
+class GpuRestoration;
 
 class GpuBackend : public ReconstructionBackend {
  public:
@@ -27,6 +29,9 @@ class GpuBackend : public ReconstructionBackend {
   void check_fits(const ConfocalGeometry& g, bool lct) const override;
   Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
   Volume fk(const TransientCube& cube, StageTimes* times) override;
+  RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) override;
+  Volume reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
+                     bool lct, const LctSettings& settings, StageTimes* times) override;
   Json report() const override;
 
   VulkanContext& context() { return *ctx_; }
@@ -34,12 +39,18 @@ class GpuBackend : public ReconstructionBackend {
   const std::vector<std::pair<std::string, double>>& device_stage_seconds() const { return device_times_; }
 
  private:
+  GpuLightConeTransform& prepared_lct(const ConfocalGeometry& g, const LctSettings& settings, StageTimes* times);
+  GpuFkMigration& prepared_fk(const ConfocalGeometry& g, StageTimes* times);
+  GpuRestoration& prepared_restoration(const TransientCube& cube, const RestorationRequest& request, StageTimes* times);
+
   std::unique_ptr<VulkanContext> ctx_;
   std::unique_ptr<GpuLightConeTransform> lct_;
   std::optional<std::pair<ConfocalGeometry, LctSettings>> lct_prepared_for_;
   std::unique_ptr<GpuFkMigration> fk_;
+  std::unique_ptr<GpuRestoration> restoration_;
   std::vector<std::pair<std::string, double>> device_times_;
   std::string last_method_;
+  std::string cpu_restoration_;  // a method restored on the CPU in the last run, if any
 };
 
 }  // namespace nlos::gpu

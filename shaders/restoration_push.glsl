@@ -1,0 +1,11 @@
+// The push constants of every restoration kernel (mirrored by RestorationPush in
+// push_constants.hpp). One window per dispatch; the status layout is in
+// restoration_common.glsl.
+layout(push_constant) uniform Push {
+  uint nt, window_start, window_bins, bg_begin;            // cube bins; window; background range
+  uint bg_end, irf_length, irf_origin, band;               // band: K^T K half-bandwidth p (SBL)
+  uint pixel_offset, pixel_count, max_iterations, update;  // update: 0 mm, 1 mackay, 2 em
+  uint learned_noise, nonnegative, stride, status_offset;  // stride: scratch floats per invocation
+  float empty_sigma, tolerance, prune_threshold, coupling;
+  float noise_floor, param, pad1, pad2;                    // param: RL iterations / filter length
+} pc;
