@@ -15,7 +15,7 @@ const std::vector<FlagSpec>& deconv_flags() {
   static const std::vector<FlagSpec> flags =
       join(std::vector<FlagSpec>{{"out", "DIR", "output folder (created if missing); required"},
                                  {"pixels", "X,Y;X,Y", "pixels to plot in transients.png (default: four spread over echo strength)"}},
-           capture_flag_specs(), deconv_flag_specs(true), run_flag_specs());
+           capture_flag_specs(), deconv_flag_specs(true), backend_flag_specs(), run_flag_specs());
   return flags;
 }
 
@@ -70,6 +70,8 @@ int run_deconv(const std::vector<std::string>& args) {
   std::vector<std::pair<int, int>> pixels;
   if (auto p = a.text("pixels")) pixels = parse_pixels(*p);
   const ProgressFn progress = apply_run_flags(a);
+  const std::unique_ptr<ReconstructionBackend> backend = make_backend(a);
+  job.backend = backend.get();
   const DeconvolutionJobResult r = run_deconvolution_job(job, pixels, progress);
   if (progress) {
     const RestorationResult& res = r.outcome.result;
