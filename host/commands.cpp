@@ -93,8 +93,13 @@ void CommandRecorder::dispatch_raw(const ComputeKernel& kernel, const KernelBind
 
 void CommandRecorder::dispatch_items_raw(const ComputeKernel& kernel, const KernelBindings& bindings, const void* push,
                                          std::size_t bytes, std::size_t items) {
+  dispatch_groups_raw(kernel, bindings, push, bytes, (items + kernel.workgroup_size() - 1) / kernel.workgroup_size());
+}
+
+void CommandRecorder::dispatch_groups_raw(const ComputeKernel& kernel, const KernelBindings& bindings, const void* push,
+                                          std::size_t bytes, std::size_t groups) {
   constexpr std::size_t kMaxGroupsX = 65535;
-  const std::size_t groups = (items + kernel.workgroup_size() - 1) / kernel.workgroup_size();
+  const std::size_t items = groups * kernel.workgroup_size();
   if (groups == 0) return;
   const std::size_t gx = std::min(groups, kMaxGroupsX), gy = (groups + gx - 1) / gx;
   if (gy > kMaxGroupsX) throw DeviceError(kernel.name() + ": " + std::to_string(items) + " items exceed one dispatch");

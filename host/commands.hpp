@@ -62,6 +62,11 @@ class CommandRecorder {
   void dispatch_items(const ComputeKernel& kernel, const KernelBindings& bindings, const P& push, std::size_t items) {
     dispatch_items_raw(kernel, bindings, &push, sizeof(P), items);
   }
+  // `groups` work groups, split over y past 65535 along x (shaders number them x + y * nx).
+  template <typename P>
+  void dispatch_groups(const ComputeKernel& kernel, const KernelBindings& bindings, const P& push, std::size_t groups) {
+    dispatch_groups_raw(kernel, bindings, &push, sizeof(P), groups);
+  }
   void barrier();
   // Descriptor sets made for this submission live as long as the recorder.
   const KernelBindings& hold(std::unique_ptr<KernelBindings> bindings);
@@ -75,6 +80,8 @@ class CommandRecorder {
  private:
   void dispatch_raw(const ComputeKernel& kernel, const KernelBindings& bindings, const void* push, std::size_t bytes,
                     std::uint32_t gx, std::uint32_t gy, std::uint32_t gz);
+  void dispatch_groups_raw(const ComputeKernel& kernel, const KernelBindings& bindings, const void* push,
+                           std::size_t bytes, std::size_t groups);
   void dispatch_items_raw(const ComputeKernel& kernel, const KernelBindings& bindings, const void* push,
                           std::size_t bytes, std::size_t items);
   VulkanContext& ctx_;

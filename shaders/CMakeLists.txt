@@ -13,6 +13,10 @@ set(NLOS_SHADERS
   fk_stolt
   fk_unpad
   restore_facts
+  sbl_init
+  sbl_posterior
+  sbl_update
+  sbl_finish
   rl_deconvolve
   tikhonov_deconvolve
 )

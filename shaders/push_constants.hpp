@@ -49,7 +49,7 @@ struct StoltPush {
 };
 static_assert(sizeof(StoltPush) == 16);
 
-// restore_facts.comp, rl_deconvolve.comp, tikhonov_deconvolve.comp (restoration_push.glsl)
+// restore_facts, sbl_*, rl_deconvolve, tikhonov_deconvolve (restoration_push.glsl)
 struct RestorationPush {
   std::uint32_t nt, window_start, window_bins, bg_begin;
   std::uint32_t bg_end, irf_length, irf_origin, band;

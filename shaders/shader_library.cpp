@@ -9,6 +9,10 @@
 #include "lct_wiener_spv.h"
 #include "rl_deconvolve_spv.h"
 #include "restore_facts_spv.h"
+#include "sbl_finish_spv.h"
+#include "sbl_init_spv.h"
+#include "sbl_posterior_spv.h"
+#include "sbl_update_spv.h"
 #include "tikhonov_deconvolve_spv.h"
 #include "volume_projections_spv.h"
 
@@ -25,6 +29,10 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::FkStolt: return fk_stolt_spv;
     case Shader::FkUnpad: return fk_unpad_spv;
     case Shader::RestoreFacts: return restore_facts_spv;
+    case Shader::SblInit: return sbl_init_spv;
+    case Shader::SblPosterior: return sbl_posterior_spv;
+    case Shader::SblUpdate: return sbl_update_spv;
+    case Shader::SblFinish: return sbl_finish_spv;
     case Shader::RlDeconvolve: return rl_deconvolve_spv;
     case Shader::TikhonovDeconvolve: return tikhonov_deconvolve_spv;
   }
@@ -42,6 +50,10 @@ const char* name(Shader s) {
     case Shader::FkStolt: return "fk_stolt";
     case Shader::FkUnpad: return "fk_unpad";
     case Shader::RestoreFacts: return "restore_facts";
+    case Shader::SblInit: return "sbl_init";
+    case Shader::SblPosterior: return "sbl_posterior";
+    case Shader::SblUpdate: return "sbl_update";
+    case Shader::SblFinish: return "sbl_finish";
     case Shader::RlDeconvolve: return "rl_deconvolve";
     case Shader::TikhonovDeconvolve: return "tikhonov_deconvolve";
   }

@@ -31,6 +31,7 @@ inline gpu::GpuBackend* shared_gpu_backend(std::string* why) {
       gpu::ContextOptions options;
       options.validation = true;
       backend = std::make_unique<gpu::GpuBackend>(options);
+      backend->force_device_sbl(true);  // the tests exercise every device stage, lavapipe included
     } catch (const std::exception& e) {
       failure = e.what();
     }

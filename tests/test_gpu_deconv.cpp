@@ -1,6 +1,9 @@
-// GPU restoration (Richardson-Lucy, Tikhonov) against the CPU path, and restoration + LCT
-// through both backends. Tolerances (float32 on the device, double on the host):
-//   restored cubes within relative L2 1e-4, the same per-pixel state and background;
+// GPU restoration (SBL, Richardson-Lucy, Tikhonov) against the CPU path, and restoration +
+// LCT through both backends. Tolerances (float32 on the device, double on the host;
+// algorithms.md §5):
+//   SBL per pixel: the same state (empty / converged / at the cap / fallback), the same peak
+//   bin, the peak amplitude within 1e-2 relative (5e-2 for pixels at the iteration cap);
+//   RL and Tikhonov: restored cubes within relative L2 1e-4, the same state and background;
 //   restored-LCT front views of the two backends: SSIM >= 0.999.
 #include <algorithm>
 
@@ -15,6 +18,37 @@
 
 namespace nlos {
 namespace {
+
+struct Compared {
+  int pixels = 0, same_state = 0, same_peak = 0, close_amplitude = 0;
+};
+
+// Peak amplitudes: within 1e-2 relative where SBL converged (or did not run); pixels that
+// reached the iteration cap carry float32-vs-double drift of up to a few per cent after 100
+// iterations (algorithms.md §5) and are held to 5e-2.
+double amplitude_tolerance(PixelState cpu_state) { return cpu_state == PixelState::NotConverged ? 5e-2 : 1e-2; }
+
+// Per-pixel comparison of two restorations of one cube, over their windows.
+Compared compare_restorations(const RestorationResult& cpu, const RestorationResult& gpu) {
+  Compared c;
+  const TransientCube& a = cpu.cube;
+  const TransientCube& b = gpu.cube;
+  for (std::size_t p = 0; p < cpu.pixels.size(); ++p) {
+    ++c.pixels;
+    c.same_state += cpu.pixels[p].state == gpu.pixels[p].state;
+    for (const TemporalWindow& w : cpu.windows) {
+      const float* ta = a.counts.data() + p * a.nt + w.start;
+      const float* tb = b.counts.data() + p * b.nt + w.start;
+      const int pa = static_cast<int>(std::max_element(ta, ta + w.length) - ta);
+      const int pb = static_cast<int>(std::max_element(tb, tb + w.length) - tb);
+      c.same_peak += pa == pb;
+      const double amp = std::max<double>(ta[pa], 1e-12);
+      c.close_amplitude += std::abs(tb[pb] - ta[pa]) <= amplitude_tolerance(cpu.pixels[p].state) * amp ||
+                           (ta[pa] == 0 && tb[pb] == 0);
+    }
+  }
+  return c;
+}
 
 SimulatedCapture letter_capture(const std::string& irf, int grid, std::uint64_t seed) {
   SimulationSettings s = paper_letter_settings();
@@ -33,6 +67,42 @@ class GpuRestore : public test::GpuTest {
     return gpu().restore(cube, r, nullptr);
   }
 };
+
+TEST_F(GpuRestore, SblMatchesTheCpuPixelByPixelBehindABroadIrf) {  // 300 ps: a 19-bin FWHM
+  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  const RestorationResult gpu_result = on_gpu(sim.noisy, sim.irf, s);
+  ASSERT_EQ(gpu_result.windows.size(), cpu.windows.size());
+  const Compared c = compare_restorations(cpu, gpu_result);
+  EXPECT_EQ(c.same_state, c.pixels);
+  EXPECT_EQ(c.same_peak, c.pixels);
+  EXPECT_EQ(c.close_amplitude, c.pixels);
+  EXPECT_EQ(gpu_result.empty, cpu.empty);
+  EXPECT_EQ(gpu_result.converged, cpu.converged);
+  EXPECT_GT(cpu.converged + cpu.not_converged, c.pixels / 4) << "the scene must give SBL work to do";
+  EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+}
+
+TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  sim_settings.scan.n = 12;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+  for (SblUpdate update : {SblUpdate::Mm, SblUpdate::MacKay, SblUpdate::Em}) {
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.update = update;
+    s.sbl.max_iterations = 40;
+    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s));
+    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+    EXPECT_EQ(c.same_state, c.pixels) << sbl_update_name(update);
+    EXPECT_EQ(c.same_peak, c.pixels) << sbl_update_name(update);
+    EXPECT_EQ(c.close_amplitude, c.pixels) << sbl_update_name(update);
+  }
+}
 
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {
   const SimulatedCapture sim = letter_capture("gauss:500", 12, 5);
@@ -70,8 +140,7 @@ TEST_F(GpuRestore, SeveralWindowsAndABackgroundAreHandledLikeTheCpu) {
   }
 }
 
-// Tikhonov-LCT of the measured data_s_u through both backends, and SBL (no device twin yet)
-// named in the report as restored on the CPU.
+// Tikhonov-LCT of the measured data_s_u through both backends.
 class GpuRestoredLct : public test::GpuTest {};
 
 TEST_F(GpuRestoredLct, FrontViewsOfBothBackendsAgreeOnMeasuredData) {
@@ -89,10 +158,30 @@ TEST_F(GpuRestoredLct, FrontViewsOfBothBackendsAgreeOnMeasuredData) {
   EXPECT_LE(relative_l2(g.data, std::vector<double>(cpu.data.begin(), cpu.data.end())), 1e-4);
   EXPECT_NE(gpu_report.dump().find("deconvolution.tikhonov"), std::string::npos) << "device time of the restoration";
 
+}
+
+// SBL-LCT through both backends on a simulated letter behind the measured IRF: the front
+// views agree, and the device ran restoration and LCT in one submission.
+TEST_F(GpuRestoredLct, SblLctFrontViewsOfBothBackendsAgree) {
+  const std::string dir = test::scratch_dir("gpu_sbl_lct");
+  const auto sim = test::run_nlos({"simulate", "--scene", "letter:F,depth=0.6,size=0.5", "--grid", "16", "--photons",
+                                   "2e5", "--seed", "4", "--out", dir + "/f.mat"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  ReconstructionJob job;
+  job.input = dir + "/f.mat";
+  job.diffuse = true;
   job.deconv.settings.method = DeconvMethod::Sbl;
-  job.deconv.settings.sbl.max_iterations = 5;
-  reconstruct_volume(job, nullptr, &gpu_report, nullptr);
-  EXPECT_NE(gpu_report.dump().find("deconvolution_on_cpu"), std::string::npos);
+  Json cpu_report, gpu_report;
+  const Volume cpu = reconstruct_volume(job, nullptr, &cpu_report, nullptr);
+  job.backend = &gpu();
+  const Volume g = reconstruct_volume(job, nullptr, &gpu_report, nullptr);
+  const std::vector<double> a = max_over_depth(cpu), b = max_over_depth(g);
+  const ImageMetrics m = image_metrics(b, &a, cpu.nx, cpu.ny);
+  EXPECT_GE(*m.ssim, 0.999);
+  const std::string text = gpu_report.dump();
+  EXPECT_EQ(text.find("deconvolution_on_cpu"), std::string::npos) << text;
+  EXPECT_NE(text.find("deconvolution.sbl"), std::string::npos);
+  EXPECT_NE(text.find("lct.fft_forward"), std::string::npos);
 }
 
 }  // namespace

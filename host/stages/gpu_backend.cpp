@@ -96,12 +96,19 @@ GpuFkMigration& GpuBackend::prepared_fk(const ConfocalGeometry& g, StageTimes* t
   return *fk_;
 }
 
-GpuRestoration& GpuBackend::prepared_restoration(const TransientCube& cube, const RestorationRequest& r,
+GpuRestoration* GpuBackend::prepared_restoration(const TransientCube& cube, const RestorationRequest& r,
                                                  StageTimes* times) {
+  if (r.settings->method == DeconvMethod::Sbl && ctx_->info().type == "cpu" && !force_device_sbl_) {
+    cpu_restoration_ = "SBL on a CPU Vulkan device (" + ctx_->info().name +
+                       ") is slower than the CPU path (--device-sbl forces it)";
+    return nullptr;
+  }
   if (!restoration_) restoration_ = std::make_unique<GpuRestoration>(*ctx_);
   ScopedStage s(times, "deconvolution.prepare");
-  restoration_->prepare(cube, r.first_valid_bin, *r.irf, *r.settings);
-  return *restoration_;
+  std::string why;
+  if (restoration_->prepare(cube, r.first_valid_bin, *r.irf, *r.settings, &why)) return restoration_.get();
+  cpu_restoration_ = why;
+  return nullptr;
 }
 
 Volume GpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) {
@@ -116,18 +123,18 @@ Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationReque
                                RestorationResult* restoration, bool lct_method, const LctSettings& settings,
                                StageTimes* times) {
   const ConfocalGeometry g = ConfocalGeometry::of(cube, lct_method ? "LCT" : "f-k");
-  if (request && !GpuRestoration::supports(request->settings->method)) {
-    // No device twin for this method: restore on the CPU, reconstruct on the device.
-    cpu_restoration_ = deconv_method_name(request->settings->method);
+  cpu_restoration_.clear();
+  GpuRestoration* restore = request ? prepared_restoration(cube, *request, times) : nullptr;
+  if (request && !restore) {
+    // This device cannot run the method on this problem: restore on the CPU, reconstruct here.
+    const std::string why = cpu_restoration_;
     RestorationResult r = CpuBackend().restore(cube, *request, times);
     Volume v = reconstruct(r.cube, nullptr, nullptr, lct_method, settings, times);
-    cpu_restoration_ = deconv_method_name(request->settings->method);
+    cpu_restoration_ = why;
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
     return v;
   }
-  cpu_restoration_.clear();
-  GpuRestoration* restore = request ? &prepared_restoration(cube, *request, times) : nullptr;
   GpuLightConeTransform* lct_stage = lct_method ? &prepared_lct(g, settings, times) : nullptr;
   GpuFkMigration* fk_stage = lct_method ? nullptr : &prepared_fk(g, times);
   last_method_ = lct_method ? "lct" : "fk";
@@ -156,13 +163,13 @@ Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationReque
 }
 
 RestorationResult GpuBackend::restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) {
-  if (!GpuRestoration::supports(request.settings->method)) {
-    cpu_restoration_ = deconv_method_name(request.settings->method);
+  cpu_restoration_.clear();
+  GpuRestoration* prepared = prepared_restoration(cube, request, times);
+  if (!prepared) {
     device_times_.clear();
     return CpuBackend().restore(cube, request, times);
   }
-  cpu_restoration_.clear();
-  GpuRestoration& stage = prepared_restoration(cube, request, times);
+  GpuRestoration& stage = *prepared;
   DeviceBuffer in(*ctx_, cube.counts.size() * sizeof(float), "the capture cube");
   DeviceBuffer out(*ctx_, cube.counts.size() * sizeof(float), "the restored cube");
   {
@@ -217,8 +224,7 @@ Json GpuBackend::report() const {
   }
   if (!d.timestamps) j["note"] = "the device has no timestamp queries: no device stage times";
   if (!cpu_restoration_.empty())
-    j["deconvolution_on_cpu"] = cpu_restoration_ + " has no device implementation yet: it ran on the CPU and its "
-                                "result was uploaded (one host round trip)";
+    j["deconvolution_on_cpu"] = cpu_restoration_ + ": it ran on the CPU and its result was uploaded (one host round trip)";
   return j;
 }
 

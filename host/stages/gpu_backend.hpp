@@ -23,6 +23,11 @@ class GpuRestoration;
 class GpuBackend : public ReconstructionBackend {
  public:
   explicit GpuBackend(const ContextOptions& options = {});
+
+  // SBL's device twin synchronises its work group at every step of the banded Cholesky; on a
+  // CPU Vulkan device (lavapipe) that makes it several times slower than the CPU path
+  // (data_s_u: 248 s against 37.5 s on 2 cores), so there SBL runs on the CPU unless forced.
+  void force_device_sbl(bool force) { force_device_sbl_ = force; }
   ~GpuBackend() override;
 
   std::string name() const override { return "gpu"; }
@@ -41,7 +46,8 @@ class GpuBackend : public ReconstructionBackend {
  private:
   GpuLightConeTransform& prepared_lct(const ConfocalGeometry& g, const LctSettings& settings, StageTimes* times);
   GpuFkMigration& prepared_fk(const ConfocalGeometry& g, StageTimes* times);
-  GpuRestoration& prepared_restoration(const TransientCube& cube, const RestorationRequest& request, StageTimes* times);
+  // Null when the device cannot run this restoration (the reason goes to cpu_restoration_).
+  GpuRestoration* prepared_restoration(const TransientCube& cube, const RestorationRequest& request, StageTimes* times);
 
   std::unique_ptr<VulkanContext> ctx_;
   std::unique_ptr<GpuLightConeTransform> lct_;
@@ -50,7 +56,8 @@ class GpuBackend : public ReconstructionBackend {
   std::unique_ptr<GpuRestoration> restoration_;
   std::vector<std::pair<std::string, double>> device_times_;
   std::string last_method_;
-  std::string cpu_restoration_;  // a method restored on the CPU in the last run, if any
+  bool force_device_sbl_ = false;
+  std::string cpu_restoration_;  // why the last run restored on the CPU, if it did
 };
 
 }  // namespace nlos::gpu

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "context.hpp"
+#include "deconv/convolution_model.hpp"
 #include "push_constants.hpp"
 #include "stages/kernels.hpp"
 #include "vk_error.hpp"
@@ -35,28 +36,72 @@ std::vector<float> tikhonov_response(const PreparedIrf& irf, int window_bins, do
   return out;
 }
 
+constexpr std::size_t kSblScalars = 16;  // sbl_common.glsl: kScalars
+// Threads per pixel. Most of an SBL iteration is sequential over the active bins with the
+// band's p rows in parallel, and every step ends in a work-group barrier: the smallest power
+// of two in [32, 128] that covers the band (32 for measured SPAD IRFs of a few bins) keeps
+// barriers cheap (on lavapipe a barrier switches between all the group's SIMD fibres).
+std::uint32_t sbl_workgroup(int band) {
+  std::uint32_t wg = 32;
+  while (wg < 128 && wg < static_cast<std::uint32_t>(band + 1)) wg *= 2;
+  return wg;
+}
+
+// Upper bounds of the loop iterations one thread runs in sbl_posterior and sbl_update for a
+// window of t bins, band p and work groups of wg threads (every loop counted, as lavapipe's
+// limiter counts them).
+std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg) {
+  const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
+  const std::size_t pairs = (p * (p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
+  const std::size_t posterior = per * (p + 1) + t * (pairs + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg;
+  const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1);
+  return std::max(posterior, update);
+}
+constexpr std::size_t kLavapipeLoopLimit = 65535;
+
 }  // namespace
 
 struct GpuRestoration::WindowTables {
   DeviceBuffer tau;     // pixels x T: background-subtracted window
-  DeviceBuffer work;    // Richardson-Lucy: y and ratio, pixels x 2T
-  DeviceBuffer filter;  // Tikhonov: the filter's impulse response
+  DeviceBuffer work;    // Richardson-Lucy: y and ratio, pixels x 2T; SBL: per-pixel scratch of a batch
+  DeviceBuffer filter;  // Tikhonov: the filter's impulse response; SBL: the K^T K band
   int filter_length = 0;
+  int band = 0;                 // SBL: half-bandwidth p
+  std::uint32_t workgroup = 32; // SBL: threads per pixel
+  std::size_t sbl_stride = 0;   // SBL: scratch floats per pixel
+  std::size_t sbl_batch = 0;    // SBL: pixels per dispatch sequence
 };
 
-bool GpuRestoration::supports(DeconvMethod m) { return m == DeconvMethod::RichardsonLucy || m == DeconvMethod::Tikhonov; }
+struct GpuRestoration::SblKernels {
+  std::uint32_t workgroup;
+  ComputeKernel init, posterior, update, finish;
+  SblKernels(VulkanContext& ctx, std::uint32_t wg)
+      : workgroup(wg),
+        init(make_kernel(ctx, Shader::SblInit, 6, sizeof(shaders::RestorationPush), wg)),
+        posterior(make_kernel(ctx, Shader::SblPosterior, 6, sizeof(shaders::RestorationPush), wg)),
+        update(make_kernel(ctx, Shader::SblUpdate, 6, sizeof(shaders::RestorationPush), wg)),
+        finish(make_kernel(ctx, Shader::SblFinish, 6, sizeof(shaders::RestorationPush), wg)) {}
+};
+
+GpuRestoration::SblKernels& GpuRestoration::sbl_kernels(std::uint32_t wg) {
+  for (auto& k : sbl_)
+    if (k->workgroup == wg) return *k;
+  sbl_.push_back(std::make_unique<SblKernels>(ctx_, wg));
+  return *sbl_.back();
+}
 
 GpuRestoration::GpuRestoration(VulkanContext& ctx)
     : ctx_(ctx),
       facts_(make_kernel(ctx, Shader::RestoreFacts, 4, sizeof(shaders::RestorationPush))),
+
       rl_(make_kernel(ctx, Shader::RlDeconvolve, 5, sizeof(shaders::RestorationPush))),
       tikhonov_(make_kernel(ctx, Shader::TikhonovDeconvolve, 4, sizeof(shaders::RestorationPush))) {}
 
 GpuRestoration::~GpuRestoration() = default;
 
-void GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
-                             const RestorationSettings& s) {
-  if (!supports(s.method)) throw DeviceError(std::string("no GPU restoration for ") + deconv_method_name(s.method));
+bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
+                             const RestorationSettings& s, std::string* why_not) {
+  if (s.method == DeconvMethod::None) throw DeviceError("GPU restoration prepared without a method");
   settings_ = s;
   irf_ = irf;
   nt_ = cube.nt;
@@ -69,6 +114,17 @@ void GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
                        " is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
   background_ = background_bins(windows_, first_valid_bin, cube.nt);
   if (!background_.valid) notes_.push_back("no room outside the windows to measure background: taken as 0");
+  const bool lavapipe = ctx_.info().name.find("llvmpipe") != std::string::npos;
+  if (s.method == DeconvMethod::Sbl && lavapipe)
+    for (const TemporalWindow& w : windows_) {
+      const int p = std::min(irf.length() - 1, w.length - 1);
+      if (sbl_loop_budget(w.length, p, sbl_workgroup(p)) > kLavapipeLoopLimit) {
+        if (why_not)
+          *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
+                     "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
+        return false;
+      }
+    }
 
   std::vector<float> h(irf.h.begin(), irf.h.end());
   irf_buffer_ = DeviceBuffer(ctx_, h.size() * 4, "the IRF");
@@ -84,10 +140,26 @@ void GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     t->work = DeviceBuffer(ctx_, s.method == DeconvMethod::RichardsonLucy ? window_floats * 8 : 4, "the deconvolution work");
     std::vector<float> filter(1, 0.0f);
     if (s.method == DeconvMethod::Tikhonov) filter = tikhonov_response(irf, w.length, s.tikhonov.lambda, &t->filter_length);
-    t->filter = DeviceBuffer(ctx_, filter.size() * 4, "the Tikhonov filter");
+    if (s.method == DeconvMethod::Sbl) {
+      const ConvolutionModel model(irf, w.length);
+      t->band = std::min(irf.length() - 1, w.length - 1);
+      t->workgroup = sbl_workgroup(t->band);
+      sbl_kernels(t->workgroup);  // built here, not while recording
+      filter.assign(static_cast<std::size_t>(w.length) * (t->band + 1), 0.0f);
+      for (int i = 0; i < w.length; ++i)
+        for (int d = 0; d <= t->band && i + d < w.length; ++d)
+          filter[static_cast<std::size_t>(i) * (t->band + 1) + d] = static_cast<float>(model.gram()(i, i + d));
+      t->sbl_stride = kSblScalars + 7 * static_cast<std::size_t>(w.length) +
+                      2 * static_cast<std::size_t>(w.length) * (t->band + 1);
+      t->sbl_batch = std::min(pixels_, std::max<std::size_t>(1, ctx_.binding_limit() / (t->sbl_stride * 4)));
+      t->work = DeviceBuffer(ctx_, t->sbl_batch * t->sbl_stride * 4, "the SBL scratch");
+    }
+    check_bindable(ctx_, filter.size() * 4, "the deconvolution table");
+    t->filter = DeviceBuffer(ctx_, filter.size() * 4, "a deconvolution table");
     t->filter.upload(filter.data(), filter.size() * 4);
     tables_.push_back(std::move(t));
   }
+  return true;
 }
 
 void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& restored) {
@@ -115,7 +187,36 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     rec.dispatch_items(facts_, facts, p, pixels_);
     rec.barrier();
     const std::size_t bins = pixels_ * static_cast<std::size_t>(w.length);
-    if (settings_.method == DeconvMethod::Tikhonov) {
+    if (settings_.method == DeconvMethod::Sbl) {
+      SblKernels& kernels = sbl_kernels(t.workgroup);
+      const KernelBindings& b = rec.hold(std::make_unique<KernelBindings>(
+          ctx_, kernels.init,
+          std::vector<BufferRange>{{&t.tau}, {&restored}, {&irf_buffer_}, {&t.filter}, {&t.work}, {&status_}}));
+      p.band = static_cast<std::uint32_t>(t.band);
+      p.stride = static_cast<std::uint32_t>(t.sbl_stride);
+      p.update = settings_.sbl.update == SblUpdate::Mm ? 0 : settings_.sbl.update == SblUpdate::MacKay ? 1 : 2;
+      p.learned_noise = settings_.sbl.noise == NoiseModel::Learned ? 1 : 0;
+      p.max_iterations = static_cast<std::uint32_t>(settings_.sbl.max_iterations);
+      p.tolerance = static_cast<float>(settings_.sbl.tolerance);
+      p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
+      p.coupling = static_cast<float>(settings_.sbl.coupling);
+      p.noise_floor = static_cast<float>(settings_.sbl.noise_floor);
+      for (std::size_t first = 0; first < pixels_; first += t.sbl_batch) {
+        p.pixel_offset = static_cast<std::uint32_t>(first);
+        p.pixel_count = static_cast<std::uint32_t>(std::min(t.sbl_batch, pixels_ - first));
+        rec.dispatch_groups(kernels.init, b, p, p.pixel_count);
+        rec.barrier();
+        for (int it = 1; it <= settings_.sbl.max_iterations; ++it) {
+          p.param = static_cast<float>(it);
+          rec.dispatch_groups(kernels.posterior, b, p, p.pixel_count);
+          rec.barrier();
+          rec.dispatch_groups(kernels.update, b, p, p.pixel_count);
+          rec.barrier();
+        }
+        rec.dispatch_groups(kernels.finish, b, p, p.pixel_count);
+        rec.barrier();  // the next batch reuses the scratch
+      }
+    } else if (settings_.method == DeconvMethod::Tikhonov) {
       const KernelBindings& b = rec.hold(std::make_unique<KernelBindings>(
           ctx_, tikhonov_, std::vector<BufferRange>{{&t.tau}, {&restored}, {&t.filter}, {&status_}}));
       rec.dispatch_items(tikhonov_, b, p, bins);
@@ -153,7 +254,8 @@ RestorationResult GpuRestoration::collect(double seconds) const {
     std::memcpy(&f, &bits, 4);
     return f;
   };
-  const int iterations = settings_.method == DeconvMethod::RichardsonLucy ? settings_.rl.iterations : 0;
+  const bool sbl = settings_.method == DeconvMethod::Sbl;
+  const int rl_iterations = settings_.method == DeconvMethod::RichardsonLucy ? settings_.rl.iterations : 0;
   for (std::size_t p = 0; p < pixels_; ++p) {
     PixelRestoration& st = r.pixels[p];
     double strongest = -1;
@@ -161,7 +263,9 @@ RestorationResult GpuRestoration::collect(double seconds) const {
       const std::uint32_t* w = words.data() + (k * pixels_ + p) * shaders::kRestorationStatusWords;
       st.background = as_float(w[4]);
       const auto state = static_cast<PixelState>(w[0]);
-      add_window_status(st, state, state == PixelState::Empty ? 0 : iterations, 0, 0.0f, as_float(w[5]), strongest);
+      const int iterations = sbl ? static_cast<int>(w[1]) : state == PixelState::Empty ? 0 : rl_iterations;
+      add_window_status(st, state, iterations, sbl ? static_cast<int>(w[2]) : 0, sbl ? as_float(w[3]) : 0.0f,
+                        as_float(w[5]), strongest);
     }
   }
   summarise_restoration(r, seconds, 1.0);

@@ -1,13 +1,16 @@
-// Transient restoration on the device: the GPU twin of engine/deconv/restoration.cpp for
-// Richardson-Lucy and Tikhonov. Windows, the background range and the per-window tables (the
-// Wiener filter's impulse response) are prepared on the host from the IRF and the cube's
-// temporal profile; then restore_facts.comp (one invocation per pixel) gates, removes the
-// background and tests for an empty window, and the method's kernels (one invocation per
-// pixel and bin) deconvolve straight into a device cube that the reconstruction reads next,
-// in the same submission. collect() reads back only the small per-pixel status and folds it
-// exactly as the CPU path does.
+// Transient restoration on the device: the GPU twin of engine/deconv/restoration.cpp.
+// Windows, the background range and the per-window tables (the K^T K band for SBL, the
+// Wiener filter's impulse response for Tikhonov) are prepared on the host from the IRF and the
+// cube's temporal profile; then restore_facts.comp (one invocation per pixel) gates, removes
+// the background and tests for an empty window, and the method's kernels deconvolve straight
+// into a device cube that the reconstruction reads next, in the same submission:
+//   SBL: one work group per pixel (sbl_init, then per iteration sbl_posterior + sbl_update,
+//        then sbl_finish), pixels in batches whose scratch fits one binding;
+//   Richardson-Lucy, Tikhonov: one invocation per pixel and bin.
+// collect() reads back only the small per-pixel status and folds it as the CPU path does.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -24,11 +27,11 @@ class GpuRestoration {
   explicit GpuRestoration(VulkanContext& ctx);
   ~GpuRestoration();
 
-  // The methods with a device implementation.
-  static bool supports(DeconvMethod method);
-
   // Everything that depends on the cube's shape, its echoes and the settings, not its values.
-  void prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf, const RestorationSettings& s);
+  // False (with the reason) when this device cannot run it: SBL on lavapipe whose window and
+  // IRF band would exceed the 65535 loop iterations an invocation may run there.
+  bool prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf, const RestorationSettings& s,
+               std::string* why_not = nullptr);
   // cube, restored: n*n*nt floats (TransientCube::counts layout); restored is zeroed first.
   void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& restored);
   // After the submission: per-pixel status, windows, notes and summary (result.cube empty).
@@ -37,7 +40,11 @@ class GpuRestoration {
  private:
   struct WindowTables;
   VulkanContext& ctx_;
+  struct SblKernels;
+  // SBL's kernels for a work-group size (the band's rows are spread over the threads).
+  SblKernels& sbl_kernels(std::uint32_t workgroup_size);
   ComputeKernel facts_, rl_, tikhonov_;
+  std::vector<std::unique_ptr<SblKernels>> sbl_;
   RestorationSettings settings_;
   PreparedIrf irf_;
   std::vector<TemporalWindow> windows_;

@@ -10,8 +10,10 @@ namespace nlos::gpu {
 // capped by the device's limit.
 std::uint32_t default_workgroup_size(const VulkanContext& ctx);
 
-inline ComputeKernel make_kernel(VulkanContext& ctx, shaders::Shader s, int storage_buffers, std::size_t push_bytes) {
-  return ComputeKernel(ctx, shaders::name(s), shaders::spirv(s), storage_buffers, push_bytes, default_workgroup_size(ctx));
+inline ComputeKernel make_kernel(VulkanContext& ctx, shaders::Shader s, int storage_buffers, std::size_t push_bytes,
+                                 std::uint32_t workgroup_size = 0) {
+  return ComputeKernel(ctx, shaders::name(s), shaders::spirv(s), storage_buffers, push_bytes,
+                       workgroup_size ? workgroup_size : default_workgroup_size(ctx));
 }
 
 }  // namespace nlos::gpu

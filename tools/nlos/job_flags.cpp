@@ -61,6 +61,7 @@ std::vector<FlagSpec> backend_flag_specs() {
   return {
       {"backend", "gpu|cpu", "where LCT / f-k run: the Vulkan engine or the CPU reference (default gpu if a Vulkan device exists)"},
       {"device", "INDEX|NAME", "Vulkan device: index or part of the name in `nlos devices` (default: $NLOS_DEVICE, else discrete > integrated > cpu)"},
+      {"device-sbl", "", "run SBL on the Vulkan device even when it is a CPU device (lavapipe), where the CPU path is faster"},
   };
 }
 
@@ -70,12 +71,15 @@ std::unique_ptr<ReconstructionBackend> make_backend(const Arguments& a) {
     throw InputError("--backend must be gpu or cpu, got '" + *backend + "'");
   if (backend && *backend == "cpu") {
     if (a.text("device")) throw InputError("--device chooses a Vulkan device and needs --backend gpu");
+    if (a.flag("device-sbl")) throw InputError("--device-sbl needs --backend gpu");
     return nullptr;
   }
   gpu::ContextOptions options;
   options.device_selector = a.text("device").value_or("");
   try {
-    return std::make_unique<gpu::GpuBackend>(options);
+    auto gpu = std::make_unique<gpu::GpuBackend>(options);
+    gpu->force_device_sbl(a.flag("device-sbl"));
+    return gpu;
   } catch (const gpu::DeviceError& e) {
     if (backend) throw InputError(std::string("--backend gpu: ") + e.what());
     std::cerr << "nlos: notice: no usable Vulkan device (" << e.what() << "); using the CPU backend\n";

@@ -1,0 +1,85 @@
+// Shared by the SBL kernels (sbl_init, sbl_posterior, sbl_update, sbl_finish): one work group
+// per pixel, its threads sharing the pixel's work, its state in the scratch buffer between
+// dispatches. The algorithm is engine/deconv/sbl.cpp's (scaled form, active set, coupled
+// prior), in float32. lavapipe ends an invocation after 65535 loop iterations in total, so an
+// SBL iteration is two dispatches and the host checks the per-thread loop budget of both
+// against the window and the IRF band before choosing this path.
+#include "common.glsl"
+
+layout(std430, binding = 0) readonly buffer Tau { float tau_in[]; };    // pixels x T, counts - background
+layout(std430, binding = 1) buffer Restored { float restored[]; };
+layout(std430, binding = 2) readonly buffer Irf { float irf[]; };
+layout(std430, binding = 3) readonly buffer Gram { float gram_band[]; };  // row i: (K^T K)(i, i+d), d = 0..p
+layout(std430, binding = 4) coherent buffer Scratch { float scratch[]; };
+layout(std430, binding = 5) buffer Status { uint status[]; };
+
+#include "restoration_push.glsl"
+#include "restoration_common.glsl"
+
+// Per-pixel scratch: a block of scalars, then the arrays (offsets in floats from `base`).
+const uint kM = 0u, kSigma2 = 1u, kFloor = 2u, kTauNorm2 = 3u, kScale = 4u, kIterations = 5u, kState = 6u,
+           kHaveMu = 7u, kNoiseVariance = 8u, kScalars = 16u;
+// States in the scalar block: the restoration states, plus running.
+const uint kRunning = 100u;
+
+uint T, P, base, tid, pixel, local_pixel;
+#define SCALAR(k) scratch[base + (k)]
+#define TAU(i) scratch[base + kScalars + (i)]
+#define KT(i) scratch[base + kScalars + T + (i)]
+#define GAMMA(i) scratch[base + kScalars + 2u * T + (i)]
+#define MU(i) scratch[base + kScalars + 3u * T + (i)]
+#define MU_PREV(i) scratch[base + kScalars + 4u * T + (i)]
+#define ACTIVE(a) scratch[base + kScalars + 5u * T + (a)]
+#define WORK(a) scratch[base + kScalars + 6u * T + (a)]
+#define LB(r, d) scratch[base + kScalars + 7u * T + (r) * (P + 1u) + (d)]
+#define ZB(r, d) scratch[base + kScalars + 7u * T + T * (P + 1u) + (r) * (P + 1u) + (d)]
+#define ACTIVE_BIN(a) uint(ACTIVE(a))
+
+shared float reduction[gl_WorkGroupSize.x];
+
+// Buffer writes of this work group made visible to all its threads.
+void sync() {
+  memoryBarrierBuffer();
+  memoryBarrierShared();
+  barrier();
+}
+
+float reduce_sum(float v) {
+  reduction[tid] = v;
+  barrier();
+  for (uint s = gl_WorkGroupSize.x / 2u; s > 0u; s >>= 1u) {
+    if (tid < s) reduction[tid] += reduction[tid + s];
+    barrier();
+  }
+  const float r = reduction[0];
+  barrier();
+  return r;
+}
+
+float reduce_max(float v) {
+  reduction[tid] = v;
+  barrier();
+  for (uint s = gl_WorkGroupSize.x / 2u; s > 0u; s >>= 1u) {
+    if (tid < s) reduction[tid] = max(reduction[tid], reduction[tid + s]);
+    barrier();
+  }
+  const float r = reduction[0];
+  barrier();
+  return r;
+}
+
+float gram(uint i, uint j) {  // i <= j, j - i <= p
+  return gram_band[i * (pc.band + 1u) + (j - i)];
+}
+
+// Sets the globals for this work group; false when its pixel is outside the batch.
+bool enter() {
+  local_pixel = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
+  tid = gl_LocalInvocationID.x;
+  if (local_pixel >= pc.pixel_count) return false;
+  pixel = pc.pixel_offset + local_pixel;
+  T = pc.window_bins;
+  P = pc.band;
+  base = local_pixel * pc.stride;
+  return true;
+}

@@ -1,0 +1,74 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// SBL step 1 (once per pixel and window): scale to the window's largest count, K^T tau, the
+// noise variance and its floor, and the matched-filter start (bins that correlate
+// positively with the IRF, with the squared amplitude of a lone return as prior variance).
+#include "sbl_common.glsl"
+
+void main() {
+  if (!enter()) return;
+  const uint s = status_index(pixel);
+  const bool empty = status[s] == kEmpty;
+  const float noise_variance = uintBitsToFloat(status[s + 3u]);
+  float local_max = 0.0;
+  for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+    const float v = tau_in[pixel * T + i];
+    TAU(i) = v;
+    local_max = max(local_max, abs(v));
+    MU(i) = 0.0;
+    MU_PREV(i) = 0.0;
+    GAMMA(i) = 0.0;
+  }
+  const float scale = reduce_max(local_max);
+  if (empty || !(scale > 0.0) || isinf(scale)) {
+    if (tid == 0u) {
+      SCALAR(kState) = float(empty ? kEmpty : kConverged);
+      SCALAR(kSigma2) = noise_variance;
+      SCALAR(kScale) = 0.0;
+      SCALAR(kHaveMu) = 0.0;
+      SCALAR(kIterations) = 0.0;
+      SCALAR(kM) = 0.0;
+    }
+    return;
+  }
+  sync();
+  float sum = 0.0, sum2 = 0.0;
+  for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+    const float v = TAU(i) / scale;
+    TAU(i) = v;
+    sum += v;
+    sum2 += v * v;
+  }
+  const float tau_norm2 = reduce_sum(sum2);
+  const float mean = reduce_sum(sum) / float(T);
+  sync();
+  float dev = 0.0;
+  for (uint i = tid; i < T; i += gl_WorkGroupSize.x) dev += (TAU(i) - mean) * (TAU(i) - mean);
+  const float var_tau = max(reduce_sum(dev) / float(T), 1e-30);
+  const float floor_value = pc.noise_floor * max(var_tau, 1.0);
+  const int L = int(pc.irf_length), o = int(pc.irf_origin);
+  for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
+    const int i = int(ui);
+    float acc = 0.0;
+    const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
+    for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * TAU(uint(i + k - o));
+    KT(ui) = acc;
+    const float d = gram(ui, ui);
+    GAMMA(ui) = acc > 0.0 && d > 0.0 ? (acc / d) * (acc / d) : 0.0;
+  }
+  sync();
+  if (tid == 0u) {
+    uint m = 0u;
+    for (uint i = 0u; i < T; ++i)
+      if (GAMMA(i) > 0.0) { ACTIVE(m) = float(i); ++m; }
+    SCALAR(kM) = float(m);
+    SCALAR(kSigma2) = max(noise_variance / (scale * scale), floor_value);
+    SCALAR(kFloor) = floor_value;
+    SCALAR(kTauNorm2) = tau_norm2;
+    SCALAR(kScale) = scale;
+    SCALAR(kIterations) = 0.0;
+    SCALAR(kHaveMu) = 0.0;
+    SCALAR(kNoiseVariance) = noise_variance;
+    SCALAR(kState) = float(m > 0u ? kRunning : kConverged);
+  }
+}

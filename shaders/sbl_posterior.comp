@@ -1,0 +1,103 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// SBL iteration, first half: B = I + G K^T K G / sigma^2 on the active set (banded, half-
+// bandwidth p), its banded Cholesky (right-looking, the trailing triangle updated by all
+// threads), mu = G B^-1 G K^T tau / sigma^2 by forward and backward substitution, and the
+// convergence test on the change of mu. pc.param: the iteration number (1-based).
+#include "sbl_common.glsl"
+
+shared bool failed;
+
+void main() {
+  if (!enter()) return;
+  if (uint(SCALAR(kState)) != kRunning) return;  // converged pixels stop working
+  const uint m = uint(SCALAR(kM));
+  const float sigma2 = SCALAR(kSigma2);
+  const uint iteration = uint(pc.param);
+  if (tid == 0u) { SCALAR(kIterations) = float(iteration); failed = false; }
+  // Assemble the band: LB(r, d) = B(r, r - d).
+  for (uint r = tid; r < m; r += gl_WorkGroupSize.x) {
+    const uint br = ACTIVE_BIN(r);
+    const float gr = sqrt(GAMMA(br));
+    for (uint d = 0u; d <= P; ++d) {
+      float v = 0.0;
+      if (d <= r) {
+        const uint bc = ACTIVE_BIN(r - d);
+        if (br - bc <= P) v = gr * sqrt(GAMMA(bc)) * gram(bc, br) / sigma2;
+      }
+      LB(r, d) = v + (d == 0u ? 1.0 : 0.0);
+    }
+  }
+  sync();
+  // Right-looking banded Cholesky.
+  for (uint j = 0u; j < m; ++j) {
+    if (tid == 0u) {
+      const float d = LB(j, 0u);
+      if (!(d > 0.0) || isinf(d)) failed = true;
+      else LB(j, 0u) = sqrt(d);
+    }
+    sync();
+    if (failed) break;
+    const uint q = min(P, m - 1u - j);
+    const float ljj = LB(j, 0u);
+    for (uint u = tid + 1u; u <= q; u += gl_WorkGroupSize.x) LB(j + u, u) /= ljj;
+    sync();
+    // Trailing triangle: pairs (u, v), 1 <= v <= u <= q, numbered u (u - 1) / 2 + v - 1.
+    const uint pairs = q * (q + 1u) / 2u;
+    for (uint idx = tid; idx < pairs; idx += gl_WorkGroupSize.x) {
+      uint u = uint((1.0 + sqrt(1.0 + 8.0 * float(idx))) * 0.5);
+      if (u * (u - 1u) / 2u > idx) --u;
+      if ((u + 1u) * u / 2u <= idx) ++u;
+      const uint v = idx - u * (u - 1u) / 2u + 1u;
+      LB(j + u, u - v) -= LB(j + u, u) * LB(j + v, v);
+    }
+    sync();
+  }
+  if (failed) {
+    if (tid == 0u) SCALAR(kState) = float(kFallback);
+    return;
+  }
+  // Forward substitution L w = g K^T tau / sigma^2 (column by column).
+  for (uint a = tid; a < m; a += gl_WorkGroupSize.x) WORK(a) = sqrt(GAMMA(ACTIVE_BIN(a))) * KT(ACTIVE_BIN(a)) / sigma2;
+  sync();
+  for (uint a = 0u; a < m; ++a) {
+    if (tid == 0u) WORK(a) /= LB(a, 0u);
+    sync();
+    for (uint u = tid + 1u; u <= min(P, m - 1u - a); u += gl_WorkGroupSize.x) WORK(a + u) -= LB(a + u, u) * WORK(a);
+    sync();
+  }
+  // Backward substitution L^T x = w.
+  for (uint step = 0u; step < m; ++step) {
+    const uint a = m - 1u - step;
+    if (tid == 0u) WORK(a) /= LB(a, 0u);
+    sync();
+    for (uint u = tid + 1u; u <= min(P, a); u += gl_WorkGroupSize.x) WORK(a - u) -= LB(a, u) * WORK(a);
+    sync();
+  }
+  // mu on all bins, its change, finiteness.
+  for (uint i = tid; i < T; i += gl_WorkGroupSize.x) { MU_PREV(i) = MU(i); MU(i) = 0.0; }
+  sync();
+  float bad = 0.0;
+  for (uint a = tid; a < m; a += gl_WorkGroupSize.x) {
+    const float mu = sqrt(GAMMA(ACTIVE_BIN(a))) * WORK(a);
+    if (isnan(mu) || isinf(mu)) bad = 1.0;
+    MU(ACTIVE_BIN(a)) = mu;
+  }
+  sync();
+  float mu_max = 0.0, change = 0.0;
+  for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+    mu_max = max(mu_max, abs(MU(i)));
+    change = max(change, abs(MU(i) - MU_PREV(i)));
+  }
+  const float any_bad = reduce_max(bad);
+  mu_max = reduce_max(mu_max);
+  change = reduce_max(change);
+  if (tid == 0u) {
+    if (any_bad > 0.0) {
+      SCALAR(kState) = float(kFallback);
+    } else {
+      SCALAR(kHaveMu) = 1.0;
+      if (iteration > 1u && mu_max > 0.0 && change / mu_max < pc.tolerance) SCALAR(kState) = float(kConverged);
+    }
+  }
+}

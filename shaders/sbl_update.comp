@@ -1,0 +1,107 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// SBL iteration, second half: the band of Z = B^-1 from the Cholesky factor (Takahashi's
+// recursion, column by column from the last), Sigma_ii = gamma_i Z_ii, the hyperparameter
+// update (majorise-minimise, MacKay or EM), the learned noise if asked for, the coupled prior
+// and relative pruning into the next active set.
+#include "sbl_common.glsl"
+
+#define Z_AT(i, k) ((i) >= (k) ? ZB(i, (i) - (k)) : ZB(k, (k) - (i)))
+
+void main() {
+  if (!enter()) return;
+  if (uint(SCALAR(kState)) != kRunning) return;
+  const uint m = uint(SCALAR(kM));
+  for (uint step = 0u; step < m; ++step) {
+    const uint a = m - 1u - step;
+    const uint hi = min(m, a + P + 1u);
+    const float laa = LB(a, 0u);
+    for (uint i = a + 1u + tid; i < hi; i += gl_WorkGroupSize.x) {
+      float s = 0.0;
+      for (uint k = a + 1u; k < hi; ++k) s += LB(k, k - a) * Z_AT(i, k);
+      ZB(i, i - a) = -s / laa;
+    }
+    sync();
+    float part = 0.0;
+    for (uint k = a + 1u + tid; k < hi; k += gl_WorkGroupSize.x) part += LB(k, k - a) * ZB(k, k - a);
+    const float s = reduce_sum(part);
+    if (tid == 0u) ZB(a, 0u) = 1.0 / (laa * laa) - s / laa;
+    sync();
+  }
+  // New gamma of the active bins into WORK; sum of (1 - Sigma_ii / gamma_i).
+  float well_sum = 0.0, kt_mu = 0.0;
+  for (uint a = tid; a < m; a += gl_WorkGroupSize.x) {
+    const uint b = ACTIVE_BIN(a);
+    const float g_old = GAMMA(b);
+    const float sdiag = g_old * ZB(a, 0u);
+    const float well = clamp(1.0 - sdiag / g_old, 1e-12, 1.0);
+    well_sum += well;
+    const float mu = MU(b);
+    kt_mu += mu * KT(b);
+    const float mackay = mu * mu / well;
+    WORK(a) = pc.update == 0u ? sqrt(g_old * mackay) : pc.update == 1u ? mackay : mu * mu + sdiag;
+  }
+  well_sum = reduce_sum(well_sum);
+  kt_mu = reduce_sum(kt_mu);
+  if (pc.learned_noise != 0u) {
+    // |tau - K mu|^2 = |tau|^2 - 2 mu.K^T tau + mu.K^T K mu (banded product)
+    float quad = 0.0;
+    for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+      if (MU(i) == 0.0) continue;
+      float row = gram(i, i) * MU(i);
+      for (uint d = 1u; d <= P; ++d) {
+        if (i + d < T) row += gram(i, i + d) * MU(i + d);
+        if (d <= i) row += gram(i - d, i) * MU(i - d);
+      }
+      quad += MU(i) * row;
+    }
+    quad = reduce_sum(quad);
+    if (tid == 0u) {
+      const float resid = max(0.0, SCALAR(kTauNorm2) - 2.0 * kt_mu + quad);
+      SCALAR(kSigma2) = max(resid / max(1.0, float(T) - well_sum), SCALAR(kFloor));
+    }
+  }
+  sync();
+  // Coupled prior (neighbours share variance; bins next to the active set may rejoin), or
+  // independent bins; then pruning relative to the largest.
+  if (pc.coupling > 0.0) {
+    for (uint i = tid; i < T; i += gl_WorkGroupSize.x) MU_PREV(i) = 0.0;  // "fresh" gamma on all bins
+    sync();
+    for (uint a = tid; a < m; a += gl_WorkGroupSize.x) MU_PREV(ACTIVE_BIN(a)) = WORK(a);
+    sync();
+    float gmax = 0.0;
+    const float beta = pc.coupling;
+    for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+      const float l = i > 0u ? MU_PREV(i - 1u) : 0.0, r = i + 1u < T ? MU_PREV(i + 1u) : 0.0;
+      const float g = (MU_PREV(i) + beta * (l + r)) / (1.0 + 2.0 * beta);
+      GAMMA(i) = g;
+      gmax = max(gmax, g);
+    }
+    gmax = reduce_max(gmax);
+    sync();
+    if (tid == 0u) {
+      uint kept = 0u;
+      for (uint i = 0u; i < T; ++i) {
+        if (GAMMA(i) >= pc.prune_threshold * gmax && GAMMA(i) > 0.0) { ACTIVE(kept) = float(i); ++kept; }
+        else GAMMA(i) = 0.0;
+      }
+      SCALAR(kM) = float(kept);
+      if (kept == 0u) { SCALAR(kState) = float(kConverged); SCALAR(kHaveMu) = 0.0; }
+    }
+  } else {
+    float gmax = 0.0;
+    for (uint a = tid; a < m; a += gl_WorkGroupSize.x) gmax = max(gmax, WORK(a));
+    gmax = reduce_max(gmax);
+    sync();
+    if (tid == 0u) {
+      uint kept = 0u;
+      for (uint a = 0u; a < m; ++a) {
+        const uint b = ACTIVE_BIN(a);
+        if (WORK(a) >= pc.prune_threshold * gmax && WORK(a) > 0.0) { GAMMA(b) = WORK(a); ACTIVE(kept) = float(b); ++kept; }
+        else GAMMA(b) = 0.0;
+      }
+      SCALAR(kM) = float(kept);
+      if (kept == 0u) { SCALAR(kState) = float(kConverged); SCALAR(kHaveMu) = 0.0; }
+    }
+  }
+}
