@@ -21,3 +21,7 @@ target_link_libraries(nlos_reproduce_paper PRIVATE nlos_engine)
 add_executable(nlos_bench_deconvolution bench/bench_deconvolution.cpp)
 target_link_libraries(nlos_bench_deconvolution PRIVATE nlos_engine)
 target_compile_definitions(nlos_bench_deconvolution PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(nlos_bench_gpu bench/bench_gpu.cpp)
+target_link_libraries(nlos_bench_gpu PRIVATE nlos_host nlos_engine)
+target_compile_definitions(nlos_bench_gpu PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
