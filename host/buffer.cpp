@@ -1,7 +1,6 @@
 #include "buffer.hpp"
 
 #include <cstring>
-#include <sstream>
 #include <utility>
 
 #include "commands.hpp"
@@ -9,30 +8,20 @@
 #include "vk_error.hpp"
 
 namespace nlos::gpu {
-namespace {
-
-std::string mib(std::size_t bytes) {
-  std::ostringstream s;
-  s.precision(4);
-  s << bytes / (1024.0 * 1024.0) << " MiB";
-  return s.str();
-}
-
-}  // namespace
 
 void check_bindable(const VulkanContext& ctx, std::size_t bytes, const std::string& what) {
   const DeviceInfo& d = ctx.info();
   if (bytes > ctx.binding_limit())
-    throw DeviceLimitError(what + " needs " + mib(bytes) + " in one storage binding; " + d.name + " allows " +
-                           mib(ctx.binding_limit()) + " (bin the time axis or crop the scan)");
+    throw DeviceLimitError(what + " needs " + format_mib(bytes) + " in one storage binding; " + d.name + " allows " +
+                           format_mib(ctx.binding_limit()) + " (bin the time axis or crop the scan)");
 }
 
 DeviceBuffer::DeviceBuffer(VulkanContext& ctx, std::size_t bytes, const std::string& what)
     : ctx_(&ctx), bytes_(bytes), name_(what) {
   const DeviceInfo& d = ctx.info();
   if (d.max_allocation_bytes && bytes > d.max_allocation_bytes)
-    throw DeviceLimitError(what + " needs " + mib(bytes) + "; " + d.name + " allocates at most " +
-                           mib(d.max_allocation_bytes) + " at once");
+    throw DeviceLimitError(what + " needs " + format_mib(bytes) + "; " + d.name + " allocates at most " +
+                           format_mib(d.max_allocation_bytes) + " at once");
   VkBufferCreateInfo bi{};
   bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
   bi.size = bytes;
@@ -54,7 +43,7 @@ DeviceBuffer::DeviceBuffer(VulkanContext& ctx, std::size_t bytes, const std::str
   const VkResult r = vkAllocateMemory(ctx.device(), &ai, nullptr, &memory_);
   if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
     release();
-    throw DeviceLimitError(what + " needs " + mib(bytes) + " and " + d.name + " is out of memory (" +
+    throw DeviceLimitError(what + " needs " + format_mib(bytes) + " and " + d.name + " is out of memory (" +
                            vk_result_name(r) + ")");
   }
   if (r != VK_SUCCESS) release();

@@ -1,7 +1,6 @@
 #include "split_buffer.hpp"
 
 #include <algorithm>
-#include <sstream>
 
 #include "commands.hpp"
 #include "context.hpp"
@@ -11,13 +10,6 @@ namespace nlos::gpu {
 namespace {
 
 std::size_t round_up(std::size_t v, std::size_t m) { return (v + m - 1) / m * m; }
-
-std::string mib(std::size_t bytes) {
-  std::ostringstream s;
-  s.precision(4);
-  s << bytes / (1024.0 * 1024.0) << " MiB";
-  return s.str();
-}
 
 }  // namespace
 
@@ -30,8 +22,8 @@ SplitBuffer::SplitBuffer(VulkanContext& ctx, std::size_t bytes, const std::strin
     : bytes_(bytes) {
   const int k = chunks_needed(ctx, bytes, granule);
   if (k > kMaxChunks)
-    throw DeviceLimitError(what + " needs " + mib(bytes) + ", more than " + std::to_string(kMaxChunks) +
-                           " storage bindings of " + mib(ctx.binding_limit()) + " on " + ctx.info().name +
+    throw DeviceLimitError(what + " needs " + format_mib(bytes) + ", more than " + std::to_string(kMaxChunks) +
+                           " storage bindings of " + format_mib(ctx.binding_limit()) + " on " + ctx.info().name +
                            " (bin the time axis or crop the scan)");
   chunk_bytes_ = round_up((bytes + k - 1) / k, granule);
   for (int i = 0; i < k; ++i)

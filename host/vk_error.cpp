@@ -1,5 +1,7 @@
 #include "vk_error.hpp"
 
+#include <sstream>
+
 namespace nlos::gpu {
 
 const char* vk_result_name(VkResult r) {
@@ -26,6 +28,13 @@ const char* vk_result_name(VkResult r) {
 #undef NLOS_CASE
     default: return "VkResult(unknown)";
   }
+}
+
+std::string format_mib(std::size_t bytes) {
+  std::ostringstream s;
+  s.precision(4);
+  s << bytes / (1024.0 * 1024.0) << " MiB";
+  return s.str();
 }
 
 void vk_check(VkResult r, const char* call) {

@@ -4,6 +4,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +23,9 @@ class DeviceLimitError : public InputError {
 };
 
 const char* vk_result_name(VkResult r);
+
+// "258 MiB": sizes in the limit errors.
+std::string format_mib(std::size_t bytes);
 
 // Throws DeviceError("CALL failed: VK_ERROR_...") unless r is VK_SUCCESS.
 void vk_check(VkResult r, const char* call);

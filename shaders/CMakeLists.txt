@@ -8,7 +8,6 @@ set(NLOS_SHADERS
   lct_wiener
   lct_filter
   lct_unpad
-  volume_projections
   fk_pad
   fk_stolt
   fk_unpad

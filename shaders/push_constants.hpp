@@ -29,12 +29,6 @@ struct WienerPush {
 };
 static_assert(sizeof(WienerPush) == 16);
 
-// volume_projections.comp
-struct ProjectionsPush {
-  std::uint32_t nx, ny, nz, z0, z1, pad0, pad1, pad2;
-};
-static_assert(sizeof(ProjectionsPush) == 32);
-
 // fk_pad.comp, fk_unpad.comp
 struct FkGridPush {
   std::uint32_t n, m, chunk_floats, pad0;

@@ -14,7 +14,6 @@
 #include "sbl_posterior_spv.h"
 #include "sbl_update_spv.h"
 #include "tikhonov_deconvolve_spv.h"
-#include "volume_projections_spv.h"
 
 namespace nlos::shaders {
 
@@ -24,7 +23,6 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::LctWiener: return lct_wiener_spv;
     case Shader::LctFilter: return lct_filter_spv;
     case Shader::LctUnpad: return lct_unpad_spv;
-    case Shader::VolumeProjections: return volume_projections_spv;
     case Shader::FkPad: return fk_pad_spv;
     case Shader::FkStolt: return fk_stolt_spv;
     case Shader::FkUnpad: return fk_unpad_spv;
@@ -45,7 +43,6 @@ const char* name(Shader s) {
     case Shader::LctWiener: return "lct_wiener";
     case Shader::LctFilter: return "lct_filter";
     case Shader::LctUnpad: return "lct_unpad";
-    case Shader::VolumeProjections: return "volume_projections";
     case Shader::FkPad: return "fk_pad";
     case Shader::FkStolt: return "fk_stolt";
     case Shader::FkUnpad: return "fk_unpad";

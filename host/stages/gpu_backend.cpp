@@ -1,7 +1,6 @@
 #include "stages/gpu_backend.hpp"
 
 #include <chrono>
-#include <sstream>
 
 #include "buffer.hpp"
 #include "split_buffer.hpp"
@@ -22,12 +21,6 @@ bool same_settings(const LctSettings& a, const LctSettings& b) {
   return a.snr == b.snr && a.falloff == b.falloff && a.backprojection == b.backprojection;
 }
 
-std::string mib(std::size_t bytes) {
-  std::ostringstream s;
-  s.precision(4);
-  s << bytes / (1024.0 * 1024.0) << " MiB";
-  return s.str();
-}
 
 // Uploads the cube, records `stage` between upload and download, submits once, downloads.
 template <typename RecordStage>
@@ -66,12 +59,12 @@ void GpuBackend::check_fits(const ConfocalGeometry& g, bool lct) const {
   const std::size_t io = 2 * static_cast<std::size_t>(g.n) * g.n * g.nt * sizeof(float);
   if (d.device_local_bytes && need + io > d.device_local_bytes)
     throw DeviceLimitError("reconstruction of " + std::to_string(g.n) + " x " + std::to_string(g.n) + " x " +
-                           std::to_string(g.nt) + " needs " + mib(need + io) + " of device memory; " + d.name +
-                           " has " + mib(d.device_local_bytes) + " (bin in time or use --backend cpu)");
+                           std::to_string(g.nt) + " needs " + format_mib(need + io) + " of device memory; " + d.name +
+                           " has " + format_mib(d.device_local_bytes) + " (bin in time or use --backend cpu)");
   const std::size_t grid = lct ? GpuLightConeTransform::largest_array(*ctx_, g) : GpuFkMigration::largest_array(g);
   if (SplitBuffer::chunks_needed(*ctx_, grid) > SplitBuffer::kMaxChunks)
-    throw DeviceLimitError(std::string(lct ? "the LCT" : "the f-k") + " work grid needs " + mib(grid) + ", more than " +
-                           std::to_string(SplitBuffer::kMaxChunks) + " storage bindings of " + mib(ctx_->binding_limit()) +
+    throw DeviceLimitError(std::string(lct ? "the LCT" : "the f-k") + " work grid needs " + format_mib(grid) + ", more than " +
+                           std::to_string(SplitBuffer::kMaxChunks) + " storage bindings of " + format_mib(ctx_->binding_limit()) +
                            " on " + d.name + " (bin the time axis or crop the scan)");
   check_bindable(*ctx_, io / 2, "the capture cube");
 }

@@ -6,7 +6,6 @@
 //
 //   nlos_bench_gpu [CAPTURE.mat] [--repeats N] [--device INDEX|NAME] [--sbl-grid N]
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -19,23 +18,10 @@
 #include "sim/capture_simulator.hpp"
 #include "stages/gpu_backend.hpp"
 #include "vk_error.hpp"
+#include "bench_timing.hpp"
 
 namespace {
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-template <typename F>
-double median_time(int repeats, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(seconds_since(t0));
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
+using nlos::bench::median_time;
 
 void print_device_stages(const nlos::gpu::GpuBackend& gpu, const char* prefix) {
   double total = 0, ffts = 0;

@@ -4,7 +4,6 @@
 //
 //   nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [--repeats N]
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,27 +18,10 @@
 #include "pipeline/reconstruction.hpp"
 #include "recon/fk_migration.hpp"
 #include "recon/light_cone_transform.hpp"
+#include "bench_timing.hpp"
 
 namespace {
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-template <typename F>
-double median_time(int repeats, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(seconds_since(t0));
-  }
-  return median(t);
-}
+using nlos::bench::median_time;
 
 double error_against(const nlos::Volume& v, const std::string& ref_path) {
   if (!std::filesystem::exists(ref_path)) return NAN;
