@@ -129,15 +129,17 @@ TEST_F(GpuSplitBindings, LctAndFkOnSplitGridsMatchTheCpu) {
   }
 }
 
-// The measured capture through the pipeline, once per backend.
-class GpuOnMeasuredData : public test::GpuTest {};
+// Every measured capture through the pipeline, once per backend (data_outdoor_s has 1024 bins:
+// the Stolt positions need fp64 there to stay within the tolerance).
+class GpuOnMeasuredData : public test::GpuTest, public ::testing::WithParamInterface<const char*> {};
 
-TEST_F(GpuOnMeasuredData, LctAndFkOfDataSUMatchTheCpu) {
+TEST_P(GpuOnMeasuredData, LctAndFkMatchTheCpu) {
   REQUIRE_SHARED_DATA();
   for (Method method : {Method::Lct, Method::Fk}) {
     ReconstructionJob job;
-    job.input = test::shared_file("data_s_u.mat");
+    job.input = test::shared_file(std::string(GetParam()) + ".mat");
     job.method = method;
+    job.diffuse = std::string(GetParam()).find("diffuse") != std::string::npos;
     const Volume ref = reconstruct_volume(job, nullptr, nullptr, nullptr);
     job.backend = &gpu();
     Json report;
@@ -149,6 +151,9 @@ TEST_F(GpuOnMeasuredData, LctAndFkOfDataSUMatchTheCpu) {
     EXPECT_NE(text.find("fft_forward"), std::string::npos) << "per-stage device times in the report";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Captures, GpuOnMeasuredData,
+                         ::testing::Values("data_s_u", "data_exit_sign", "data_diffuse_s", "data_outdoor_s"));
 
 }  // namespace
 }  // namespace nlos
