@@ -131,8 +131,8 @@ int choose_device(const std::vector<DeviceInfo>& devices, const std::vector<VkPh
     if (numeric) {
       const int i = std::stoi(selector);
       if (i < 0 || i >= static_cast<int>(devices.size()))
-        throw InputError("--device " + selector + ": there are " + std::to_string(devices.size()) +
-                         " Vulkan devices (see nlos devices)");
+        throw InputError("--device " + selector + ": no such device index (this machine has " +
+                         std::to_string(devices.size()) + " Vulkan device(s), see nlos devices)");
       return i;
     }
     for (const DeviceInfo& d : devices)

@@ -59,8 +59,8 @@ std::vector<FlagSpec> run_flag_specs() {
 
 std::vector<FlagSpec> backend_flag_specs() {
   return {
-      {"backend", "gpu|cpu", "where LCT / f-k run: the Vulkan engine or the CPU reference (default gpu if a Vulkan device exists)"},
-      {"device", "INDEX|NAME", "Vulkan device: index or part of the name in `nlos devices` (default: $NLOS_DEVICE, else discrete > integrated > cpu)"},
+      {"backend", "gpu|cpu", "where restoration and LCT / f-k run: the Vulkan engine or the CPU reference (default gpu if a Vulkan device exists)"},
+      {"device", "INDEX|NAME", "Vulkan device: index or part of the name in `nlos devices` (default: $NLOS_DEVICE, else discrete > integrated > virtual > cpu)"},
       {"device-sbl", "", "run SBL on the Vulkan device even when it is a CPU device (lavapipe), where the CPU path is faster"},
   };
 }
