@@ -21,6 +21,7 @@ add_library(nlos_host STATIC
   stages/gpu_backend.cpp
   stages/gpu_fk.cpp
   stages/gpu_lct.cpp
+  stages/gpu_projections.cpp
   stages/gpu_restoration.cpp
   stages/kernels.cpp
 )

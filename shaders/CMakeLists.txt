@@ -19,6 +19,7 @@ set(NLOS_SHADERS
   sbl_finish
   rl_deconvolve
   tikhonov_deconvolve
+  volume_projections
 )
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated_dir})

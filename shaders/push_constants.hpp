@@ -54,6 +54,13 @@ struct RestorationPush {
 };
 static_assert(sizeof(RestorationPush) == 96);
 
+// volume_projections.comp; mode 0 front + peak slice, 1 top, 2 side
+struct ProjectionPush {
+  std::uint32_t nx, ny, first, count;
+  std::uint32_t mode, pad0, pad1, pad2;
+};
+static_assert(sizeof(ProjectionPush) == 32);
+
 // Words per (window, pixel) in the restoration status buffer (restoration_common.glsl):
 // state, iterations, active bins, sigma^2, background, window counts, positive signal, unused.
 constexpr std::uint32_t kRestorationStatusWords = 8;

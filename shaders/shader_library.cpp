@@ -15,6 +15,7 @@
 #include "sbl_posterior_spv.h"
 #include "sbl_update_spv.h"
 #include "tikhonov_deconvolve_spv.h"
+#include "volume_projections_spv.h"
 
 namespace nlos::shaders {
 
@@ -35,6 +36,7 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::SblFinish: return sbl_finish_spv;
     case Shader::RlDeconvolve: return rl_deconvolve_spv;
     case Shader::TikhonovDeconvolve: return tikhonov_deconvolve_spv;
+    case Shader::VolumeProjections: return volume_projections_spv;
   }
   return {};
 }
@@ -56,6 +58,7 @@ const char* name(Shader s) {
     case Shader::SblFinish: return "sbl_finish";
     case Shader::RlDeconvolve: return "rl_deconvolve";
     case Shader::TikhonovDeconvolve: return "tikhonov_deconvolve";
+    case Shader::VolumeProjections: return "volume_projections";
   }
   return "?";
 }

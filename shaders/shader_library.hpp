@@ -7,7 +7,7 @@
 namespace nlos::shaders {
 
 enum class Shader { LctPad, LctWiener, LctFilter, LctUnpad, FkPad, FkStolt, FkStoltFp64, FkUnpad, RestoreFacts, SblInit, SblPosterior, SblUpdate, SblFinish, RlDeconvolve,
-                    TikhonovDeconvolve };
+                    TikhonovDeconvolve, VolumeProjections };
 
 std::span<const std::uint32_t> spirv(Shader s);
 const char* name(Shader s);

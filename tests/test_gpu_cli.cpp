@@ -7,6 +7,7 @@
 
 #include "gpu_test_support.hpp"
 #include "io/npy.hpp"
+#include "io/png_writer.hpp"
 #include "metrics/metrics.hpp"
 #include "sim/confocal_forward.hpp"
 #include "test_support.hpp"
@@ -76,6 +77,43 @@ TEST_F(GpuCli, BothBackendsGiveTheSameVolumesAndTheReportNamesTheDevice) {
   }
 }
 
+// Pictures only: the volume never leaves the device; the pictures are those of a run that
+// also downloads the volume, and within one grey level of the CPU backend's.
+TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
+  const std::string dir = test::scratch_dir("gpu_cli_pictures");
+  const std::string input = point_capture(dir, 16, 128);
+  auto run = [&](const char* backend, const char* outputs) {
+    const std::string out = dir + "/" + backend + "_" + outputs;
+    std::vector<std::string> args = {"reconstruct", input, "--backend", backend, "--bin-ps", "16", "--wall-width",
+                                     "0.5", "--out", out, "--quiet"};
+    if (*outputs) {
+      args.push_back("--outputs");
+      args.push_back(outputs);
+    }
+    const auto r = run_nlos(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  };
+  const std::string pictures = run("gpu", "pictures");
+  EXPECT_FALSE(fs::exists(pictures + "/volume.npy"));
+  EXPECT_EQ(test::count_files(pictures), 5);
+  const std::string report = read_text(pictures + "/report.json");
+  EXPECT_NE(report.find("\"projections\""), std::string::npos) << "a device stage time for the projections";
+  EXPECT_NE(report.find("not downloaded"), std::string::npos) << report;
+  const std::string both = run("gpu", ""), cpu = run("cpu", "");
+  for (const char* png : {"front.png", "top.png", "side.png", "depth.png"}) {
+    const RgbImage a = read_png(pictures + "/" + png), b = read_png(both + "/" + png), c = read_png(cpu + "/" + png);
+    EXPECT_EQ(a.rgb, b.rgb) << png;
+    ASSERT_EQ(a.rgb.size(), c.rgb.size()) << png;
+    int worst = 0;
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) worst = std::max(worst, std::abs(int(a.rgb[i]) - int(c.rgb[i])));
+    EXPECT_LE(worst, 1) << png;
+  }
+  const std::string volume_only = run("gpu", "volume");
+  EXPECT_TRUE(fs::exists(volume_only + "/volume.npy"));
+  EXPECT_FALSE(fs::exists(volume_only + "/front.png"));
+}
+
 struct BadFlag {
   std::vector<std::string> extra;
   const char* expect;
@@ -89,6 +127,8 @@ TEST_F(GpuCli, BadBackendFlagsAndOversizedCubesGetOneLineAndNoOutput) {
       {{small, "--backend", "gpu", "--device", "99"}, "--device 99"},
       {{small, "--backend", "gpu", "--device", "no-such-device"}, "no Vulkan device has that"},
       {{small, "--backend", "cpu", "--device", "0"}, "needs --backend gpu"},
+      {{small, "--outputs", "volume,movie"}, "--outputs takes volume and/or pictures"},
+      {{small, "--outputs", ","}, "--outputs: ask for the volume, the pictures or both"},
   };
   for (const BadFlag& c : cases) {
     std::vector<std::string> args = {"reconstruct"};

@@ -129,6 +129,51 @@ TEST_F(GpuSplitBindings, LctAndFkOnSplitGridsMatchTheCpu) {
   }
 }
 
+// The pictures' inputs computed on the device: exactly the host's projections of the same
+// volume (maxima are exact in float), with or without the volume coming back, and within the
+// volume tolerance of the CPU backend's.
+class GpuProjections : public test::GpuTest {};
+
+void expect_same_images(const Image2d& a, const Image2d& b, const char* what) {
+  EXPECT_EQ(a.width, b.width) << what;
+  EXPECT_EQ(a.height, b.height) << what;
+  EXPECT_EQ(a.values, b.values) << what;
+}
+
+TEST_F(GpuProjections, MatchTheHostProjectionsOfTheSameVolume) {
+  const TransientCube cube = random_cube(12, 64, 5u);
+  const LctSettings s;
+  for (bool lct : {true, false}) {
+    for (SliceRange slices : {SliceRange{0, 63}, SliceRange{17, 40}}) {
+      OutputRequest both;
+      both.projections = slices;
+      const ReconstructionOutputs got = gpu().reconstruct(cube, nullptr, nullptr, lct, s, both, nullptr);
+      ASSERT_TRUE(got.projections);
+      const VolumeProjections host = project_volume(got.volume, slices);
+      expect_same_images(got.projections->front, host.front, "front");
+      expect_same_images(got.projections->top, host.top, "top");
+      expect_same_images(got.projections->side, host.side, "side");
+      EXPECT_EQ(got.projections->peak_slice, host.peak_slice);
+      EXPECT_EQ(got.projections->slices, slices);
+
+      OutputRequest pictures_only = both;
+      pictures_only.volume = false;
+      const ReconstructionOutputs small = gpu().reconstruct(cube, nullptr, nullptr, lct, s, pictures_only, nullptr);
+      EXPECT_TRUE(small.volume.data.empty()) << "the volume stays on the device";
+      EXPECT_EQ(small.volume.nz, got.volume.nz);
+      EXPECT_EQ(small.projections->front.values, host.front.values);
+      bool timed = false;
+      for (const auto& [name, seconds] : gpu().device_stage_seconds()) timed |= name == "projections";
+      EXPECT_TRUE(timed || !gpu().context().info().timestamps) << "projections get a device stage time";
+
+      CpuBackend cpu;
+      const ReconstructionOutputs ref = cpu.reconstruct(cube, nullptr, nullptr, lct, s, both, nullptr);
+      const std::vector<double> front_ref(ref.projections->front.values.begin(), ref.projections->front.values.end());
+      EXPECT_LE(relative_l2(got.projections->front.values, front_ref), kVolumeTolerance) << (lct ? "LCT" : "f-k");
+    }
+  }
+}
+
 // Every measured capture through the pipeline, once per backend (data_outdoor_s has 1024 bins:
 // the Stolt positions need fp64 there to stay within the tolerance).
 class GpuOnMeasuredData : public test::GpuTest, public ::testing::WithParamInterface<const char*> {};

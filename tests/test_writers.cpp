@@ -71,6 +71,31 @@ TEST(Projections, FrontViewFlipsXAndKeepsMaximum) {
   EXPECT_EQ(top.height, 2);  // 3 slices of 1 cm shown at 2 cm a pixel
 }
 
+TEST(Projections, OverASliceRangeKeepTheirSlicesAndPeaks) {
+  Volume v(5, 2, 3);
+  v.voxel_z_m = 0.01;
+  v.voxel_x_m = v.voxel_y_m = 0.01;
+  v.at(0, 0, 0) = 9;  // outside the range: must not show
+  v.at(2, 0, 0) = 4;
+  v.at(3, 0, 0) = 4;  // a tie: the first slice wins
+  v.at(3, 1, 2) = 1;
+  v.at(4, 1, 1) = 3;
+  const VolumeProjections p = project_volume(v, {2, 4});
+  EXPECT_EQ(p.top.height, 3);
+  EXPECT_EQ(p.side.width, 3);
+  EXPECT_EQ(p.front.at(2, 0), 4);        // x = 0 at the right edge
+  EXPECT_EQ(p.peak_slice[0 * 3 + 2], 2);
+  EXPECT_EQ(p.front.at(0, 1), 1);
+  EXPECT_EQ(p.peak_slice[1 * 3 + 0], 3);
+  EXPECT_EQ(p.top.at(1, 2), 3);          // slice 4 is row 2 of the top view
+  EXPECT_EQ(p.side.at(1, 0), 4);         // slice 3, y = 0
+  EXPECT_EQ(p.side.at(0, 1), 0);
+  const Image2d depth = depth_of_maximum(p, v, 0.3);  // masks below 0.3 x 4
+  EXPECT_NEAR(depth.at(2, 0), 0.02, 1e-9);
+  EXPECT_NEAR(depth.at(1, 1), 0.04, 1e-9);
+  EXPECT_TRUE(std::isnan(depth.at(0, 1)));
+}
+
 TEST(JsonWriter, EscapesAndOrders) {
   Json j = Json::object();
   j["b"] = 1;

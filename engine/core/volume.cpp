@@ -32,7 +32,7 @@ VolumeStats compute_stats(const Volume& v) {
   return s;
 }
 
-Volume crop_depth(const Volume& v, double zmin_m, double zmax_m) {
+SliceRange slices_in_depth_range(const Volume& v, double zmin_m, double zmax_m) {
   if (zmin_m > zmax_m) {
     std::ostringstream msg;
     msg << "depth crop: --zmin " << zmin_m << " is beyond --zmax " << zmax_m;
@@ -41,15 +41,21 @@ Volume crop_depth(const Volume& v, double zmin_m, double zmax_m) {
   // A slice is kept when its depth lies inside the closed interval (half a voxel of slack
   // keeps a bound that falls exactly on a slice from being lost to rounding).
   const double eps = 1e-9 * v.voxel_z_m;
-  int first = std::max(0, static_cast<int>(std::ceil((zmin_m - v.z0_m) / v.voxel_z_m - eps)));
-  int last = std::min(v.nz - 1,
-                      static_cast<int>(std::floor((zmax_m - v.z0_m) / v.voxel_z_m + eps)));
-  if (first > last) {
+  SliceRange r;
+  r.first = std::max(0, static_cast<int>(std::ceil((zmin_m - v.z0_m) / v.voxel_z_m - eps)));
+  r.last = std::min(v.nz - 1, static_cast<int>(std::floor((zmax_m - v.z0_m) / v.voxel_z_m + eps)));
+  if (r.first > r.last) {
     std::ostringstream msg;
     msg << "depth crop [" << zmin_m << ", " << zmax_m << "] m holds no slice of the volume (it spans "
         << v.z0_m << " to " << v.depth_of_slice(v.nz - 1) << " m)";
     throw InputError(msg.str());
   }
+  return r;
+}
+
+Volume crop_depth(const Volume& v, double zmin_m, double zmax_m) {
+  const SliceRange r = slices_in_depth_range(v, zmin_m, zmax_m);
+  const int first = r.first, last = r.last;
   Volume out(last - first + 1, v.ny, v.nx);
   out.voxel_z_m = v.voxel_z_m;
   out.voxel_y_m = v.voxel_y_m;

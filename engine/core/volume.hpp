@@ -39,6 +39,17 @@ struct VolumeStats {
 
 VolumeStats compute_stats(const Volume& v);
 
+// A run of depth slices [first, last] of a volume.
+struct SliceRange {
+  int first = 0, last = -1;
+  int count() const { return last - first + 1; }
+  bool operator==(const SliceRange&) const = default;
+};
+
+// The slices whose depth lies in [zmin_m, zmax_m] (only the geometry of `v` is used, so a
+// volume still on a device can be asked); throws InputError if none does.
+SliceRange slices_in_depth_range(const Volume& v, double zmin_m, double zmax_m);
+
 // Keeps the slices whose depth lies in [zmin_m, zmax_m]; throws InputError if none does.
 Volume crop_depth(const Volume& v, double zmin_m, double zmax_m);
 

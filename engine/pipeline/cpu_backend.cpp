@@ -69,14 +69,25 @@ RestorationResult CpuBackend::restore(const TransientCube& cube, const Restorati
   return restore_cube(cube, r.first_valid_bin, *r.irf, *r.settings, r.progress);
 }
 
-Volume CpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
-                               bool lct_method, const LctSettings& settings, StageTimes* times) {
-  if (!request) return lct_method ? lct(cube, settings, times) : fk(cube, times);
-  RestorationResult r = restore(cube, *request, times);
-  const Volume v = lct_method ? lct(r.cube, settings, times) : fk(r.cube, times);
-  r.cube = TransientCube();
-  if (restoration) *restoration = std::move(r);
-  return v;
+ReconstructionOutputs CpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request,
+                                              RestorationResult* restoration, bool lct_method,
+                                              const LctSettings& settings, const OutputRequest& outputs,
+                                              StageTimes* times) {
+  ReconstructionOutputs out;
+  if (!request) {
+    out.volume = lct_method ? lct(cube, settings, times) : fk(cube, times);
+  } else {
+    RestorationResult r = restore(cube, *request, times);
+    out.volume = lct_method ? lct(r.cube, settings, times) : fk(r.cube, times);
+    r.cube = TransientCube();
+    if (restoration) *restoration = std::move(r);
+  }
+  if (outputs.projections) {
+    ScopedStage stage(times, "projections");
+    out.projections = project_volume(out.volume, *outputs.projections);
+  }
+  if (!outputs.volume) out.volume.data = std::vector<float>();
+  return out;
 }
 
 Json CpuBackend::report() const {

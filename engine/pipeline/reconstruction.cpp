@@ -31,12 +31,17 @@ Json cube_facts(const TransientCube& c) {
   return j;
 }
 
-Json volume_facts(const Volume& v) {
-  const VolumeStats s = compute_stats(v);
+Json volume_geometry(const Volume& v) {
   Json j = Json::object();
   j["shape_zyx"] = Json(Json::Array{v.nz, v.ny, v.nx});
   j["voxel_m_zyx"] = Json(Json::Array{v.voxel_z_m, v.voxel_y_m, v.voxel_x_m});
   j["z0_m"] = v.z0_m;
+  return j;
+}
+
+Json volume_facts(const Volume& v) {
+  const VolumeStats s = compute_stats(v);
+  Json j = volume_geometry(v);
   j["min"] = s.min;
   j["max"] = s.max;
   j["mean"] = s.mean;
@@ -46,6 +51,29 @@ Json volume_facts(const Volume& v) {
   peak["depth_m"] = v.depth_of_slice(s.argmax_z);
   j["peak"] = peak;
   return j;
+}
+
+// The volume stayed on the device: what the projections tell of it.
+Json projected_volume_facts(const Volume& v, const VolumeProjections& p) {
+  Json j = volume_geometry(v);
+  j["voxels"] = "not downloaded (pictures only); facts over the picture depth range";
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < p.front.values.size(); ++i)
+    if (p.front.values[i] > p.front.values[best]) best = i;
+  const int fx = static_cast<int>(best % v.nx), y = static_cast<int>(best / v.nx);
+  j["max"] = p.front.values.empty() ? 0.0 : p.front.values[best];
+  Json peak = Json::object();
+  peak["index_zyx"] = Json(Json::Array{p.peak_slice[best], y, v.nx - 1 - fx});
+  peak["depth_m"] = v.depth_of_slice(p.peak_slice[best]);
+  j["peak"] = peak;
+  return j;
+}
+
+// Renumbers projections from the full volume's slices into those of a crop starting at `first`.
+void shift_slices(VolumeProjections& p, int first) {
+  p.slices.first -= first;
+  p.slices.last -= first;
+  for (int& z : p.peak_slice) z -= first;
 }
 
 }  // namespace
@@ -113,8 +141,9 @@ LctSettings resolve_lct(const ReconstructionJob& job) {
   return s;
 }
 
-Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
-                          StageTimes* times, DepthRange* display) {
+ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
+                                          StageTimes* times, DepthRange* display) {
+  if (!job.write_volume && !job.write_pictures) throw InputError("--outputs: ask for the volume, the pictures or both");
   auto say = [&](const std::string& s) { if (progress) progress(s); };
   PreparedCapture prepared = read_and_preprocess(job, progress, times);
   const PreprocessSettings& pre = prepared.settings;
@@ -124,6 +153,29 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
   CpuBackend cpu;
   ReconstructionBackend& backend = job.backend ? *job.backend : cpu;
   backend.check_fits(geometry, job.method == Method::Lct);
+
+  // The crop and the picture depth range are known before the reconstruction (from the
+  // geometry and the cube), so a device backend can project just those slices.
+  const Volume full = volume_layout(geometry);
+  SliceRange kept{0, full.nz - 1};
+  if (job.zmin_m || job.zmax_m)
+    kept = slices_in_depth_range(full, job.zmin_m.value_or(0.0), job.zmax_m.value_or(full.depth_of_slice(full.nz - 1)));
+  DepthRange shown{full.depth_of_slice(kept.first), full.depth_of_slice(kept.last)};
+  std::string shown_why = job.zmin_m || job.zmax_m ? "zmin/zmax" : "full volume";
+  if (job.display_echo_window && !job.zmin_m && !job.zmax_m) {
+    const EchoWindow w = find_echo_window(cube.temporal_profile(), pre_report.trimmed_bins);
+    if (w.found) {
+      constexpr double kMarginM = 0.05;
+      const double dz = geometry.depth_per_bin_m();
+      shown.zmin_m = std::max(shown.zmin_m, w.begin * dz - kMarginM);
+      shown.zmax_m = std::min(shown.zmax_m, (w.end - 1) * dz + kMarginM);
+      shown_why = "echo window";
+    }
+  }
+  if (display) *display = shown;
+  OutputRequest wanted;
+  wanted.volume = job.write_volume;
+  if (job.write_pictures) wanted.projections = slices_in_depth_range(full, shown.zmin_m, shown.zmax_m);
 
   std::optional<RestorationOutcome> restoration;
   RestorationRequest request;
@@ -138,25 +190,19 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
   const std::string chain = (restoration ? std::string(deconv_method_name(job.deconv.settings.method)) + " + " : "") +
                             (job.method == Method::Lct ? "LCT" : "f-k");
   say(chain + " on " + backend.name() + ": " + grid);
-  Volume volume = backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
-                                      job.method == Method::Lct, lct_settings, times);
-  if (job.zmin_m || job.zmax_m) {
-    volume = crop_depth(volume, job.zmin_m.value_or(0.0), job.zmax_m.value_or(volume.depth_of_slice(volume.nz - 1)));
-  }
-
-  DepthRange shown{volume.z0_m, volume.depth_of_slice(volume.nz - 1)};
-  std::string shown_why = job.zmin_m || job.zmax_m ? "zmin/zmax" : "full volume";
-  if (job.display_echo_window && !job.zmin_m && !job.zmax_m) {
-    const EchoWindow w = find_echo_window(prepared.cube.temporal_profile(), pre_report.trimmed_bins);
-    if (w.found) {
-      constexpr double kMarginM = 0.05;
-      const double dz = geometry.depth_per_bin_m();
-      shown.zmin_m = std::max(shown.zmin_m, w.begin * dz - kMarginM);
-      shown.zmax_m = std::min(shown.zmax_m, (w.end - 1) * dz + kMarginM);
-      shown_why = "echo window";
+  ReconstructionOutputs out =
+      backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
+                          job.method == Method::Lct, lct_settings, wanted, times);
+  if (kept.count() != full.nz) {
+    if (job.write_volume) {
+      out.volume = crop_depth(out.volume, full.depth_of_slice(kept.first), full.depth_of_slice(kept.last));
+    } else {
+      out.volume.nz = kept.count();
+      out.volume.z0_m = full.depth_of_slice(kept.first);
     }
+    if (out.projections) shift_slices(*out.projections, kept.first);
   }
-  if (display) *display = shown;
+  const Volume& volume = out.volume;
 
   if (report) {
     Json& r = *report;
@@ -189,6 +235,10 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
     pictures["zmax_m"] = shown.zmax_m;
     pictures["chosen_by"] = shown_why;
     params["picture_depth_range"] = pictures;
+    Json outputs = Json::array();
+    if (job.write_volume) outputs.push_back("volume");
+    if (job.write_pictures) outputs.push_back("pictures");
+    params["outputs"] = outputs;
     r["parameters"] = params;
     r["deconvolution"] = restoration ? restoration_report(*restoration, job.deconv) : Json("none");
     Json recon = cube_facts(cube);
@@ -196,9 +246,17 @@ Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progre
     recon["counts_after_preprocessing"] = pre_report.counts_after;
     r["reconstruction_grid"] = recon;
     r["backend"] = backend.report();
-    r["volume"] = volume_facts(volume);
+    r["volume"] = job.write_volume ? volume_facts(volume) : projected_volume_facts(volume, *out.projections);
   }
-  return volume;
+  return out;
+}
+
+Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report, StageTimes* times,
+                          DepthRange* display) {
+  ReconstructionJob volume_only = job;
+  volume_only.write_volume = true;
+  volume_only.write_pictures = false;
+  return reconstruct_outputs(volume_only, progress, report, times, display).volume;
 }
 
 ReconstructionResult run_reconstruction(const ReconstructionJob& job, const ProgressFn& progress) {
@@ -207,23 +265,28 @@ ReconstructionResult run_reconstruction(const ReconstructionJob& job, const Prog
   ReconstructionResult result;
   StageTimes times;
   DepthRange shown;
-  result.volume = reconstruct_volume(job, progress, &result.report, &times, &shown);
+  ReconstructionOutputs outputs = reconstruct_outputs(job, progress, &result.report, &times, &shown);
+  result.volume = std::move(outputs.volume);
+  result.projections = std::move(outputs.projections);
   result.display_zmin_m = shown.zmin_m;
   result.display_zmax_m = shown.zmax_m;
   if (progress) progress("writing outputs to " + job.out_dir);
   {
     ScopedStage stage(&times, "write");
-    const Volume& full = result.volume;
-    write_npy_f32(out.stage("volume.npy"),
-                  {static_cast<std::size_t>(full.nz), static_cast<std::size_t>(full.ny), static_cast<std::size_t>(full.nx)},
-                  full.data.data());
-    const Volume v = crop_depth(full, shown.zmin_m, shown.zmax_m);
-    write_png(out.stage("front.png"), render_intensity(project_front(v), job.render));
-    const Image2d top = to_physical_aspect(project_top(v), DepthAxis::Rows, v.voxel_z_m, v.voxel_x_m);
-    const Image2d side = to_physical_aspect(project_side(v), DepthAxis::Columns, v.voxel_z_m, v.voxel_y_m);
-    write_png(out.stage("top.png"), render_intensity(top, job.render));
-    write_png(out.stage("side.png"), render_intensity(side, job.render));
-    write_png(out.stage("depth.png"), render_depth(depth_of_maximum(v, job.render.depth_mask_fraction), job.render));
+    const Volume& v = result.volume;
+    if (job.write_volume)
+      write_npy_f32(out.stage("volume.npy"),
+                    {static_cast<std::size_t>(v.nz), static_cast<std::size_t>(v.ny), static_cast<std::size_t>(v.nx)},
+                    v.data.data());
+    if (result.projections) {
+      const VolumeProjections& p = *result.projections;
+      write_png(out.stage("front.png"), render_intensity(p.front, job.render));
+      const Image2d top = to_physical_aspect(p.top, DepthAxis::Rows, v.voxel_z_m, v.voxel_x_m);
+      const Image2d side = to_physical_aspect(p.side, DepthAxis::Columns, v.voxel_z_m, v.voxel_y_m);
+      write_png(out.stage("top.png"), render_intensity(top, job.render));
+      write_png(out.stage("side.png"), render_intensity(side, job.render));
+      write_png(out.stage("depth.png"), render_depth(depth_of_maximum(p, v, job.render.depth_mask_fraction), job.render));
+    }
   }
   result.report["stage_seconds"] = stage_times_report(times);
   write_json_file(out.stage("report.json"), result.report);

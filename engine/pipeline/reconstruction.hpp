@@ -43,6 +43,10 @@ struct ReconstructionJob {
   // than the whole histogram range, which for t^4 weighting is dominated by far-range noise.
   // Ignored when zmin/zmax are given; volume.npy always holds the full (or cropped) volume.
   bool display_echo_window = true;
+  // What the run produces: volume.npy and/or the pictures (front, top, side, depth). A device
+  // backend sends back only these: without the volume, just the projections leave the device.
+  bool write_volume = true;
+  bool write_pictures = true;
   std::string out_dir;
   // Where LCT / f-k run; null: the CPU reference. Not owned.
   ReconstructionBackend* backend = nullptr;
@@ -51,7 +55,8 @@ struct ReconstructionJob {
 using ProgressFn = std::function<void(const std::string&)>;
 
 struct ReconstructionResult {
-  Volume volume;
+  Volume volume;  // without voxels when the job did not ask for the volume
+  std::optional<VolumeProjections> projections;  // the pictures' inputs, in `volume`'s slices
   double display_zmin_m = 0, display_zmax_m = 0;
   Json report;
   std::vector<std::string> files;
@@ -79,8 +84,12 @@ struct DepthRange {
   double zmin_m = 0, zmax_m = 0;
 };
 
-// Everything up to the volume, no files written (used by tests and benchmarks). `display`
-// receives the depth range for pictures if given.
+// Everything up to the outputs the job asks for, no files written: the volume (cropped to
+// zmin/zmax; voxels only if job.write_volume) and, if job.write_pictures, the projections
+// over the picture depth range, numbered in the returned volume's slices.
+ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
+                                          StageTimes* times, DepthRange* display = nullptr);
+// The volume alone, whatever the job's output flags (tests and benchmarks).
 Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
                           StageTimes* times, DepthRange* display = nullptr);
 

@@ -3,6 +3,7 @@
 // the CPU reference), so the pipeline, the CLI and the tests are the same for both.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "core/stage_timer.hpp"
@@ -12,6 +13,7 @@
 #include "io/json_writer.hpp"
 #include "recon/geometry.hpp"
 #include "recon/light_cone_transform.hpp"
+#include "render/projections.hpp"
 
 namespace nlos {
 
@@ -21,6 +23,18 @@ struct RestorationRequest {
   const PreparedIrf* irf = nullptr;
   const RestorationSettings* settings = nullptr;
   PixelProgressFn progress;  // the CPU path reports pixels done
+};
+
+// What a reconstruction sends back to the host; a device backend keeps the rest on the
+// device. At least one of the two is asked for.
+struct OutputRequest {
+  bool volume = true;
+  std::optional<SliceRange> projections;  // the slices the pictures show
+};
+
+struct ReconstructionOutputs {
+  Volume volume;  // the geometry always; the voxels only when OutputRequest::volume
+  std::optional<VolumeProjections> projections;
 };
 
 class ReconstructionBackend {
@@ -33,10 +47,11 @@ class ReconstructionBackend {
   virtual Volume fk(const TransientCube& cube, StageTimes* times) = 0;
   // Restoration alone; the result holds the restored cube.
   virtual RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) = 0;
-  // Restoration (if requested; its status into *restoration, without the restored cube) and
-  // then LCT (lct = true) or f-k, as one chain of stages.
-  virtual Volume reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
-                             bool lct, const LctSettings& settings, StageTimes* times) = 0;
+  // Restoration (if requested; its status into *restoration, without the restored cube), then
+  // LCT (lct = true) or f-k, then the projections if asked for, as one chain of stages.
+  virtual ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
+                                            RestorationResult* restoration, bool lct, const LctSettings& settings,
+                                            const OutputRequest& outputs, StageTimes* times) = 0;
   // What the report says about the backend: device, per-stage device times and the like.
   virtual Json report() const = 0;
 };
@@ -48,8 +63,9 @@ class CpuBackend : public ReconstructionBackend {
   Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
   Volume fk(const TransientCube& cube, StageTimes* times) override;
   RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) override;
-  Volume reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
-                     bool lct, const LctSettings& settings, StageTimes* times) override;
+  ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
+                                    RestorationResult* restoration, bool lct, const LctSettings& settings,
+                                    const OutputRequest& outputs, StageTimes* times) override;
   Json report() const override;
 };
 

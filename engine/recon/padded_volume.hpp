@@ -23,6 +23,8 @@ struct PaddedGrid {
 
 // A volume on the unpadded grid with the voxel sizes of `g`.
 Volume make_volume(const ConfocalGeometry& g);
+// The same geometry without voxels: the volume of a reconstruction that stayed on a device.
+Volume volume_layout(const ConfocalGeometry& g);
 
 // Normalised time coordinate of bin t: s(t) = t / (M - 1), the reference's linspace(0, 1, M).
 double normalised_time(int t, int m);

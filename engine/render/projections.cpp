@@ -32,16 +32,37 @@ RgbImage colourise(const Image2d& img, int factor, const auto& colour_of) {
 
 }  // namespace
 
-Image2d project_front(const Volume& v) {
-  Image2d img = make(v.nx, v.ny, 0.0f);
-  for (int z = 0; z < v.nz; ++z)
+VolumeProjections project_volume(const Volume& v, SliceRange r) {
+  VolumeProjections p;
+  p.slices = r;
+  p.front = make(v.nx, v.ny, 0.0f);
+  p.top = make(v.nx, r.count(), 0.0f);
+  p.side = make(r.count(), v.ny, 0.0f);
+  p.peak_slice.assign(static_cast<std::size_t>(v.nx) * v.ny, r.first);
+  std::vector<float> peak(p.peak_slice.size(), -std::numeric_limits<float>::infinity());
+  for (int z = r.first; z <= r.last; ++z)
     for (int y = 0; y < v.ny; ++y)
       for (int x = 0; x < v.nx; ++x) {
-        float& p = img.at(v.nx - 1 - x, y);
-        p = std::max(p, v.at(z, y, x));
+        const float val = v.at(z, y, x);
+        const int fx = v.nx - 1 - x;
+        float& f = p.front.at(fx, y);
+        f = std::max(f, val);
+        float& t = p.top.at(fx, z - r.first);
+        t = std::max(t, val);
+        float& s = p.side.at(z - r.first, y);
+        s = std::max(s, val);
+        const std::size_t i = static_cast<std::size_t>(y) * v.nx + fx;
+        if (val > peak[i]) {
+          peak[i] = val;
+          p.peak_slice[i] = z;
+        }
       }
-  return img;
+  return p;
 }
+
+Image2d project_front(const Volume& v) { return project_volume(v, {0, v.nz - 1}).front; }
+Image2d project_top(const Volume& v) { return project_volume(v, {0, v.nz - 1}).top; }
+Image2d project_side(const Volume& v) { return project_volume(v, {0, v.nz - 1}).side; }
 
 std::vector<double> max_over_depth(const Volume& v) {
   std::vector<double> f(static_cast<std::size_t>(v.ny) * v.nx, 0.0);
@@ -52,28 +73,6 @@ std::vector<double> max_over_depth(const Volume& v) {
         p = std::max<double>(p, v.at(z, y, x));
       }
   return f;
-}
-
-Image2d project_top(const Volume& v) {
-  Image2d img = make(v.nx, v.nz, 0.0f);
-  for (int z = 0; z < v.nz; ++z)
-    for (int y = 0; y < v.ny; ++y)
-      for (int x = 0; x < v.nx; ++x) {
-        float& p = img.at(v.nx - 1 - x, z);
-        p = std::max(p, v.at(z, y, x));
-      }
-  return img;
-}
-
-Image2d project_side(const Volume& v) {
-  Image2d img = make(v.nz, v.ny, 0.0f);
-  for (int z = 0; z < v.nz; ++z)
-    for (int y = 0; y < v.ny; ++y)
-      for (int x = 0; x < v.nx; ++x) {
-        float& p = img.at(z, y);
-        p = std::max(p, v.at(z, y, x));
-      }
-  return img;
 }
 
 Image2d to_physical_aspect(const Image2d& img, DepthAxis axis, double depth_voxel_m, double lateral_voxel_m) {
@@ -94,23 +93,20 @@ Image2d to_physical_aspect(const Image2d& img, DepthAxis axis, double depth_voxe
   return out;
 }
 
-Image2d depth_of_maximum(const Volume& v, double mask_fraction) {
-  Image2d depth = make(v.nx, v.ny, std::numeric_limits<float>::quiet_NaN());
-  Image2d peak = make(v.nx, v.ny, -1.0f);
+Image2d depth_of_maximum(const VolumeProjections& p, const Volume& geometry, double mask_fraction) {
+  // The front view holds each column's maximum, so its largest value is the maximum over the
+  // projected slices.
   float global = 0;
-  for (int z = 0; z < v.nz; ++z)
-    for (int y = 0; y < v.ny; ++y)
-      for (int x = 0; x < v.nx; ++x) {
-        const float val = v.at(z, y, x);
-        global = std::max(global, val);
-        if (val > peak.at(v.nx - 1 - x, y)) {
-          peak.at(v.nx - 1 - x, y) = val;
-          depth.at(v.nx - 1 - x, y) = static_cast<float>(v.depth_of_slice(z));
-        }
-      }
+  for (float f : p.front.values) global = std::max(global, f);
+  Image2d depth = make(p.front.width, p.front.height, std::numeric_limits<float>::quiet_NaN());
   for (std::size_t i = 0; i < depth.values.size(); ++i)
-    if (!(global > 0) || peak.values[i] < mask_fraction * global) depth.values[i] = std::numeric_limits<float>::quiet_NaN();
+    if (global > 0 && p.front.values[i] >= mask_fraction * global)
+      depth.values[i] = static_cast<float>(geometry.depth_of_slice(p.peak_slice[i]));
   return depth;
+}
+
+Image2d depth_of_maximum(const Volume& v, double mask_fraction) {
+  return depth_of_maximum(project_volume(v, {0, v.nz - 1}), v, mask_fraction);
 }
 
 RgbImage render_intensity(const Image2d& img, const RenderSettings& s) {

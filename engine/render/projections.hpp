@@ -40,6 +40,21 @@ std::vector<double> max_over_depth(const Volume& v);
 // `mask_fraction` of the volume's maximum.
 Image2d depth_of_maximum(const Volume& v, double mask_fraction);
 
+// Everything the pictures need from a volume, over a run of its depth slices: the three
+// projections above and, per column of the front view, the slice of its maximum (the first
+// one on ties). A few hundred kilobytes where the volume is tens of megabytes, so a device
+// backend computes them next to the volume and sends back only these (host/stages/
+// gpu_projections is the device twin of project_volume).
+struct VolumeProjections {
+  SliceRange slices;
+  Image2d front, top, side;    // top and side span slices.count() along depth
+  std::vector<int> peak_slice;  // front orientation (x flipped), absolute slice index
+};
+VolumeProjections project_volume(const Volume& v, SliceRange slices);
+// depth_of_maximum from the projections: `geometry` gives the depth of a slice (its voxels
+// are not read, so it may be a volume that stayed on a device).
+Image2d depth_of_maximum(const VolumeProjections& p, const Volume& geometry, double mask_fraction);
+
 struct RenderSettings {
   double gamma = 1.0;  // display value = (v / max)^gamma
   Colormap colormap = Colormap::Gray;

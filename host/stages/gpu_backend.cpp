@@ -9,6 +9,7 @@
 #include "recon/padded_volume.hpp"
 #include "stages/gpu_fk.hpp"
 #include "stages/gpu_lct.hpp"
+#include "stages/gpu_projections.hpp"
 #include "stages/gpu_restoration.hpp"
 #include "vk_error.hpp"
 
@@ -22,10 +23,12 @@ bool same_settings(const LctSettings& a, const LctSettings& b) {
 }
 
 
-// Uploads the cube, records `stage` between upload and download, submits once, downloads.
+// Uploads the cube, records `stage` between upload and the projections, submits once,
+// downloads what was asked for.
 template <typename RecordStage>
-Volume run_on_device(VulkanContext& ctx, const TransientCube& cube, const ConfocalGeometry& g, StageTimes* times,
-                     std::vector<std::pair<std::string, double>>& device_times, RecordStage&& stage) {
+ReconstructionOutputs run_on_device(VulkanContext& ctx, const TransientCube& cube, const ConfocalGeometry& g,
+                                    const OutputRequest& outputs, GpuProjections& projections, StageTimes* times,
+                                    std::vector<std::pair<std::string, double>>& device_times, RecordStage&& stage) {
   const std::size_t voxels = static_cast<std::size_t>(g.n) * g.n * g.nt;
   DeviceBuffer cube_buffer(ctx, cube.counts.size() * sizeof(float), "the capture cube");
   DeviceBuffer volume_buffer(ctx, voxels * sizeof(float), "the volume");
@@ -37,15 +40,20 @@ Volume run_on_device(VulkanContext& ctx, const TransientCube& cube, const Confoc
     ScopedStage s(times, "gpu.submit_wait");
     CommandRecorder rec(ctx, kMaxMarks);
     stage(rec, cube_buffer, volume_buffer);
+    if (outputs.projections) projections.record(rec, volume_buffer, g.nt, g.n, g.n, *outputs.projections);
     rec.submit_and_wait();
     device_times = rec.stage_times();
   }
-  Volume vol = make_volume(g);
-  {
-    ScopedStage s(times, "gpu.download");
-    volume_buffer.download(vol.data.data(), voxels * sizeof(float));
+  ReconstructionOutputs out;
+  ScopedStage s(times, "gpu.download");
+  if (outputs.volume) {
+    out.volume = make_volume(g);
+    volume_buffer.download(out.volume.data.data(), voxels * sizeof(float));
+  } else {
+    out.volume = volume_layout(g);
   }
-  return vol;
+  if (outputs.projections) out.projections = projections.download();
+  return out;
 }
 
 }  // namespace
@@ -105,16 +113,17 @@ GpuRestoration* GpuBackend::prepared_restoration(const TransientCube& cube, cons
 }
 
 Volume GpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) {
-  return reconstruct(cube, nullptr, nullptr, true, settings, times);
+  return reconstruct(cube, nullptr, nullptr, true, settings, OutputRequest{}, times).volume;
 }
 
 Volume GpuBackend::fk(const TransientCube& cube, StageTimes* times) {
-  return reconstruct(cube, nullptr, nullptr, false, LctSettings{}, times);
+  return reconstruct(cube, nullptr, nullptr, false, LctSettings{}, OutputRequest{}, times).volume;
 }
 
-Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request,
-                               RestorationResult* restoration, bool lct_method, const LctSettings& settings,
-                               StageTimes* times) {
+ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request,
+                                              RestorationResult* restoration, bool lct_method,
+                                              const LctSettings& settings, const OutputRequest& outputs,
+                                              StageTimes* times) {
   const ConfocalGeometry g = ConfocalGeometry::of(cube, lct_method ? "LCT" : "f-k");
   cpu_restoration_.clear();
   GpuRestoration* restore = request ? prepared_restoration(cube, *request, times) : nullptr;
@@ -122,11 +131,11 @@ Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationReque
     // This device cannot run the method on this problem: restore on the CPU, reconstruct here.
     const std::string why = cpu_restoration_;
     RestorationResult r = CpuBackend().restore(cube, *request, times);
-    Volume v = reconstruct(r.cube, nullptr, nullptr, lct_method, settings, times);
+    ReconstructionOutputs out = reconstruct(r.cube, nullptr, nullptr, lct_method, settings, outputs, times);
     cpu_restoration_ = why;
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
-    return v;
+    return out;
   }
   GpuLightConeTransform* lct_stage = lct_method ? &prepared_lct(g, settings, times) : nullptr;
   GpuFkMigration* fk_stage = lct_method ? nullptr : &prepared_fk(g, times);
@@ -134,7 +143,8 @@ Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationReque
   std::optional<DeviceBuffer> restored;
   if (restore) restored.emplace(*ctx_, cube.counts.size() * sizeof(float), "the restored cube");
   const auto submitted = std::chrono::steady_clock::now();
-  Volume vol = run_on_device(*ctx_, cube, g, times, device_times_,
+  if (!projections_) projections_ = std::make_unique<GpuProjections>(*ctx_);
+  ReconstructionOutputs out = run_on_device(*ctx_, cube, g, outputs, *projections_, times, device_times_,
                              [&](CommandRecorder& rec, const DeviceBuffer& in, const DeviceBuffer& out) {
                                const DeviceBuffer* source = &in;
                                if (restore) {
@@ -152,7 +162,7 @@ Volume GpuBackend::reconstruct(const TransientCube& cube, const RestorationReque
     if (seconds == 0) seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - submitted).count();
     *restoration = restore->collect(seconds);
   }
-  return vol;
+  return out;
 }
 
 RestorationResult GpuBackend::restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) {

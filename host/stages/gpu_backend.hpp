@@ -1,6 +1,7 @@
 // The Vulkan backend of the reconstruction pipeline: one context for the process, stages
 // prepared once per geometry and reused, every stage of a reconstruction recorded into one
-// submission (cube upload -> stages -> volume download; no host round trip in between).
+// submission (cube upload -> stages -> projections -> download of what was asked for; no host
+// round trip in between).
 // With restoration in front, the restored cube never leaves the device: it is the input
 // buffer of the reconstruction. Device times come from timestamp queries and go into the report with the device's name and
 // the ratio of the LCT stage to its own two FFTs.
@@ -19,6 +20,7 @@ namespace nlos::gpu {
 class GpuLightConeTransform;
 class GpuFkMigration;
 class GpuRestoration;
+class GpuProjections;
 
 class GpuBackend : public ReconstructionBackend {
  public:
@@ -35,8 +37,9 @@ class GpuBackend : public ReconstructionBackend {
   Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
   Volume fk(const TransientCube& cube, StageTimes* times) override;
   RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) override;
-  Volume reconstruct(const TransientCube& cube, const RestorationRequest* request, RestorationResult* restoration,
-                     bool lct, const LctSettings& settings, StageTimes* times) override;
+  ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
+                                    RestorationResult* restoration, bool lct, const LctSettings& settings,
+                                    const OutputRequest& outputs, StageTimes* times) override;
   Json report() const override;
 
   VulkanContext& context() { return *ctx_; }
@@ -54,6 +57,7 @@ class GpuBackend : public ReconstructionBackend {
   std::optional<std::pair<ConfocalGeometry, LctSettings>> lct_prepared_for_;
   std::unique_ptr<GpuFkMigration> fk_;
   std::unique_ptr<GpuRestoration> restoration_;
+  std::unique_ptr<GpuProjections> projections_;
   std::vector<std::pair<std::string, double>> device_times_;
   std::string last_method_;
   bool force_device_sbl_ = false;

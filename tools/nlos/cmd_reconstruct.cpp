@@ -31,6 +31,7 @@ const std::vector<FlagSpec>& reconstruct_flags() {
           {"colormap", "NAME", "gray (default), hot, viridis or magma; depth.png uses viridis for gray"},
           {"display", "auto|full", "pictures: depths with echoes (auto, default) or the whole volume"},
           {"depth-mask", "F", "depth.png: hide pixels whose maximum is below F x the volume maximum (default 0.2)"},
+          {"outputs", "LIST", "volume,pictures (default both); on the GPU backend only what is listed leaves the device"},
       },
       backend_flag_specs(), run_flag_specs());
   return flags;
@@ -47,6 +48,7 @@ const char* const kReconstructUsage =
     "  front.png top.png side.png   maximum-intensity projections\n"
     "  depth.png    depth of each pixel's maximum, masked where weak\n"
     "  report.json  input facts, every parameter, stage times, volume statistics\n"
+    "--outputs volume or --outputs pictures writes only one of the two (with report.json).\n"
     "Files appear together when the run succeeds and not at all when it fails.\n"
     "\n"
     "Flags:\n";
@@ -87,17 +89,29 @@ int run_reconstruct(const std::vector<std::string>& args) {
     if (*d != "auto" && *d != "full") throw InputError("--display must be auto or full, got '" + *d + "'");
     job.display_echo_window = *d == "auto";
   }
+  if (auto o = a.text("outputs")) {
+    job.write_volume = job.write_pictures = false;
+    std::stringstream items(*o);
+    for (std::string item; std::getline(items, item, ',');) {
+      if (item.empty()) continue;
+      if (item == "volume") job.write_volume = true;
+      else if (item == "pictures") job.write_pictures = true;
+      else throw InputError("--outputs takes volume and/or pictures (comma-separated), got '" + item + "'");
+    }
+    if (!job.write_volume && !job.write_pictures) throw InputError("--outputs: ask for the volume, the pictures or both");
+  }
   const ProgressFn progress = apply_run_flags(a);
   const std::unique_ptr<ReconstructionBackend> backend = make_backend(a);
   job.backend = backend.get();
   const bool quiet = !progress;
   const ReconstructionResult result = run_reconstruction(job, progress);
   if (!quiet) {
-    const VolumeStats s = compute_stats(result.volume);
-    std::cout << std::fixed << std::setprecision(3) << "volume " << result.volume.nz << " x " << result.volume.ny
-              << " x " << result.volume.nx << " (z, y, x), strongest voxel at depth "
-              << result.volume.depth_of_slice(s.argmax_z) << " m; pictures show " << result.display_zmin_m << "-"
-              << result.display_zmax_m << " m\n";
+    const Volume& v = result.volume;
+    std::cout << std::fixed << std::setprecision(3) << "volume " << v.nz << " x " << v.ny << " x " << v.nx << " (z, y, x)";
+    if (!v.data.empty()) std::cout << ", strongest voxel at depth " << v.depth_of_slice(compute_stats(v).argmax_z) << " m";
+    if (result.projections)
+      std::cout << "; pictures show " << result.display_zmin_m << "-" << result.display_zmax_m << " m";
+    std::cout << "\n";
     for (const auto& f : result.files) std::cout << "wrote " << f << "\n";
   }
   return 0;
