@@ -231,9 +231,9 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
     qi.queueFamilyIndex = queue_family_;
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
-    // fp64 for the Stolt interpolation positions where the device has it (fk_stolt_fp64).
+    // No optional feature is needed: every kernel is float32 (the f-k Stolt positions are
+    // written to keep float32's precision, see fk_stolt.comp).
     VkPhysicalDeviceFeatures features{};
-    features.shaderFloat64 = info_.float64 ? VK_TRUE : VK_FALSE;
     VkDeviceCreateInfo di{};
     di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     di.queueCreateInfoCount = 1;

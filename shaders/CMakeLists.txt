@@ -10,7 +10,6 @@ set(NLOS_SHADERS
   lct_unpad
   fk_pad
   fk_stolt
-  fk_stolt_fp64
   fk_unpad
   restore_facts
   sbl_init

@@ -4,4 +4,54 @@
 // (kx, ky, kz) on the centred grid, kz > 0: linear interpolation of the spectrum along kz at
 // sqrt(c^2 (kx^2 + ky^2) + kz^2), scaled by kz / kz_new; zero for kz <= 0 and past the grid.
 // Indices: centred index k <-> stored index (k + size/2) % size (sizes are even).
-#include "fk_stolt_body.glsl"
+#include "common.glsl"
+#include "chunked.glsl"
+
+CHUNKED_BUFFER(spectrum, 0, readonly)
+CHUNKED_READER(spectrum)
+CHUNKED_BUFFER(migrated, 8, writeonly)
+CHUNKED_WRITER(migrated)
+
+layout(push_constant) uniform Push {
+  uint n, m;
+  float c;  // n * range / (m * wall_half_width * 4)
+  uint chunk_floats;
+} pc;
+
+void main() {
+  const uint nxy = 2u * pc.n, nz = 2u * pc.m;
+  const uint id = flat_index();
+  if (id >= nxy * nxy * nz) return;
+  const uint sx = id % nxy;
+  const uint sy = (id / nxy) % nxy;
+  const uint sz = id / (nxy * nxy);
+  const uint ux = (sx + pc.n) % nxy, uy = (sy + pc.n) % nxy;
+  const uint column = uy * nxy + ux, plane = nxy * nxy;
+  // Centred integer frequencies; kz = iz / m and kx, ky = ix, iy / n.
+  const int ix = int(sx) - int(pc.n), iy = int(sy) - int(pc.n), iz = int(sz) - int(pc.m);
+  vec2 value = vec2(0.0);
+  if (iz > 0) {
+    // The new kz in bins: m kz_new = sqrt(A + iz^2), A = (c m / n)^2 (ix^2 + iy^2). Written as
+    // iz + delta with delta = A / (sqrt(A + iz^2) + iz), the interpolation fraction comes
+    // without the cancellation of (m kz_new + m) - floor(.), which in float32 loses ~1e-4 at
+    // 2m = 2048 bins (2.8e-5 relative L2 on the 1024-bin data_outdoor_s; 6.5e-7 this way,
+    // as good as positions in double).
+    const float a2 = pc.c * float(pc.m) / float(pc.n);
+    const float big_a = a2 * a2 * float(ix * ix + iy * iy);
+    const float fz = float(iz);
+    const float delta = big_a / (sqrt(big_a + fz * fz) + fz);
+    const bool inside = delta <= float(int(pc.m) - 1 - iz);
+    const uint whole = inside ? uint(floor(delta)) : 0u;
+    const float frac = delta - floor(delta);
+    const float kz = float(iz) / float(pc.m);
+    const float kz_new = (float(iz) + delta) / float(pc.m);
+    // Shifted-grid position m + iz + delta; past the last bin (2m - 1) the spectrum is zero.
+    if (inside) {
+      const uint i0 = pc.m + uint(iz) + whole;
+      value = spectrum_load2(((i0 + pc.m) % nz) * plane + column, pc.chunk_floats) * (1.0 - frac);
+      if (frac > 0.0) value += spectrum_load2(((i0 + 1u + pc.m) % nz) * plane + column, pc.chunk_floats) * frac;
+    }
+    value *= kz / max(kz_new, 1e-6);
+  }
+  migrated_store2(((sz + pc.m) % nz) * plane + column, pc.chunk_floats, value);
+}

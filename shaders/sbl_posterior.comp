@@ -42,14 +42,16 @@ void main() {
     const float ljj = LB(j, 0u);
     for (uint u = tid + 1u; u <= q; u += gl_WorkGroupSize.x) LB(j + u, u) /= ljj;
     sync();
-    // Trailing triangle: pairs (u, v), 1 <= v <= u <= q, numbered u (u - 1) / 2 + v - 1.
-    const uint pairs = q * (q + 1u) / 2u;
-    for (uint idx = tid; idx < pairs; idx += gl_WorkGroupSize.x) {
-      uint u = uint((1.0 + sqrt(1.0 + 8.0 * float(idx))) * 0.5);
-      if (u * (u - 1u) / 2u > idx) --u;
-      if ((u + 1u) * u / 2u <= idx) ++u;
-      const uint v = idx - u * (u - 1u) / 2u + 1u;
-      LB(j + u, u - v) -= LB(j + u, u) * LB(j + v, v);
+    // Trailing triangle, one row u (1 <= u <= q) of it per thread at a time: rows are taken
+    // in pairs (u, q + 1 - u) so that every thread does about the same number of entries.
+    const uint half_rows = (q + 1u) / 2u;
+    for (uint r = tid; r < half_rows; r += gl_WorkGroupSize.x) {
+      for (uint side = 0u; side < 2u; ++side) {
+        const uint u = side == 0u ? r + 1u : q - r;
+        if (side == 1u && u == r + 1u) break;  // the middle row of an odd q, done once
+        const float lu = LB(j + u, u);
+        for (uint v = 1u; v <= u; ++v) LB(j + u, u - v) -= lu * LB(j + v, v);
+      }
     }
     sync();
   }

@@ -1,7 +1,6 @@
 #include "shader_library.hpp"
 
 #include "fk_pad_spv.h"
-#include "fk_stolt_fp64_spv.h"
 #include "fk_stolt_spv.h"
 #include "fk_unpad_spv.h"
 #include "lct_filter_spv.h"
@@ -27,7 +26,6 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::LctUnpad: return lct_unpad_spv;
     case Shader::FkPad: return fk_pad_spv;
     case Shader::FkStolt: return fk_stolt_spv;
-    case Shader::FkStoltFp64: return fk_stolt_fp64_spv;
     case Shader::FkUnpad: return fk_unpad_spv;
     case Shader::RestoreFacts: return restore_facts_spv;
     case Shader::SblInit: return sbl_init_spv;
@@ -49,7 +47,6 @@ const char* name(Shader s) {
     case Shader::LctUnpad: return "lct_unpad";
     case Shader::FkPad: return "fk_pad";
     case Shader::FkStolt: return "fk_stolt";
-    case Shader::FkStoltFp64: return "fk_stolt_fp64";
     case Shader::FkUnpad: return "fk_unpad";
     case Shader::RestoreFacts: return "restore_facts";
     case Shader::SblInit: return "sbl_init";

@@ -175,7 +175,7 @@ TEST_F(GpuProjections, MatchTheHostProjectionsOfTheSameVolume) {
 }
 
 // Every measured capture through the pipeline, once per backend (data_outdoor_s has 1024 bins:
-// the Stolt positions need fp64 there to stay within the tolerance).
+// the largest Stolt positions, where float32 rounding shows most).
 class GpuOnMeasuredData : public test::GpuTest, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(GpuOnMeasuredData, LctAndFkMatchTheCpu) {

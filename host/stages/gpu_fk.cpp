@@ -24,7 +24,7 @@ FftShape fk_fft_shape(const ConfocalGeometry& g) { return FftShape{2 * g.n, 2 * 
 GpuFkMigration::GpuFkMigration(VulkanContext& ctx)
     : ctx_(ctx),
       pad_(make_kernel(ctx, Shader::FkPad, 1 + kChunks, sizeof(shaders::FkGridPush))),
-      stolt_(make_kernel(ctx, ctx.info().float64 ? Shader::FkStoltFp64 : Shader::FkStolt, 2 * kChunks,
+      stolt_(make_kernel(ctx, Shader::FkStolt, 2 * kChunks,
                          sizeof(shaders::StoltPush))),
       unpad_(make_kernel(ctx, Shader::FkUnpad, kChunks + 1, sizeof(shaders::FkGridPush))) {}
 

@@ -37,27 +37,36 @@ std::vector<float> tikhonov_response(const PreparedIrf& irf, int window_bins, do
 }
 
 constexpr std::size_t kSblScalars = 16;  // sbl_common.glsl: kScalars
-// Threads per pixel. Most of an SBL iteration is sequential over the active bins with the
-// band's p rows in parallel, and every step ends in a work-group barrier: the smallest power
-// of two in [32, 128] that covers the band (32 for measured SPAD IRFs of a few bins) keeps
-// barriers cheap (on lavapipe a barrier switches between all the group's SIMD fibres).
-std::uint32_t sbl_workgroup(int band) {
-  std::uint32_t wg = 32;
-  while (wg < 128 && wg < static_cast<std::uint32_t>(band + 1)) wg *= 2;
-  return wg;
-}
-
 // Upper bounds of the loop iterations one thread runs in sbl_posterior and sbl_update for a
 // window of t bins, band p and work groups of wg threads (every loop counted, as lavapipe's
 // limiter counts them).
 std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg) {
   const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
-  const std::size_t pairs = (p * (p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
-  const std::size_t posterior = per * (p + 1) + t * (pairs + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg;
+  const std::size_t row_pairs = ((p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
+  const std::size_t triangle = row_pairs * (p + 3);
+  const std::size_t posterior = per * (p + 1) + t * (triangle + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg;
   const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1);
   return std::max(posterior, update);
 }
 constexpr std::size_t kLavapipeLoopLimit = 65535;
+
+// Threads per pixel. Most of an SBL iteration is sequential over the active bins with the
+// band's p rows in parallel, and every step ends in a work-group barrier. On a GPU: the
+// smallest power of two in [32, 128] that covers the band (32 for measured SPAD IRFs of a few
+// bins). On a CPU device (lavapipe) a work group is run as SIMD fibres of subgroup-size lanes
+// and a barrier switches between all of them, so one fibre (8 lanes on AVX2) is fastest
+// (1.7x against 32 on the 16 x 16 benchmark); it grows only where the loop budget needs it.
+std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band) {
+  const bool lavapipe = d.name.find("llvmpipe") != std::string::npos;
+  if (d.type == "cpu") {
+    std::uint32_t wg = std::max<std::uint32_t>(d.subgroup_size, 4);
+    while (wg < 128 && lavapipe && sbl_loop_budget(window, band, wg) > kLavapipeLoopLimit) wg *= 2;
+    return std::min(wg, d.max_workgroup_invocations);
+  }
+  std::uint32_t wg = 32;
+  while (wg < 128 && wg < static_cast<std::uint32_t>(band + 1)) wg *= 2;
+  return std::min(wg, d.max_workgroup_invocations);
+}
 
 }  // namespace
 
@@ -118,7 +127,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   if (s.method == DeconvMethod::Sbl && lavapipe)
     for (const TemporalWindow& w : windows_) {
       const int p = std::min(irf.length() - 1, w.length - 1);
-      if (sbl_loop_budget(w.length, p, sbl_workgroup(p)) > kLavapipeLoopLimit) {
+      if (sbl_loop_budget(w.length, p, sbl_workgroup(ctx_.info(), w.length, p)) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
@@ -143,7 +152,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (s.method == DeconvMethod::Sbl) {
       const ConvolutionModel model(irf, w.length);
       t->band = std::min(irf.length() - 1, w.length - 1);
-      t->workgroup = sbl_workgroup(t->band);
+      t->workgroup = sbl_workgroup(ctx_.info(), w.length, t->band);
       sbl_kernels(t->workgroup);  // built here, not while recording
       filter.assign(static_cast<std::size_t>(w.length) * (t->band + 1), 0.0f);
       for (int i = 0; i < w.length; ++i)
