@@ -23,10 +23,8 @@ struct Compared {
   int pixels = 0, same_state = 0, same_peak = 0, close_amplitude = 0;
 };
 
-// Peak amplitudes: within 1e-2 relative where SBL converged (or did not run); pixels that
-// reached the iteration cap carry float32-vs-double drift of up to a few per cent after 100
-// iterations (algorithms.md §5) and are held to 5e-2.
-double amplitude_tolerance(PixelState cpu_state) { return cpu_state == PixelState::NotConverged ? 5e-2 : 1e-2; }
+// Peak amplitudes within 1e-2 relative on every pixel, those at the iteration cap included.
+constexpr double kAmplitudeTolerance = 1e-2;
 
 // Per-pixel comparison of two restorations of one cube, over their windows.
 Compared compare_restorations(const RestorationResult& cpu, const RestorationResult& gpu) {
@@ -43,7 +41,7 @@ Compared compare_restorations(const RestorationResult& cpu, const RestorationRes
       const int pb = static_cast<int>(std::max_element(tb, tb + w.length) - tb);
       c.same_peak += pa == pb;
       const double amp = std::max<double>(ta[pa], 1e-12);
-      c.close_amplitude += std::abs(tb[pb] - ta[pa]) <= amplitude_tolerance(cpu.pixels[p].state) * amp ||
+      c.close_amplitude += std::abs(tb[pb] - ta[pa]) <= kAmplitudeTolerance * amp ||
                            (ta[pa] == 0 && tb[pb] == 0);
     }
   }
