@@ -63,7 +63,8 @@ INSTANTIATE_TEST_SUITE_P(Cases, GpuLct,
                                            LctCase{16, 64, Falloff::Diffuse, false, "Pow2Diffuse"},
                                            LctCase{12, 34, Falloff::Retroreflective, false, "Prime17Bluestein"},
                                            LctCase{10, 46, Falloff::Diffuse, false, "Prime23Bluestein"},
-                                           LctCase{16, 48, Falloff::Retroreflective, true, "Backprojection"}),
+                                           LctCase{16, 48, Falloff::Retroreflective, true, "Backprojection"},
+                                           LctCase{17, 37, Falloff::Retroreflective, false, "OddScanPrimes17And37"}),
                          [](const auto& info) { return std::string(info.param.label); });
 
 struct FkCase {
@@ -85,7 +86,8 @@ TEST_P(GpuFk, MatchesTheCpuReference) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, GpuFk,
                          ::testing::Values(FkCase{16, 64, "Pow2"}, FkCase{12, 34, "Prime17Bluestein"},
-                                           FkCase{10, 38, "Prime19Bluestein"}),
+                                           FkCase{10, 38, "Prime19Bluestein"},
+                                           FkCase{19, 29, "OddScanPrimes19And29"}),
                          [](const auto& info) { return std::string(info.param.label); });
 
 // Work grids split over several storage bindings (and VkFFT buffers): a second backend whose
