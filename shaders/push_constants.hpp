@@ -50,7 +50,8 @@ struct RestorationPush {
   std::uint32_t pixel_offset, pixel_count, max_iterations, update;
   std::uint32_t learned_noise, nonnegative, stride, status_offset;
   float empty_sigma, tolerance, prune_threshold, coupling;
-  float noise_floor, param, pad1, pad2;
+  float noise_floor, param;
+  std::uint32_t noise_half_width, pad2;  // noise_half_width: photon_noise_variance's smoothing
 };
 static_assert(sizeof(RestorationPush) == 96);
 

@@ -7,5 +7,6 @@ layout(push_constant) uniform Push {
   uint pixel_offset, pixel_count, max_iterations, update;  // update: 0 mm, 1 mackay, 2 em
   uint learned_noise, nonnegative, stride, status_offset;  // stride: scratch floats per invocation
   float empty_sigma, tolerance, prune_threshold, coupling;
-  float noise_floor, param, pad1, pad2;                    // param: RL iterations / filter length
+  float noise_floor, param;
+  uint noise_half_width, pad2;                    // param: RL iterations / filter length
 } pc;

@@ -2,8 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Restoration step 1, one invocation per pixel for one window: the pixel's background (mean
 // of its bins in [bg_begin, bg_end)), the window's counts, the empty test (counts not above
-// background by empty_sigma Poisson standard deviations), the count-weighted Poisson
-// variance sum c^2 / sum c (SBL's sigma^2), tau = counts - background into the tau buffer,
+// background by empty_sigma Poisson standard deviations), SBL's noise variance (the expected
+// count where the photons are: photon_noise_variance in engine/deconv/restoration), tau = counts - background into the tau buffer,
 // and for an empty window its gated, background-free counts straight into the restored cube.
 #include "common.glsl"
 
@@ -24,14 +24,18 @@ void main() {
     for (uint t = pc.bg_begin; t < pc.bg_end; ++t) bg += cube[base + t];
     bg /= float(pc.bg_end - pc.bg_begin);
   }
-  float counts = 0.0, sum_c2 = 0.0, positive = 0.0;
+  float counts = 0.0, weighted = 0.0, positive = 0.0, running = 0.0;
   const uint w0 = base + pc.window_start, tau0 = pixel * pc.window_bins;
-  for (uint t = 0u; t < pc.window_bins; ++t) {
-    const float c = cube[w0 + t];
+  const int n = int(pc.window_bins), h = int(pc.noise_half_width);
+  int lo = 0, hi = -1;  // bins [lo, hi] of the running sum: the mean count around t
+  for (int t = 0; t < n; ++t) {
+    const float c = cube[w0 + uint(t)];
     counts += c;
-    sum_c2 += c * c;
     positive += max(0.0, c - bg);
-    tau[tau0 + t] = c - bg;
+    tau[tau0 + uint(t)] = c - bg;
+    for (; hi < min(n - 1, t + h); ++hi) running += cube[w0 + uint(hi + 1)];
+    for (; lo < t - h; ++lo) running -= cube[w0 + uint(lo)];
+    if (c != 0.0) weighted += c * running / float(hi - lo + 1);
   }
   const float expected = bg * float(pc.window_bins);
   const bool empty = !(counts - expected > pc.empty_sigma * sqrt(expected + 1.0));
@@ -41,7 +45,7 @@ void main() {
   status[s] = empty ? kEmpty : kRestored;
   status[s + 1u] = 0u;
   status[s + 2u] = 0u;
-  status[s + 3u] = floatBitsToUint(max(counts > 0.0 ? sum_c2 / counts : 1.0, 1e-12));
+  status[s + 3u] = floatBitsToUint(counts > 0.0 ? max(max(weighted / counts, bg), 1e-12) : 1.0);
   status[s + 4u] = floatBitsToUint(bg);
   status[s + 5u] = floatBitsToUint(counts);
   status[s + 6u] = floatBitsToUint(positive);

@@ -181,6 +181,21 @@ TEST(Tikhonov, InvertsAWellConditionedBlurAndRegularisesWithLambda) {
   EXPECT_LT(out[10], 0.5 * y[10]) << "a large lambda shrinks the estimate";
 }
 
+TEST(Restoration, PhotonNoiseVarianceIsTheExpectedCountWhereThePhotonsAre) {
+  // One photon in a quiet window, smoothed over 5 bins: it stands for 1/5 count a bin.
+  const double single[9] = {0, 0, 0, 0, 1, 0, 0, 0, 0};
+  EXPECT_NEAR(photon_noise_variance(single, 9, 2, 0.01), 0.2, 1e-12);
+  EXPECT_NEAR(photon_noise_variance(single, 9, 0, 0.01), 1.0, 1e-12);  // no smoothing: sum c^2 / sum c
+  // Counts {2, 4} next to each other, half width 1 (means over 3 bins, 2 at the edge):
+  // c = [0, 2, 4]: lambda(1) = 6/3 = 2, lambda(2) = 6/2 = 3 -> (2*2 + 4*3) / 6 = 16/6.
+  const double pair[3] = {0, 2, 4};
+  EXPECT_NEAR(photon_noise_variance(pair, 3, 1, 0.0), 16.0 / 6.0, 1e-12);
+  // Never below the background's own variance; 1 for a window without counts.
+  EXPECT_NEAR(photon_noise_variance(single, 9, 4, 0.5), 0.5, 1e-12);
+  const double none[4] = {0, 0, 0, 0};
+  EXPECT_EQ(photon_noise_variance(none, 4, 1, 0.0), 1.0);
+}
+
 TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
   const PreparedIrf irf = prepare_irf(load_irf("gauss:64"), 16e-12);
   TransientCube cube(2, 1, 400, 16e-12, 0.5);

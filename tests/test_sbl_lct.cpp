@@ -1,5 +1,6 @@
 // The paper's claim on a simulated letter behind a broad IRF: SBL-LCT beats plain LCT in
-// both SSIM and PSNR against the ground-truth albedo.
+// both SSIM and PSNR against the ground-truth albedo, with a good photon budget and with a
+// starved one (about 20 photons a pixel).
 #include "deconv/restoration.hpp"
 #include "metrics/metrics.hpp"
 #include "recon/light_cone_transform.hpp"
@@ -7,13 +8,20 @@
 #include "sim/capture_simulator.hpp"
 #include "test_support.hpp"
 
+#include <string>
+
 namespace nlos {
 namespace {
 
-TEST(SblLct, BeatsLctOnALetterBehindABroadIrf) {
+struct Scores {
+  ImageMetrics lct, sbl_lct;
+};
+
+Scores score(const std::string& scene, double photons, std::uint64_t seed) {
   SimulationSettings s = paper_letter_settings();
-  s.seed = 7;
-  const SimulatedCapture sim = simulate_capture(parse_scene("letter:K,depth=0.65,size=0.5"), s);
+  s.seed = seed;
+  s.photons = photons;
+  const SimulatedCapture sim = simulate_capture(parse_scene(scene), s);
   const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
   LightConeTransform lct;
   LctSettings ls;
@@ -23,11 +31,24 @@ TEST(SblLct, BeatsLctOnALetterBehindABroadIrf) {
   RestorationSettings rs;
   rs.method = DeconvMethod::Sbl;
   const RestorationResult restored = restore_cube(sim.noisy, 0, sim.irf, rs);
-  const ImageMetrics plain = image_metrics(max_over_depth(lct.run(sim.noisy)), &truth, 32, 32);
-  const ImageMetrics sbl = image_metrics(max_over_depth(lct.run(restored.cube)), &truth, 32, 32);
+  return {image_metrics(max_over_depth(lct.run(sim.noisy)), &truth, 32, 32),
+          image_metrics(max_over_depth(lct.run(restored.cube)), &truth, 32, 32)};
+}
+
+TEST(SblLct, BeatsLctOnALetterBehindABroadIrf) {
+  const Scores r = score("letter:K,depth=0.65,size=0.5", 2e5, 7);
   // Margins of the paper's Table 3 (SSIM +0.04, PSNR +0.5 dB) as the bar.
-  EXPECT_GT(*sbl.ssim, *plain.ssim + 0.04) << "SSIM " << *sbl.ssim << " vs " << *plain.ssim;
-  EXPECT_GT(*sbl.psnr_db, *plain.psnr_db + 0.5) << "PSNR " << *sbl.psnr_db << " vs " << *plain.psnr_db;
+  EXPECT_GT(*r.sbl_lct.ssim, *r.lct.ssim + 0.04) << "SSIM " << *r.sbl_lct.ssim << " vs " << *r.lct.ssim;
+  EXPECT_GT(*r.sbl_lct.psnr_db, *r.lct.psnr_db + 0.5) << "PSNR " << *r.sbl_lct.psnr_db << " vs " << *r.lct.psnr_db;
+}
+
+// 2e4 photons over 32 x 32 pixels: most bins hold 0 or 1 count. SBL's noise variance must be
+// the expected count where the photons are (photon_noise_variance); sum c^2 / sum c gave 1 +
+// that, five times too much, and SBL-LCT lost to LCT here (SSIM 0.153 against 0.181 on an H).
+TEST(SblLct, BeatsLctOnAPhotonStarvedLetter) {
+  const Scores r = score("letter:H,depth=0.6,size=0.5", 2e4, 1);
+  EXPECT_GT(*r.sbl_lct.ssim, *r.lct.ssim) << "SSIM " << *r.sbl_lct.ssim << " vs " << *r.lct.ssim;
+  EXPECT_GT(*r.sbl_lct.psnr_db, *r.lct.psnr_db + 0.5) << "PSNR " << *r.sbl_lct.psnr_db << " vs " << *r.lct.psnr_db;
 }
 
 }  // namespace

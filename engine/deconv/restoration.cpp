@@ -197,6 +197,21 @@ void summarise_restoration(RestorationResult& r, double seconds, double workers)
   r.seconds_per_pixel = deconvolved ? r.seconds * workers / deconvolved : 0;
 }
 
+int smoothing_half_width(const PreparedIrf& irf) { return std::max(0, static_cast<int>(irf.fwhm_bins / 2)); }
+
+double photon_noise_variance(const double* c, int length, int half_width, double background) {
+  double counts = 0, weighted = 0, running = 0;
+  int lo = 0, hi = -1;  // the bins [lo, hi] summed in `running`
+  for (int t = 0; t < length; ++t) {
+    counts += c[t];
+    while (hi < std::min(length - 1, t + half_width)) running += c[++hi];
+    while (lo < t - half_width) running -= c[lo++];
+    if (c[t] != 0) weighted += c[t] * running / (hi - lo + 1);
+  }
+  if (!(counts > 0)) return 1.0;
+  return std::max({weighted / counts, background, 1e-12});
+}
+
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& s, const PixelProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -263,14 +278,8 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         float sigma2 = 0;
         switch (s.method) {
           case DeconvMethod::Sbl: {
-            // Poisson counts: a bin's variance is its mean. One sigma^2 for the window is the
-            // count-weighted mean variance sum(c^2) / sum(c), the level where the photons
-            // are; the plain window mean would be dominated by empty bins and make SBL fit
-            // the noise of the returns as spikes.
-            double sum_c2 = 0;
-            for (int t = 0; t < w.length; ++t) sum_c2 += raw[t] * raw[t];
-            const double variance = counts > 0 ? sum_c2 / counts : 1.0;
-            const SblStatus status = deconvolvers[k].run(tau.data(), std::max(variance, 1e-12), y.data());
+            const double variance = photon_noise_variance(raw.data(), w.length, smoothing_half_width(irf), bg);
+            const SblStatus status = deconvolvers[k].run(tau.data(), variance, y.data());
             iterations = status.iterations;
             active_bins = status.active_bins;
             sigma2 = static_cast<float>(status.sigma2);

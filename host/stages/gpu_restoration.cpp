@@ -191,6 +191,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.status_offset = static_cast<std::uint32_t>(k * pixels_ * shaders::kRestorationStatusWords);
     p.empty_sigma = static_cast<float>(settings_.empty_sigma);
     p.param = static_cast<float>(t.filter_length);
+    p.noise_half_width = static_cast<std::uint32_t>(smoothing_half_width(irf_));
     const KernelBindings& facts = rec.hold(std::make_unique<KernelBindings>(
         ctx_, facts_, std::vector<BufferRange>{{&cube}, {&restored}, {&t.tau}, {&status_}}));
     rec.dispatch_items(facts_, facts, p, pixels_);
