@@ -6,6 +6,7 @@ add_library(nlos_engine STATIC
   deconv/convolution_model.cpp
   deconv/irf_model.cpp
   deconv/restoration.cpp
+  deconv/banded_posterior.cpp
   deconv/sbl.cpp
   core/parallel.cpp
   io/atomic_output.cpp

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/errors.hpp"
+#include "deconv/banded_posterior.hpp"
 #include "deconv/restoration.hpp"
 #include "test_support.hpp"
 
@@ -71,6 +72,40 @@ TEST(Sbl, PosteriorMatchesTheClosedFormOnATinyProblem) {
     EXPECT_LT((p.mu - mu).cwiseAbs().maxCoeff(), 1e-12) << "T = " << t;
     EXPECT_LT((p.sigma_diag - sigma.diagonal()).cwiseAbs().maxCoeff(), 1e-12) << "T = " << t;
   }
+}
+
+// The banded path (Cholesky, substitutions and Takahashi's band of B^-1 on the active set)
+// against the dense one on the same active sets: runs and gaps, a narrow and a wide IRF.
+TEST(Sbl, BandedPosteriorAgreesWithTheDenseOne) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.05, 3.0);
+  for (int irf_bins : {4, 15}) {
+    std::vector<double> h(irf_bins);
+    for (int i = 0; i < irf_bins; ++i) h[i] = std::exp(-0.5 * std::pow((i - irf_bins / 3.0) / (irf_bins / 5.0 + 0.5), 2));
+    const int t = 120, p = irf_bins - 1;
+    const ConvolutionModel model(make_irf(h, irf_bins / 3), t);
+    std::vector<int> active;
+    for (int i = 0; i < t; ++i)
+      if (i % 11 < 6 || i % 37 == 0) active.push_back(i);  // runs, gaps and loners
+    const int m = static_cast<int>(active.size());
+    Eigen::VectorXd kt(m), gamma(m);
+    Eigen::MatrixXd gram_a(m, m);
+    for (int a = 0; a < m; ++a) {
+      kt[a] = u(rng) - 1.0;
+      gamma[a] = u(rng);
+      for (int b = 0; b < m; ++b) gram_a(a, b) = model.gram()(active[a], active[b]);
+    }
+    const int q = active_bandwidth(active, p);
+    EXPECT_LT(2 * (q + 1), m) << "the case must take the banded path";
+    Eigen::VectorXd mu, sdiag;
+    ASSERT_TRUE(banded_posterior(model.gram(), p, active, q, kt, gamma, 0.3, mu, sdiag));
+    const SblPosterior dense = sbl_posterior(gram_a, kt, gamma, 0.3);
+    EXPECT_LT((mu - dense.mu).cwiseAbs().maxCoeff(), 1e-10 * dense.mu.cwiseAbs().maxCoeff()) << irf_bins;
+    EXPECT_LT((sdiag - dense.sigma_diag).cwiseAbs().maxCoeff(), 1e-10 * dense.sigma_diag.cwiseAbs().maxCoeff()) << irf_bins;
+    EXPECT_NEAR(banded_quadratic(model.gram(), p, active, mu), mu.dot(gram_a * mu), 1e-10 * mu.squaredNorm());
+  }
+  EXPECT_EQ(active_bandwidth({0, 1, 2, 10, 11, 30}, 2), 2);
+  EXPECT_EQ(active_bandwidth({0, 5, 10}, 4), 0);
 }
 
 // Spikes through the measured IRF at its native 4 ps bins, Poisson noise, low background.

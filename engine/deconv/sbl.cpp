@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "deconv/banded_posterior.hpp"
 
 namespace nlos {
 
@@ -94,19 +95,29 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
     return st;
   }
 
+  const int band = std::min(static_cast<int>(model_.kernel().size()) - 1, t - 1);  // K^T K half-bandwidth
   Eigen::VectorXd mu, sdiag;
   std::vector<int> mu_bins;  // the bins mu refers to (the active set it was computed on)
   std::vector<double> mu_full(t, 0.0), mu_prev(t, 0.0);
   for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
     const int m = static_cast<int>(active.size());
-    Eigen::MatrixXd gram_a(m, m);
     Eigen::VectorXd kt_a(m), gamma_a(m);
     for (int a = 0; a < m; ++a) {
       kt_a[a] = kt_tau[active[a]];
       gamma_a[a] = gamma_all[active[a]];
-      for (int b = 0; b < m; ++b) gram_a(a, b) = model_.gram()(active[a], active[b]);
     }
-    if (!posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu, sdiag)) {
+    // Banded work while the active set is sparse next to the IRF's band (m q^2 instead of m^3).
+    const int q = active_bandwidth(active, band);
+    const bool banded = 2 * (q + 1) <= m;
+    Eigen::MatrixXd gram_a;
+    if (!banded) {
+      gram_a.resize(m, m);
+      for (int a = 0; a < m; ++a)
+        for (int b = 0; b < m; ++b) gram_a(a, b) = model_.gram()(active[a], active[b]);
+    }
+    const bool ok = banded ? banded_posterior(model_.gram(), band, active, q, kt_a, gamma_a, sigma2, mu, sdiag)
+                           : posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu, sdiag);
+    if (!ok) {
       st.fallback = true;
       break;
     }
@@ -145,7 +156,8 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
     }
     if (s_.noise == NoiseModel::Learned) {
       // |tau - K mu|^2 = |tau|^2 - 2 mu^T K^T tau + mu^T K^T K mu
-      const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a) + mu.dot(gram_a * mu));
+      const double quad = banded ? banded_quadratic(model_.gram(), band, active, mu) : mu.dot(gram_a * mu);
+      const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a) + quad);
       sigma2 = std::max(resid / std::max(1.0, t - sum_g), floor);
     }
     // prune and store

@@ -6,7 +6,8 @@
 // Cholesky cannot fail from the small-gamma side and 1/gamma never appears;
 // Sigma = G B^-1 G and Sigma_ii = gamma_i (B^-1)_ii. Bins whose gamma falls below a relative
 // threshold leave the active set, so the Cholesky is m x m with m the active bins (tens, once
-// the model has found the returns). Every threshold is relative: counts range over 0..1e5.
+// the model has found the returns), and banded (banded_posterior.hpp) where the active set is
+// sparse next to the IRF's band. Every threshold is relative: counts range over 0..1e5.
 #pragma once
 
 #include <Eigen/Dense>
@@ -24,7 +25,7 @@ enum class SblUpdate {
 };
 
 enum class NoiseModel {
-  Fixed,    // sigma^2 given by the caller from the counts (count-weighted Poisson variance)
+  Fixed,    // sigma^2 given by the caller from the counts (photon_noise_variance)
   Learned,  // sigma^2 <- |tau - K mu|^2 / (T - sum(1 - Sigma_ii/gamma_i)), floored
 };
 
