@@ -141,6 +141,27 @@ LctSettings resolve_lct(const ReconstructionJob& job) {
   return s;
 }
 
+// The slices volume.npy keeps: all, or those inside --zmin/--zmax.
+SliceRange kept_slices(const ReconstructionJob& job, const Volume& full) {
+  if (!job.zmin_m && !job.zmax_m) return {0, full.nz - 1};
+  return slices_in_depth_range(full, job.zmin_m.value_or(0.0), job.zmax_m.value_or(full.depth_of_slice(full.nz - 1)));
+}
+
+// The depths the pictures show (see ReconstructionJob::display_echo_window) and why.
+DepthRange picture_depth_range(const ReconstructionJob& job, const PreparedCapture& prepared, const Volume& full,
+                               SliceRange kept, std::string* why) {
+  DepthRange shown{full.depth_of_slice(kept.first), full.depth_of_slice(kept.last)};
+  *why = job.zmin_m || job.zmax_m ? "zmin/zmax" : "full volume";
+  if (!job.display_echo_window || job.zmin_m || job.zmax_m) return shown;
+  const EchoWindow w = find_echo_window(prepared.cube.temporal_profile(), prepared.report.trimmed_bins);
+  if (!w.found) return shown;
+  constexpr double kMarginM = 0.05;
+  shown.zmin_m = std::max(shown.zmin_m, w.begin * full.voxel_z_m - kMarginM);
+  shown.zmax_m = std::min(shown.zmax_m, (w.end - 1) * full.voxel_z_m + kMarginM);
+  *why = "echo window";
+  return shown;
+}
+
 ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
                                           StageTimes* times, DepthRange* display) {
   if (!job.write_volume && !job.write_pictures) throw InputError("--outputs: ask for the volume, the pictures or both");
@@ -157,21 +178,9 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
   // The crop and the picture depth range are known before the reconstruction (from the
   // geometry and the cube), so a device backend can project just those slices.
   const Volume full = volume_layout(geometry);
-  SliceRange kept{0, full.nz - 1};
-  if (job.zmin_m || job.zmax_m)
-    kept = slices_in_depth_range(full, job.zmin_m.value_or(0.0), job.zmax_m.value_or(full.depth_of_slice(full.nz - 1)));
-  DepthRange shown{full.depth_of_slice(kept.first), full.depth_of_slice(kept.last)};
-  std::string shown_why = job.zmin_m || job.zmax_m ? "zmin/zmax" : "full volume";
-  if (job.display_echo_window && !job.zmin_m && !job.zmax_m) {
-    const EchoWindow w = find_echo_window(cube.temporal_profile(), pre_report.trimmed_bins);
-    if (w.found) {
-      constexpr double kMarginM = 0.05;
-      const double dz = geometry.depth_per_bin_m();
-      shown.zmin_m = std::max(shown.zmin_m, w.begin * dz - kMarginM);
-      shown.zmax_m = std::min(shown.zmax_m, (w.end - 1) * dz + kMarginM);
-      shown_why = "echo window";
-    }
-  }
+  const SliceRange kept = kept_slices(job, full);
+  std::string shown_why;
+  const DepthRange shown = picture_depth_range(job, prepared, full, kept, &shown_why);
   if (display) *display = shown;
   OutputRequest wanted;
   wanted.volume = job.write_volume;
