@@ -82,17 +82,25 @@ TEST_F(GpuCli, BothBackendsGiveTheSameVolumesAndTheReportNamesTheDevice) {
 TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
   const std::string dir = test::scratch_dir("gpu_cli_pictures");
   const std::string input = point_capture(dir, 16, 128);
-  auto run = [&](const char* backend, const char* outputs) {
-    const std::string out = dir + "/" + backend + "_" + outputs;
+  auto run = [&](const char* backend, const char* outputs, bool crop = false) {
+    const std::string out = dir + "/" + backend + "_" + outputs + (crop ? "_crop" : "");
     std::vector<std::string> args = {"reconstruct", input, "--backend", backend, "--bin-ps", "16", "--wall-width",
                                      "0.5", "--out", out, "--quiet"};
     if (*outputs) {
       args.push_back("--outputs");
       args.push_back(outputs);
     }
+    if (crop)
+      for (const char* a : {"--zmin", "0.15", "--zmax", "0.35"}) args.push_back(a);
     const auto r = run_nlos(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return out;
+  };
+  auto worst_difference = [](const RgbImage& a, const RgbImage& b) {
+    int worst = a.rgb.size() == b.rgb.size() ? 0 : 255;
+    for (std::size_t i = 0; i < std::min(a.rgb.size(), b.rgb.size()); ++i)
+      worst = std::max(worst, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
+    return worst;
   };
   const std::string pictures = run("gpu", "pictures");
   EXPECT_FALSE(fs::exists(pictures + "/volume.npy"));
@@ -104,11 +112,25 @@ TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
   for (const char* png : {"front.png", "top.png", "side.png", "depth.png"}) {
     const RgbImage a = read_png(pictures + "/" + png), b = read_png(both + "/" + png), c = read_png(cpu + "/" + png);
     EXPECT_EQ(a.rgb, b.rgb) << png;
-    ASSERT_EQ(a.rgb.size(), c.rgb.size()) << png;
-    int worst = 0;
-    for (std::size_t i = 0; i < a.rgb.size(); ++i) worst = std::max(worst, std::abs(int(a.rgb[i]) - int(c.rgb[i])));
-    EXPECT_LE(worst, 1) << png;
+    EXPECT_LE(worst_difference(a, c), 1) << png;
   }
+  // A depth crop with pictures only: the projections are renumbered into the crop's slices
+  // (depth.png colours by depth) and the report gives the cropped geometry.
+  const std::string cropped = run("gpu", "pictures", true), cropped_cpu = run("cpu", "", true);
+  for (const char* png : {"front.png", "top.png", "side.png", "depth.png"})
+    EXPECT_LE(worst_difference(read_png(cropped + "/" + png), read_png(cropped_cpu + "/" + png)), 1) << png;
+  const NpyArray cpu_crop = read_npy(cropped_cpu + "/volume.npy");
+  const std::string report_text = read_text(cropped + "/report.json");
+  const std::size_t shape = report_text.find("\"shape_zyx\"");
+  ASSERT_NE(shape, std::string::npos);
+  EXPECT_EQ(std::stoul(report_text.substr(report_text.find('[', shape) + 1)), cpu_crop.shape[0]) << "cropped slices";
+  // The strongest voxel's depth, from the projections' peak slices on the device and from the
+  // whole cropped volume on the CPU: the same (a wrong renumbering would move it).
+  auto peak_depth = [](const std::string& text) {
+    const std::size_t at = text.find("\"depth_m\"", text.find("\"peak\"", text.find("\"volume\": {")));
+    return std::stod(text.substr(text.find(':', at) + 1));
+  };
+  EXPECT_NEAR(peak_depth(report_text), peak_depth(read_text(cropped_cpu + "/report.json")), 1e-6);
   const std::string volume_only = run("gpu", "volume");
   EXPECT_TRUE(fs::exists(volume_only + "/volume.npy"));
   EXPECT_FALSE(fs::exists(volume_only + "/front.png"));
