@@ -144,17 +144,18 @@ ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const R
   if (restore) restored.emplace(*ctx_, cube.counts.size() * sizeof(float), "the restored cube");
   const auto submitted = std::chrono::steady_clock::now();
   if (!projections_) projections_ = std::make_unique<GpuProjections>(*ctx_);
-  ReconstructionOutputs out = run_on_device(*ctx_, cube, g, outputs, *projections_, times, device_times_,
-                             [&](CommandRecorder& rec, const DeviceBuffer& in, const DeviceBuffer& out) {
-                               const DeviceBuffer* source = &in;
-                               if (restore) {
-                                 restore->record(rec, in, *restored);
-                                 rec.barrier();
-                                 source = &*restored;
-                               }
-                               if (lct_stage) lct_stage->record(rec, *source, out);
-                               else fk_stage->record(rec, *source, out);
-                             });
+  ReconstructionOutputs out =
+      run_on_device(*ctx_, cube, g, outputs, *projections_, times, device_times_,
+                    [&](CommandRecorder& rec, const DeviceBuffer& capture, const DeviceBuffer& volume) {
+                      const DeviceBuffer* source = &capture;
+                      if (restore) {
+                        restore->record(rec, capture, *restored);
+                        rec.barrier();
+                        source = &*restored;
+                      }
+                      if (lct_stage) lct_stage->record(rec, *source, volume);
+                      else fk_stage->record(rec, *source, volume);
+                    });
   if (restore && restoration) {
     double seconds = 0;
     for (const auto& [name, t] : device_times_)
