@@ -3,8 +3,9 @@
 // Restoration step 1, one invocation per pixel for one window: the pixel's background (mean
 // of its bins in [bg_begin, bg_end)), the window's counts, the empty test (counts not above
 // background by empty_sigma Poisson standard deviations), SBL's noise variance (the expected
-// count where the photons are: photon_noise_variance in engine/deconv/restoration), tau = counts - background into the tau buffer,
-// and for an empty window its gated, background-free counts straight into the restored cube.
+// count where the photons are: photon_noise_variance in engine/deconv/restoration),
+// tau = counts - background into the tau buffer, and for an empty window its gated,
+// background-free counts straight into the restored cube.
 #include "common.glsl"
 
 layout(std430, binding = 0) readonly buffer Cube { float cube[]; };
