@@ -51,7 +51,8 @@ struct RestorationPush {
   std::uint32_t learned_noise, nonnegative, stride, status_offset;
   float empty_sigma, tolerance, prune_threshold, coupling;
   float noise_floor, param;
-  std::uint32_t noise_half_width, pad2;  // noise_half_width: photon_noise_variance's smoothing
+  std::uint32_t noise_half_width;  // photon_noise_variance's smoothing
+  std::uint32_t band_in_shared;    // SBL: small bands in shared memory (sbl_common.glsl)
 };
 static_assert(sizeof(RestorationPush) == 96);
 
@@ -65,5 +66,8 @@ static_assert(sizeof(ProjectionPush) == 32);
 // Words per (window, pixel) in the restoration status buffer (restoration_common.glsl):
 // state, iterations, active bins, sigma^2, background, window counts, positive signal, unused.
 constexpr std::uint32_t kRestorationStatusWords = 8;
+
+// Floats of each SBL band array in shared memory (sbl_common.glsl: kSharedBandFloats).
+constexpr std::uint32_t kSblSharedBandFloats = 1792;
 
 }  // namespace nlos::shaders

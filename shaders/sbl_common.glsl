@@ -31,8 +31,13 @@ uint T, P, base, tid, pixel, local_pixel;
 #define MU_PREV(i) scratch[base + kScalars + 4u * T + (i)]
 #define ACTIVE(a) scratch[base + kScalars + 5u * T + (a)]
 #define WORK(a) scratch[base + kScalars + 6u * T + (a)]
-#define LB(r, d) scratch[base + kScalars + 7u * T + (r) * (P + 1u) + (d)]
-#define ZB(r, d) scratch[base + kScalars + 7u * T + T * (P + 1u) + (r) * (P + 1u) + (d)]
+#define LB_SCRATCH(r, d) scratch[base + kScalars + 7u * T + (r) * (P + 1u) + (d)]
+#define ZB_SCRATCH(r, d) scratch[base + kScalars + 7u * T + T * (P + 1u) + (r) * (P + 1u) + (d)]
+// The Cholesky band LB and the band ZB of B^-1 live in shared memory while they fit one of
+// these arrays (a few tens of active bins through a measured SPAD IRF) and the host asks for
+// it, else in the scratch: two arrays of 7 KiB, within the 16 KiB every Vulkan device has.
+const uint kSharedBandFloats = 1792u;
+bool band_fits_shared(uint m) { return pc.band_in_shared != 0u && m * (P + 1u) <= kSharedBandFloats; }
 #define ACTIVE_BIN(a) uint(ACTIVE(a))
 
 shared float reduction[gl_WorkGroupSize.x];

@@ -6,34 +6,44 @@
 // and relative pruning into the next active set.
 #include "sbl_common.glsl"
 
-#define Z_AT(i, k) ((i) >= (k) ? ZB(i, (i) - (k)) : ZB(k, (k) - (i)))
+// While the band fits (band_fits_shared), the factor is copied into shared memory and Z's
+// band is built there; otherwise both stay in the pixel's scratch.
+shared float lb_shared[kSharedBandFloats];
+shared float zb_shared[kSharedBandFloats];
+
+#define TAKAHASHI_FN takahashi_in_shared
+#define LB(r, d) lb_shared[(r) * (P + 1u) + (d)]
+#define ZB(r, d) zb_shared[(r) * (P + 1u) + (d)]
+#include "sbl_takahashi_body.glsl"
+#undef LB
+#undef ZB
+#undef TAKAHASHI_FN
+#define TAKAHASHI_FN takahashi_in_scratch
+#define LB LB_SCRATCH
+#define ZB ZB_SCRATCH
+#include "sbl_takahashi_body.glsl"
+#undef LB
+#undef ZB
+#undef TAKAHASHI_FN
 
 void main() {
   if (!enter()) return;
   if (uint(SCALAR(kState)) != kRunning) return;
   const uint m = uint(SCALAR(kM));
-  for (uint step = 0u; step < m; ++step) {
-    const uint a = m - 1u - step;
-    const uint hi = min(m, a + P + 1u);
-    const float laa = LB(a, 0u);
-    for (uint i = a + 1u + tid; i < hi; i += gl_WorkGroupSize.x) {
-      float s = 0.0;
-      for (uint k = a + 1u; k < hi; ++k) s += LB(k, k - a) * Z_AT(i, k);
-      ZB(i, i - a) = -s / laa;
-    }
+  const bool in_shared = band_fits_shared(m);
+  if (in_shared) {
+    for (uint i = tid; i < m * (P + 1u); i += gl_WorkGroupSize.x) lb_shared[i] = LB_SCRATCH(i / (P + 1u), i % (P + 1u));
     sync();
-    float part = 0.0;
-    for (uint k = a + 1u + tid; k < hi; k += gl_WorkGroupSize.x) part += LB(k, k - a) * ZB(k, k - a);
-    const float s = reduce_sum(part);
-    if (tid == 0u) ZB(a, 0u) = 1.0 / (laa * laa) - s / laa;
-    sync();
+    takahashi_in_shared(m);
+  } else {
+    takahashi_in_scratch(m);
   }
   // New gamma of the active bins into WORK; sum of (1 - Sigma_ii / gamma_i).
   float well_sum = 0.0, kt_mu = 0.0;
   for (uint a = tid; a < m; a += gl_WorkGroupSize.x) {
     const uint b = ACTIVE_BIN(a);
     const float g_old = GAMMA(b);
-    const float sdiag = g_old * ZB(a, 0u);
+    const float sdiag = g_old * (in_shared ? zb_shared[a * (P + 1u)] : ZB_SCRATCH(a, 0u));
     const float well = clamp(1.0 - sdiag / g_old, 1e-12, 1.0);
     well_sum += well;
     const float mu = MU(b);

@@ -105,19 +105,26 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
   sim_settings.scan.n = 12;
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
-  for (SblUpdate update : {SblUpdate::Mm, SblUpdate::MacKay, SblUpdate::Em}) {
-    RestorationSettings s;
-    s.method = DeconvMethod::Sbl;
-    s.sbl.update = update;
-    s.sbl.max_iterations = 40;
-    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
-    const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s), s.sbl.max_iterations);
-    EXPECT_LE(c.split_at_cap * 50, c.pixels) << sbl_update_name(update);
-    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
-    EXPECT_EQ(c.same_state, c.pixels) << sbl_update_name(update);
-    EXPECT_EQ(c.same_peak, c.pixels) << sbl_update_name(update);
-    EXPECT_EQ(c.close_amplitude, c.pixels) << sbl_update_name(update);
+  // Both places of the small bands: shared memory (GPUs) and the storage-buffer scratch
+  // (CPU devices); the band of this IRF fits shared memory once SBL has pruned to ~70 bins.
+  for (bool shared : {false, true}) {
+    gpu().sbl_shared_band(shared);
+    for (SblUpdate update : {SblUpdate::Mm, SblUpdate::MacKay, SblUpdate::Em}) {
+      const std::string label = std::string(sbl_update_name(update)) + (shared ? ", shared memory" : ", scratch");
+      RestorationSettings s;
+      s.method = DeconvMethod::Sbl;
+      s.sbl.update = update;
+      s.sbl.max_iterations = 40;
+      const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+      const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s), s.sbl.max_iterations);
+      EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+      EXPECT_LE(c.split_at_cap * 50, c.pixels) << label;
+      EXPECT_EQ(c.same_state, c.pixels) << label;
+      EXPECT_EQ(c.same_peak, c.pixels) << label;
+      EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    }
   }
+  gpu().sbl_shared_band(std::nullopt);
 }
 
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {

@@ -105,6 +105,7 @@ GpuRestoration* GpuBackend::prepared_restoration(const TransientCube& cube, cons
     return nullptr;
   }
   if (!restoration_) restoration_ = std::make_unique<GpuRestoration>(*ctx_);
+  restoration_->use_shared_band(shared_band_.value_or(ctx_->info().type != "cpu"));
   ScopedStage s(times, "deconvolution.prepare");
   std::string why;
   if (restoration_->prepare(cube, r.first_valid_bin, *r.irf, *r.settings, &why)) return restoration_.get();

@@ -30,6 +30,9 @@ class GpuBackend : public ReconstructionBackend {
   // CPU Vulkan device (lavapipe) that makes it several times slower than the CPU path
   // (data_s_u: 248 s against 37.5 s on 2 cores), so there SBL runs on the CPU unless forced.
   void force_device_sbl(bool force) { force_device_sbl_ = force; }
+  // SBL's small bands in shared memory: on by default on GPUs, off on CPU devices (slower on
+  // lavapipe); the tests set both ways (nullopt: the default).
+  void sbl_shared_band(std::optional<bool> on) { shared_band_ = on; }
   ~GpuBackend() override;
 
   std::string name() const override { return "gpu"; }
@@ -61,6 +64,7 @@ class GpuBackend : public ReconstructionBackend {
   std::vector<std::pair<std::string, double>> device_times_;
   std::string last_method_;
   bool force_device_sbl_ = false;
+  std::optional<bool> shared_band_;
   std::string cpu_restoration_;  // why the last run restored on the CPU, if it did
 };
 

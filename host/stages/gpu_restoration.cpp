@@ -44,8 +44,10 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg) {
   const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
   const std::size_t row_pairs = ((p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
   const std::size_t triangle = row_pairs * (p + 3);
-  const std::size_t posterior = per * (p + 1) + t * (triangle + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg;
-  const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1);
+  const std::size_t copy = (shaders::kSblSharedBandFloats + wg - 1) / wg;  // a band into or out of shared memory
+  const std::size_t posterior =
+      per * (p + 1) + t * (triangle + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg + copy;
+  const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1) + copy;
   return std::max(posterior, update);
 }
 constexpr std::size_t kLavapipeLoopLimit = 65535;
@@ -192,6 +194,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.empty_sigma = static_cast<float>(settings_.empty_sigma);
     p.param = static_cast<float>(t.filter_length);
     p.noise_half_width = static_cast<std::uint32_t>(smoothing_half_width(irf_));
+    p.band_in_shared = shared_band_ ? 1 : 0;
     const KernelBindings& facts = rec.hold(std::make_unique<KernelBindings>(
         ctx_, facts_, std::vector<BufferRange>{{&cube}, {&restored}, {&t.tau}, {&status_}}));
     rec.dispatch_items(facts_, facts, p, pixels_);

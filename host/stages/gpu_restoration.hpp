@@ -36,6 +36,11 @@ class GpuRestoration {
   void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& restored);
   // After the submission: per-pixel status, windows, notes and summary (result.cube empty).
   RestorationResult collect(double seconds) const;
+  // SBL keeps small bands in shared memory (the default on GPUs). On lavapipe that measured
+  // 3x slower than the storage-buffer scratch (31.0 s against 10.3 s on the 16 x 16 benchmark),
+  // so CPU devices use the scratch unless the tests ask for both.
+  void use_shared_band(bool on) { shared_band_ = on; }
+  bool shared_band() const { return shared_band_; }
 
  private:
   struct WindowTables;
@@ -52,6 +57,7 @@ class GpuRestoration {
   std::vector<std::string> notes_;
   BackgroundBins background_;
   int nt_ = 0;
+  bool shared_band_ = true;
   std::size_t pixels_ = 0;
   DeviceBuffer irf_buffer_, status_;
   std::vector<std::unique_ptr<WindowTables>> tables_;
