@@ -16,7 +16,32 @@ layout(push_constant) uniform Push {
   uint n, m;
   float c;  // n * range / (m * wall_half_width * 4)
   uint chunk_floats;
+  uint half_spectrum;
+  uint migrated_chunk_floats;
+  uint pad0, pad1;
 } pc;
+
+// Where one column (ux, uy) of the spectrum is read. A real-to-complex spectrum holds kx >= 0
+// only (n + 1 values a line); a column with kx < 0 is read at (-kx, -ky, -kz) and conjugated:
+// F(-k) = conj(F(k)) for a real input. Worked out once per invocation, not per load.
+struct SpectrumColumn {
+  uint offset, plane;
+  bool mirrored;
+};
+
+SpectrumColumn spectrum_column(uint ux, uint uy) {
+  const uint nxy = 2u * pc.n;
+  if (pc.half_spectrum == 0u) return SpectrumColumn(uy * nxy + ux, nxy * nxy, false);
+  if (ux <= pc.n) return SpectrumColumn(uy * (pc.n + 1u) + ux, nxy * (pc.n + 1u), false);
+  const uint my = uy == 0u ? 0u : nxy - uy;
+  return SpectrumColumn(my * (pc.n + 1u) + (nxy - ux), nxy * (pc.n + 1u), true);
+}
+
+vec2 spectrum_at(SpectrumColumn col, uint uz) {
+  const uint z = col.mirrored && uz != 0u ? 2u * pc.m - uz : uz;
+  const vec2 v = spectrum_load2(z * col.plane + col.offset, pc.chunk_floats);
+  return col.mirrored ? vec2(v.x, -v.y) : v;
+}
 
 void main() {
   const uint nxy = 2u * pc.n, nz = 2u * pc.m;
@@ -48,10 +73,11 @@ void main() {
     // Shifted-grid position m + iz + delta; past the last bin (2m - 1) the spectrum is zero.
     if (inside) {
       const uint i0 = pc.m + uint(iz) + whole;
-      value = spectrum_load2(((i0 + pc.m) % nz) * plane + column, pc.chunk_floats) * (1.0 - frac);
-      if (frac > 0.0) value += spectrum_load2(((i0 + 1u + pc.m) % nz) * plane + column, pc.chunk_floats) * frac;
+      const SpectrumColumn col = spectrum_column(ux, uy);
+      value = spectrum_at(col, (i0 + pc.m) % nz) * (1.0 - frac);
+      if (frac > 0.0) value += spectrum_at(col, (i0 + 1u + pc.m) % nz) * frac;
     }
     value *= kz / max(kz_new, 1e-6);
   }
-  migrated_store2(((sz + pc.m) % nz) * plane + column, pc.chunk_floats, value);
+  migrated_store2(((sz + pc.m) % nz) * plane + column, pc.migrated_chunk_floats, value);
 }

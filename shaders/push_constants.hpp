@@ -31,7 +31,8 @@ static_assert(sizeof(WienerPush) == 16);
 
 // fk_pad.comp, fk_unpad.comp
 struct FkGridPush {
-  std::uint32_t n, m, chunk_floats, pad0;
+  std::uint32_t n, m, chunk_floats;
+  std::uint32_t real_layout;  // fk_pad: 1 writes the real-to-complex input layout, 0 the complex one
 };
 static_assert(sizeof(FkGridPush) == 16);
 
@@ -40,8 +41,11 @@ struct StoltPush {
   std::uint32_t n, m;
   float c;
   std::uint32_t chunk_floats;
+  std::uint32_t half_spectrum;  // 1: the spectrum is a real-to-complex one (kx >= 0 stored)
+  std::uint32_t migrated_chunk_floats;  // chunk_floats is the spectrum's; the grids may split differently
+  std::uint32_t pad0, pad1;
 };
-static_assert(sizeof(StoltPush) == 16);
+static_assert(sizeof(StoltPush) == 32);
 
 // restore_facts, sbl_*, rl_deconvolve, tikhonov_deconvolve (restoration_push.glsl)
 struct RestorationPush {

@@ -2,6 +2,8 @@
 // FFT sizes with a prime factor above 13 (VkFFT's Bluestein path), both weightings and
 // back-projection, and the measured data_s_u through the whole pipeline. Tolerance: relative
 // L2 (||gpu - cpu|| / ||cpu||) <= 1e-5, float32 on the device against double on the host.
+#include <map>
+#include <memory>
 #include <random>
 
 #include "core/errors.hpp"
@@ -94,20 +96,37 @@ INSTANTIATE_TEST_SUITE_P(Cases, GpuFk,
 // per-binding limit is lowered to 96 KiB, so that small volumes take 3 to 8 chunks.
 class GpuSplitBindings : public test::GpuTest {
  protected:
-  static gpu::GpuBackend& split_backend() {
-    static gpu::GpuBackend backend([] {
+  static gpu::GpuBackend& backend_with_binding_limit(std::size_t bytes) {
+    static std::map<std::size_t, std::unique_ptr<gpu::GpuBackend>> backends;
+    auto& b = backends[bytes];
+    if (!b) {
       gpu::ContextOptions o;
       o.validation = true;
-      o.max_binding_bytes = 96 * 1024;
-      return o;
-    }());
-    return backend;
+      o.max_binding_bytes = bytes;
+      b = std::make_unique<gpu::GpuBackend>(o);
+    }
+    return *b;
   }
+  static gpu::GpuBackend& split_backend() { return backend_with_binding_limit(96 * 1024); }
   void TearDown() override {
     EXPECT_EQ(split_backend().context().validation_errors(), 0) << "Vulkan validation reported errors";
     test::GpuTest::TearDown();
   }
 };
+
+// f-k's forward transform is real-to-complex where its half spectrum fits one binding, while
+// the complex grid Stolt writes may still be split: a 256 KiB limit puts the 12 x 40 case
+// there (half spectrum 195 KiB, complex grid 360 KiB in 2 chunks).
+TEST_F(GpuSplitBindings, FkWithAHalfSpectrumInOneBindingAndASplitComplexGrid) {
+  gpu::GpuBackend& backend = backend_with_binding_limit(256 * 1024);
+  const TransientCube cube = random_cube(12, 40, 43u);
+  const Volume ref = CpuBackend().fk(cube, nullptr);
+  const Volume got = backend.fk(cube, nullptr);
+  EXPECT_LE(relative_l2(got.data, as_double(ref)), kVolumeTolerance);
+  EXPECT_EQ(gpu::SplitBuffer::chunks_needed(backend.context(), 2 * 13 * 24 * 80 * 4), 1);
+  EXPECT_EQ(gpu::SplitBuffer::chunks_needed(backend.context(), 8 * 24 * 24 * 80), 2);
+  EXPECT_EQ(backend.context().validation_errors(), 0) << "Vulkan validation reported errors";
+}
 
 TEST_F(GpuSplitBindings, LctAndFkOnSplitGridsMatchTheCpu) {
   if (!split_backend().context().validation_enabled()) GTEST_SKIP();

@@ -1,7 +1,9 @@
 // f-k migration on the device: the GPU twin of engine/recon/fk_migration (algorithms.md §3),
-// float32: amplitude+pad -> complex 3-D FFT -> Stolt interpolation (out of place, into a
-// second grid) -> inverse FFT -> |.|^2 of the first octant. The Stolt step mixes frequencies
-// of a column and breaks Hermitian symmetry, so the transforms are complex-to-complex.
+// float32: amplitude+pad -> real-to-complex 3-D FFT -> Stolt interpolation (out of place, into
+// a complex grid, reading kx < 0 through Hermitian symmetry) -> inverse complex FFT -> |.|^2
+// of the first octant. The Stolt step mixes frequencies of a column and breaks Hermitian
+// symmetry, so its output and the inverse are complex; a grid whose half spectrum needs
+// several bindings is transformed complex-to-complex throughout.
 #pragma once
 
 #include <memory>
@@ -30,8 +32,9 @@ class GpuFkMigration {
  private:
   VulkanContext& ctx_;
   ConfocalGeometry geometry_;
-  FftShape shape_;
-  std::unique_ptr<FftPlan> plan_;
+  FftShape forward_shape_;  // real-to-complex where it fits one binding
+  FftShape shape_;          // the complex grid Stolt writes and the inverse transforms
+  std::unique_ptr<FftPlan> plan_, inverse_plan_;  // inverse_plan_: null when plan_ serves both
   ComputeKernel pad_, stolt_, unpad_;
   SplitBuffer spectrum_, migrated_;
 };
