@@ -54,15 +54,21 @@ SliceRange slices_in_depth_range(const Volume& v, double zmin_m, double zmax_m) 
 }
 
 Volume crop_depth(const Volume& v, double zmin_m, double zmax_m) {
-  const SliceRange r = slices_in_depth_range(v, zmin_m, zmax_m);
-  const int first = r.first, last = r.last;
-  Volume out(last - first + 1, v.ny, v.nx);
+  return crop_slices(v, slices_in_depth_range(v, zmin_m, zmax_m));
+}
+
+Volume crop_slices(const Volume& v, SliceRange r) {
+  Volume out;
+  out.nz = r.count();
+  out.ny = v.ny;
+  out.nx = v.nx;
   out.voxel_z_m = v.voxel_z_m;
   out.voxel_y_m = v.voxel_y_m;
   out.voxel_x_m = v.voxel_x_m;
-  out.z0_m = v.depth_of_slice(first);
+  out.z0_m = v.depth_of_slice(r.first);
+  if (v.data.empty()) return out;
   const std::size_t slice = static_cast<std::size_t>(v.ny) * v.nx;
-  std::copy(v.data.begin() + first * slice, v.data.begin() + (last + 1) * slice, out.data.begin());
+  out.data.assign(v.data.begin() + r.first * slice, v.data.begin() + (r.last + 1) * slice);
   return out;
 }
 

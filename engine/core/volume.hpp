@@ -52,5 +52,8 @@ SliceRange slices_in_depth_range(const Volume& v, double zmin_m, double zmax_m);
 
 // Keeps the slices whose depth lies in [zmin_m, zmax_m]; throws InputError if none does.
 Volume crop_depth(const Volume& v, double zmin_m, double zmax_m);
+// Keeps slices [r.first, r.last] (within the volume); a volume without voxels (one that stayed
+// on a device) gets the cropped geometry only.
+Volume crop_slices(const Volume& v, SliceRange r);
 
 }  // namespace nlos

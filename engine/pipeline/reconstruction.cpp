@@ -203,12 +203,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
       backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
                           job.method == Method::Lct, lct_settings, wanted, times);
   if (kept.count() != full.nz) {
-    if (job.write_volume) {
-      out.volume = crop_depth(out.volume, full.depth_of_slice(kept.first), full.depth_of_slice(kept.last));
-    } else {
-      out.volume.nz = kept.count();
-      out.volume.z0_m = full.depth_of_slice(kept.first);
-    }
+    out.volume = crop_slices(out.volume, kept);
     if (out.projections) shift_slices(*out.projections, kept.first);
   }
   const Volume& volume = out.volume;

@@ -51,6 +51,7 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg) {
   return std::max(posterior, update);
 }
 constexpr std::size_t kLavapipeLoopLimit = 65535;
+bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::string::npos; }
 
 // Threads per pixel. Most of an SBL iteration is sequential over the active bins with the
 // band's p rows in parallel, and every step ends in a work-group barrier. On a GPU: the
@@ -59,10 +60,9 @@ constexpr std::size_t kLavapipeLoopLimit = 65535;
 // and a barrier switches between all of them, so one fibre (8 lanes on AVX2) is fastest
 // (1.7x against 32 on the 16 x 16 benchmark); it grows only where the loop budget needs it.
 std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band) {
-  const bool lavapipe = d.name.find("llvmpipe") != std::string::npos;
   if (d.type == "cpu") {
     std::uint32_t wg = std::max<std::uint32_t>(d.subgroup_size, 4);
-    while (wg < 128 && lavapipe && sbl_loop_budget(window, band, wg) > kLavapipeLoopLimit) wg *= 2;
+    while (wg < 128 && is_lavapipe(d) && sbl_loop_budget(window, band, wg) > kLavapipeLoopLimit) wg *= 2;
     return std::min(wg, d.max_workgroup_invocations);
   }
   std::uint32_t wg = 32;
@@ -125,8 +125,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
                        " is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
   background_ = background_bins(windows_, first_valid_bin, cube.nt);
   if (!background_.valid) notes_.push_back("no room outside the windows to measure background: taken as 0");
-  const bool lavapipe = ctx_.info().name.find("llvmpipe") != std::string::npos;
-  if (s.method == DeconvMethod::Sbl && lavapipe)
+  if (s.method == DeconvMethod::Sbl && is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
       const int p = std::min(irf.length() - 1, w.length - 1);
       if (sbl_loop_budget(w.length, p, sbl_workgroup(ctx_.info(), w.length, p)) > kLavapipeLoopLimit) {
