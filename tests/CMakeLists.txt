@@ -25,8 +25,9 @@ foreach(name IN LISTS NLOS_TESTS)
   target_include_directories(${name} PRIVATE ${HDF5_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    NLOS_EXE="$<TARGET_FILE:nlos>")
-  add_dependencies(${name} nlos)
+    NLOS_EXE="$<TARGET_FILE:nlos>"
+    NLOS_EVALUATE_SCENES_EXE="$<TARGET_FILE:nlos_evaluate_scenes>")
+  add_dependencies(${name} nlos nlos_evaluate_scenes)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

@@ -149,7 +149,8 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   const std::string json = dir + "/metrics.json";
   const auto m = run_nlos({"metrics", "--truth", dir + "/t_albedo.npy", "--volume", "lct=" + dir + "/rec_none/volume.npy",
                            "--volume", "sbl=" + dir + "/rec_sbl/volume.npy", "--truth-cube", dir + "/t_impulse.npy",
-                           "--cube", "raw=" + capture, "--cube", "sbl=" + dir + "/dec/restored.npy", "--json", json});
+                           "--cube", "raw=" + capture, "--cube", "sbl=" + dir + "/dec/restored.npy", "--brightest", "8",
+                           "--json", json});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   for (const char* word : {"SSIM", "PSNR", "entropy", "FWHM", "BG_STD", "lct", "sbl", "raw"})
     EXPECT_NE(m.out.find(word), std::string::npos) << word;
@@ -157,6 +158,48 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   const std::string metrics((std::istreambuf_iterator<char>(mj)), std::istreambuf_iterator<char>());
   EXPECT_NE(metrics.find("\"psnr_db\""), std::string::npos);
   EXPECT_NE(metrics.find("\"shift_bins\""), std::string::npos);
+  EXPECT_NE(m.out.find("mean over the 8 brightest truth pixels"), std::string::npos) << m.out;
+  EXPECT_NE(metrics.find("\"brightest_mean\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"mean_abs_shift_bins\""), std::string::npos);
+}
+
+// The scene evaluation (tools/paper/evaluate_scenes.cpp) on a scene file of one broad-IRF
+// letter: its table, JSON and picture, and the verdict the restoration is judged by.
+TEST(Cli, EvaluateScenesScoresAScenesFile) {
+  const std::string dir = test::scratch_dir("scenes");
+  std::ofstream(dir + "/scenes.txt") << "# a comment line\n\nletter L | letter:L,depth=0.6,size=0.5 | gauss:500 | 2e5 | 0.01 | 3\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("[1/1] letter L"), std::string::npos) << r.out;
+  EXPECT_EQ(test::count_files(dir + "/out"), 3);
+  std::ifstream md(dir + "/out/scenes.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| letter L | gauss:500 | 2e5 | 0.01 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("SBL-LCT above LCT in SSIM and PSNR on 1 of 1 scenes"), std::string::npos) << table;
+  std::ifstream js(dir + "/out/scenes.json");
+  const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+}
+
+TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
+  const std::string dir = test::scratch_dir("scenes-bad");
+  std::ofstream(dir + "/short.txt") << "# header\nletter L | letter:L | gauss:500\n";
+  std::ofstream(dir + "/nan.txt") << "letter L | letter:L | gauss:500 | many | 0.01\n";
+  std::ofstream(dir + "/typo.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01\nbad | letter:L,dpth=1 | gauss:500 | 2e5 | 0.01\n";
+  const struct {
+    std::string file, message;
+  } cases[] = {{dir + "/short.txt", "short.txt:2: expected NAME | SCENE | IRF | PHOTONS | BACKGROUND"},
+               {dir + "/nan.txt", "must be numbers"},
+               {dir + "/typo.txt", "typo.txt:2: --scene: unknown key 'dpth'"},
+               {dir + "/missing.txt", "cannot open the scene file"}};
+  for (const auto& c : cases) {
+    const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", c.file, "--out", dir + "/out"});
+    EXPECT_EQ(r.exit_code, 2) << c.file;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
 }
 
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------
@@ -262,6 +305,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"SimulateOutOfRange", {"simulate", "--scene", "letter:E,depth=9", "--irf", "none", "--out", "{dir}/out/s.mat"}, "beyond the histogram"},
         BadCase{"MetricsNothing", {"metrics"}, "nothing to score"},
         BadCase{"MetricsBadVolume", {"metrics", "--volume", "{dir}/ok.npy"}, "NAME=PATH"},
+        BadCase{"MetricsBrightestWithoutTruth", {"metrics", "--cube", "a={dir}/ok.npy", "--brightest", "4"}, "--truth-cube"},
         BadCase{"InfoMissingFile", {"info", "{dir}/nope.mat"}, "no such file"},
         BadCase{"UnknownCommand", {"render"}, "unknown command"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });

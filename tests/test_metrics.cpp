@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "metrics/metrics.hpp"
+#include "metrics/transient_summary.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -64,6 +65,31 @@ TEST(Metrics, ImageMetricsNormaliseFirst) {
   EXPECT_DOUBLE_EQ(*m.psnr_db, 300.0);
   EXPECT_NEAR(m.std, std::sqrt(4.0 / 9 * 5.0 / 9), 1e-12);
   EXPECT_NEAR(m.entropy_bits, -(4.0 / 9 * std::log2(4.0 / 9) + 5.0 / 9 * std::log2(5.0 / 9)), 1e-12);
+}
+
+TEST(Metrics, MeanOverTheBrightestPixelsByHand) {
+  // Four pixels of 8 bins. The truth holds 3, 1, 4 and 2 counts: the two brightest are pixels
+  // 2 and 0. Pixel 2's truth peaks at bin 1, its trace at bin 4 (shift 3); pixel 0's truth
+  // and trace both peak at bin 5 (shift 0). Every trace is one bin wide at half maximum.
+  const std::size_t nt = 8;
+  std::vector<float> truth(4 * nt, 0.0f), cube(4 * nt, 0.0f);
+  truth[0 * nt + 5] = 3;
+  truth[1 * nt + 2] = 1;
+  truth[2 * nt + 1] = 4;
+  truth[3 * nt + 6] = 2;
+  cube[0 * nt + 5] = 1;
+  cube[2 * nt + 4] = 7;
+  cube[1 * nt + 0] = 100;  // not among the brightest: must not count
+  const std::vector<std::size_t> bright = brightest_pixels(truth, nt, 2);
+  ASSERT_EQ(bright, (std::vector<std::size_t>{2, 0}));
+  const TransientSummary s = summarise_transients(cube, truth, nt, bright, 0, static_cast<int>(nt));
+  EXPECT_EQ(s.pixels, 2u);
+  EXPECT_DOUBLE_EQ(s.mean_abs_shift, 1.5);
+  EXPECT_NEAR(s.mean_fwhm, transient_metrics({0, 0, 0, 0, 0, 1, 0, 0}, nullptr).fwhm, 1e-12);
+  // Scored over bins 3..7, pixel 0's truth and trace still peak together.
+  const TransientSummary w = summarise_transients(cube, truth, nt, std::vector<std::size_t>{0}, 3, 5);
+  EXPECT_DOUBLE_EQ(w.mean_abs_shift, 0.0);
+  EXPECT_EQ(brightest_pixels(truth, nt, 10).size(), 4u) << "k beyond the pixel count keeps every pixel";
 }
 
 }  // namespace

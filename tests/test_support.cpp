@@ -57,9 +57,11 @@ std::string scratch_dir(const std::string& tag) {
   return p.string();
 }
 
-CommandResult run_nlos(const std::vector<std::string>& args) {
+CommandResult run_nlos(const std::vector<std::string>& args) { return run_program(NLOS_EXE, args); }
+
+CommandResult run_program(const std::string& exe, const std::vector<std::string>& args) {
   const std::string dir = scratch_dir("cmd");
-  std::string cmd = quote(NLOS_EXE);
+  std::string cmd = quote(exe);
   for (const auto& a : args) cmd += " " + quote(a);
   cmd += " >" + quote(dir + "/out") + " 2>" + quote(dir + "/err") + " </dev/null";
   const int status = std::system(cmd.c_str());

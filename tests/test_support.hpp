@@ -19,7 +19,9 @@ struct CommandResult {
   int exit_code = -1;
   std::string out, err;
 };
-// Runs build/bin/nlos with the given arguments (each shell-quoted).
+// Runs a program with the given arguments (each shell-quoted), capturing stdout and stderr.
+CommandResult run_program(const std::string& exe, const std::vector<std::string>& args);
+// Runs build/bin/nlos.
 CommandResult run_nlos(const std::vector<std::string>& args);
 
 // Number of regular files below `dir` (0 if it does not exist).

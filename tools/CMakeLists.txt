@@ -18,6 +18,10 @@ target_compile_definitions(nlos_bench_reconstruction PRIVATE NLOS_SOURCE_DIR="${
 add_executable(nlos_reproduce_paper paper/reproduce_paper.cpp)
 target_link_libraries(nlos_reproduce_paper PRIVATE nlos_engine)
 
+add_executable(nlos_evaluate_scenes paper/evaluate_scenes.cpp)
+target_link_libraries(nlos_evaluate_scenes PRIVATE nlos_engine)
+target_compile_definitions(nlos_evaluate_scenes PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(nlos_bench_deconvolution bench/bench_deconvolution.cpp)
 target_link_libraries(nlos_bench_deconvolution PRIVATE nlos_engine)
 target_compile_definitions(nlos_bench_deconvolution PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

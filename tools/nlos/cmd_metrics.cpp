@@ -15,6 +15,7 @@
 #include "io/json_writer.hpp"
 #include "io/npy.hpp"
 #include "metrics/metrics.hpp"
+#include "metrics/transient_summary.hpp"
 
 namespace nlos::cli {
 namespace {
@@ -27,6 +28,7 @@ const std::vector<FlagSpec>& metrics_flags() {
       {"cube", "NAME=CUBE", "transients to score: .npy (Nx, Ny, T) or a capture file (repeatable)", true},
       {"pixel", "X,Y", "pixel whose transient is scored (repeatable; default: the truth's brightest)", true},
       {"window", "START:LEN", "bins of the transients to score (default: all)"},
+      {"brightest", "K", "also the mean |shift|, FWHM and SSIM over the K pixels whose truth holds the most counts (needs --truth-cube)"},
       {"json", "FILE", "also write the results as JSON"},
   };
   return flags;
@@ -71,11 +73,13 @@ int run_metrics(const std::vector<std::string>& args) {
   Arguments a(metrics_flags(), args);
   if (a.help_requested()) {
     std::cout << "Usage: nlos metrics [--truth ALBEDO.npy --volume NAME=VOLUME.npy ...]\n"
-                 "                    [--truth-cube CUBE.npy --cube NAME=CUBE ... --pixel X,Y ...] [--json FILE]\n\n"
+                 "                    [--truth-cube CUBE.npy --cube NAME=CUBE ... --pixel X,Y ... --brightest K]\n"
+                 "                    [--json FILE]\n\n"
                  "Image metrics of each volume's front view (maximum over depth, normalised to [0, 1]) against\n"
                  "the truth: SSIM, PSNR (dB), STD, entropy (bits). Transient metrics of each cube at each\n"
                  "pixel (traces normalised to their peak) against the truth: peak bin, shift, FWHM (bins),\n"
-                 "BG_STD, SNR (dB), 1-D SSIM.\n\nFlags:\n"
+                 "BG_STD, SNR (dB), 1-D SSIM; with --brightest K also their means over the K brightest truth\n"
+                 "pixels (one pixel's peak is at the mercy of its noise).\n\nFlags:\n"
               << Arguments::describe(metrics_flags());
     return 0;
   }
@@ -138,8 +142,11 @@ int run_metrics(const std::vector<std::string>& args) {
         throw InputError("--pixel expects X,Y, got '" + p + "'");
       }
     }
+    const std::optional<int> brightest = a.integer("brightest");
+    if (brightest && (*brightest < 1 || !truth)) throw InputError("--brightest needs K >= 1 and a --truth-cube");
     std::printf("\n%-16s %7s %6s %6s %8s %10s %8s %7s\n", "cube", "pixel", "peak", "shift", "FWHM", "BG_STD", "SNR dB", "SSIM");
-    Json transients = Json::object();
+    Json transients = Json::object(), means = Json::object();
+    std::vector<std::string> mean_lines;
     for (const auto& c : cubes) {
       const auto [name, path] = named("cube", c);
       const NpyArray cube = load_cube(path);
@@ -184,8 +191,26 @@ int run_metrics(const std::vector<std::string>& args) {
         list.push_back(j);
       }
       transients[name] = list;
+      if (brightest) {
+        const std::vector<std::size_t> pix = brightest_pixels(truth->values, nt, static_cast<std::size_t>(*brightest));
+        const TransientSummary m = summarise_transients(cube.values, truth->values, nt, pix, t0, len);
+        char line[160];
+        std::snprintf(line, sizeof line, "%-16s %7zu %10.2f %8.2f %7.4f", name.c_str(), m.pixels, m.mean_abs_shift, m.mean_fwhm, m.mean_ssim);
+        mean_lines.push_back(line);
+        Json j = Json::object();
+        j["pixels"] = static_cast<long>(m.pixels);
+        j["mean_abs_shift_bins"] = m.mean_abs_shift;
+        j["mean_fwhm_bins"] = m.mean_fwhm;
+        j["mean_ssim"] = m.mean_ssim;
+        means[name] = j;
+      }
     }
     report["transients"] = transients;
+    if (brightest) {
+      std::printf("\nmean over the %d brightest truth pixels:\n%-16s %7s %10s %8s %7s\n", *brightest, "cube", "pixels", "|shift|", "FWHM", "SSIM");
+      for (const std::string& l : mean_lines) std::printf("%s\n", l.c_str());
+      report["brightest_mean"] = means;
+    }
   }
 
   if (auto json_path = a.text("json")) {

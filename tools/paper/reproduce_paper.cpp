@@ -13,11 +13,13 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "front_view_picture.hpp"
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
 #include "io/atomic_output.hpp"
 #include "io/json_writer.hpp"
 #include "metrics/metrics.hpp"
+#include "metrics/transient_summary.hpp"
 #include "recon/fk_migration.hpp"
 #include "recon/light_cone_transform.hpp"
 #include "render/plot.hpp"
@@ -26,17 +28,6 @@
 
 namespace {
 using namespace nlos;
-
-RgbImage picture(const std::vector<double>& front, int n) {
-  Image2d img;
-  img.width = img.height = n;
-  img.values.resize(front.size());
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) img.at(n - 1 - x, y) = static_cast<float>(front[static_cast<std::size_t>(y) * n + x]);
-  RenderSettings r;
-  r.min_size = 160;
-  return render_intensity(img, r);
-}
 
 std::string fmt(double v, int digits = 4) {
   char b[32];
@@ -106,34 +97,16 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   for (const Restored& r : restored) row2(r.name, window_of(r.result.cube));
   // The same measures averaged over the 64 brightest ground-truth pixels: one pixel's peak
   // shift is at the mercy of its noise.
-  std::vector<std::pair<double, std::size_t>> bright;
-  for (std::size_t p = 0; p < noisy.pixel_count(); ++p) {
-    double sum = 0;
-    for (int t = 0; t < noisy.nt; ++t) sum += sim.impulse.counts[p * noisy.nt + t];
-    bright.emplace_back(sum, p);
-  }
-  std::sort(bright.rbegin(), bright.rend());
-  bright.resize(std::min<std::size_t>(64, bright.size()));
+  const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
   t2 << "\nMean over the 64 brightest pixels:\n\n| " << letter << " | Method | mean abs shift | mean FWHM | mean SSIM |\n|---|---|---|---|---|\n";
   Json jm = Json::object();
   auto mean_row = [&](const char* name, const TransientCube& c) {
-    double shift = 0, fwhm = 0, ssim = 0;
-    for (const auto& [sum, p] : bright) {
-      (void)sum;
-      const std::vector<double> tr(c.counts.begin() + p * c.nt + w.start, c.counts.begin() + p * c.nt + w.start + w.length);
-      const std::vector<double> gt(sim.impulse.counts.begin() + p * c.nt + w.start,
-                                   sim.impulse.counts.begin() + p * c.nt + w.start + w.length);
-      const TransientMetrics m = transient_metrics(tr, &gt);
-      shift += std::abs(*m.shift);
-      fwhm += m.fwhm;
-      ssim += *m.ssim;
-    }
-    const double k = static_cast<double>(bright.size());
-    t2 << "| | " << name << " | " << fmt(shift / k, 2) << " | " << fmt(fwhm / k, 2) << " | " << fmt(ssim / k) << " |\n";
+    const TransientSummary m = summarise_transients(c.counts, sim.impulse.counts, c.nt, bright, w.start, w.length);
+    t2 << "| | " << name << " | " << fmt(m.mean_abs_shift, 2) << " | " << fmt(m.mean_fwhm, 2) << " | " << fmt(m.mean_ssim) << " |\n";
     Json j = Json::object();
-    j["mean_abs_shift_bins"] = shift / k;
-    j["mean_fwhm_bins"] = fwhm / k;
-    j["mean_ssim"] = ssim / k;
+    j["mean_abs_shift_bins"] = m.mean_abs_shift;
+    j["mean_fwhm_bins"] = m.mean_fwhm;
+    j["mean_ssim"] = m.mean_ssim;
     jm[name] = j;
   };
   mean_row("GT", sim.impulse);
@@ -164,9 +137,9 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
     j["psnr_db"] = *m.psnr_db;
     j["std"] = m.std;
     j3[name] = j;
-    out.pictures.push_back(picture(f, n));
+    out.pictures.push_back(front_view_picture(f, n));
   };
-  out.pictures.push_back(picture(truth, n));
+  out.pictures.push_back(front_view_picture(truth, n));
   row3("SBL-LCT", lct.run(restored[0].result.cube));
   row3("LCT", lct.run(noisy));
   row3("f-k", fk.run(noisy));

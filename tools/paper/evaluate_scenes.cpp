@@ -1,0 +1,261 @@
+// The restoration judged on scenes beyond the paper's: for each scene of a scene file, a
+// simulated capture restored by SBL, RL and Tikhonov and reconstructed by LCT, scored against
+// the ground truth the way the paper scores its Tables 2 and 3 — front-view SSIM and PSNR of
+// SBL-LCT against plain LCT (and RL-LCT, TK-LCT), and the transients' peak shift and FWHM
+// averaged over the 64 brightest pixels (one pixel's peak is at the mercy of its noise).
+// Each row ends with the two verdicts: SBL-LCT above LCT in both SSIM and PSNR, and SBL's
+// transients closer and narrower than both RL's and Tikhonov's.
+//
+//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-update U]
+// Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "deconv/irf_model.hpp"
+#include "deconv/restoration.hpp"
+#include "front_view_picture.hpp"
+#include "io/atomic_output.hpp"
+#include "io/json_writer.hpp"
+#include "metrics/metrics.hpp"
+#include "metrics/transient_summary.hpp"
+#include "pipeline/restoration_stage.hpp"
+#include "recon/light_cone_transform.hpp"
+#include "render/plot.hpp"
+#include "sim/capture_simulator.hpp"
+
+namespace {
+using namespace nlos;
+
+struct SceneCase {
+  std::string name, scene, irf;  // irf as written: gauss:..., emg:..., measured or a file
+  std::string irf_path;          // what the simulation and restorations load
+  double photons = 0, background = 0;
+  unsigned seed = 1;
+};
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+std::vector<SceneCase> read_scene_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::vector<SceneCase> cases;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string item; std::getline(ss, item, '|');) f.push_back(trim(item));
+    const std::string where = path + ":" + std::to_string(number) + ": ";
+    if (f.size() != 5 && f.size() != 6)
+      throw InputError(where + "expected NAME | SCENE | IRF | PHOTONS | BACKGROUND [| SEED], got " +
+                       std::to_string(f.size()) + " fields");
+    SceneCase c;
+    c.name = f[0];
+    c.scene = f[1];
+    c.irf = f[2];
+    try {
+      c.photons = std::stod(f[3]);
+      c.background = std::stod(f[4]);
+      if (f.size() == 6) c.seed = static_cast<unsigned>(std::stoul(f[5]));
+    } catch (...) {
+      throw InputError(where + "PHOTONS, BACKGROUND and SEED must be numbers");
+    }
+    if (!(c.photons > 0) || !(c.background >= 0)) throw InputError(where + "PHOTONS must be > 0 and BACKGROUND >= 0");
+    // Every line is checked before the first scene runs, so a typo on the last line does not
+    // cost the minutes of the others.
+    try {
+      parse_scene(c.scene);
+      c.irf_path = c.irf == "measured" ? default_irf_path() : c.irf;
+      load_irf(c.irf_path);
+    } catch (const InputError& e) {
+      throw InputError(where + e.what());
+    }
+    cases.push_back(c);
+  }
+  if (cases.empty()) throw InputError(path + ": holds no scene");
+  return cases;
+}
+
+struct MethodScore {
+  std::string name;
+  double ssim = 0, psnr_db = 0;
+  TransientSummary transients;  // of the restoration (raw for LCT)
+};
+
+struct SceneScore {
+  std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
+  double sbl_cpu_seconds_per_pixel = 0;
+  bool image_verdict = false, transient_verdict = false;
+  std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
+};
+
+SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
+  SimulationSettings s = paper_letter_settings();
+  s.irf = c.irf_path;
+  s.photons = c.photons;
+  s.background_per_bin = c.background;
+  s.seed = c.seed;
+  const SimulatedCapture sim = simulate_capture(parse_scene(c.scene), s);
+  const TransientCube& noisy = sim.noisy;
+  const int n = noisy.nx;
+  const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
+
+  LightConeTransform lct;
+  LctSettings ls;
+  ls.falloff = Falloff::Diffuse;  // nlos reconstruct --diffuse
+  ls.snr = 0.08;
+  lct.prepare(ConfocalGeometry::of(noisy, "LCT"), ls);
+
+  SceneScore out;
+  const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
+  TemporalWindow window;
+  auto score = [&](const std::string& name, const TransientCube& cube) {
+    const std::vector<double> front = max_over_depth(lct.run(cube));
+    const ImageMetrics m = image_metrics(front, &truth, n, n);
+    MethodScore r;
+    r.name = name;
+    r.ssim = *m.ssim;
+    r.psnr_db = *m.psnr_db;
+    r.transients = summarise_transients(cube.counts, sim.impulse.counts, cube.nt, bright, window.start, window.length);
+    out.methods.push_back(r);
+    if (name == "LCT" || name == "SBL-LCT") out.pictures.push_back(front_view_picture(front, n));
+  };
+  out.pictures.push_back(front_view_picture(truth, n));
+
+  std::vector<std::pair<std::string, RestorationResult>> restored;
+  for (auto [name, method] : {std::pair{"SBL-LCT", DeconvMethod::Sbl}, {"RL-LCT", DeconvMethod::RichardsonLucy},
+                              {"TK-LCT", DeconvMethod::Tikhonov}}) {
+    RestorationSettings rs;
+    rs.method = method;
+    rs.sbl = sbl_settings;
+    restored.emplace_back(name, restore_cube(noisy, 0, sim.irf, rs));
+  }
+  window = restored[0].second.span();  // every method gates the same data the same way
+  score("LCT", noisy);
+  for (const auto& [name, r] : restored) score(name, r.cube);
+  out.sbl_cpu_seconds_per_pixel = restored[0].second.seconds_per_pixel;
+
+  const MethodScore &lct_score = out.methods[0], &sbl = out.methods[1], &rl = out.methods[2], &tk = out.methods[3];
+  out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
+  out.transient_verdict = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift) &&
+                          sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
+  return out;
+}
+
+std::string fmt(double v, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+std::string photons_text(double p) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0e", p);
+  std::string s = b;  // "2e+05" -> "2e5"
+  const auto e = s.find("e+0");
+  return e == std::string::npos ? s : s.substr(0, e) + "e" + s.substr(e + 3);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenes_path = std::string(NLOS_SOURCE_DIR) + "/assets/scenes/evaluation_scenes.txt";
+  std::string out_dir = "out/scenes";
+  std::size_t first = 0;  // 0 = all
+  SblSettings sbl;
+  try {
+    for (int i = 1; i < argc; i += 2) {
+      const std::string k = argv[i];
+      if (i + 1 >= argc) throw InputError("missing value after " + k);
+      const std::string v = argv[i + 1];
+      if (k == "--scenes") scenes_path = v;
+      else if (k == "--out") out_dir = v;
+      else if (k == "--first") first = static_cast<std::size_t>(std::max(0, std::atoi(v.c_str())));
+      else if (k == "--sbl-coupling") sbl.coupling = std::atof(v.c_str());
+      else if (k == "--sbl-update") sbl.update = parse_sbl_update(v);
+      else throw InputError("unknown flag " + k + " (usage: nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] "
+                            "[--sbl-coupling B] [--sbl-update mm|mackay|em])");
+    }
+    std::vector<SceneCase> cases = read_scene_file(scenes_path);
+    if (first && first < cases.size()) cases.resize(first);
+    nlos::OutputFolder out(out_dir);
+    std::ostringstream md;
+    md << "| scene | IRF | photons | bg/bin | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK | "
+          "mean FWHM SBL / RL / TK | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    Json results = Json::array();
+    std::vector<RgbImage> pictures;
+    std::vector<std::string> captions;
+    int image_wins = 0, transient_wins = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const SceneCase& c = cases[i];
+      std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
+      std::fflush(stdout);
+      const SceneScore r = evaluate(c, sbl);
+      image_wins += r.image_verdict;
+      transient_wins += r.transient_verdict;
+      md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background;
+      for (const MethodScore& m : r.methods) md << " | " << fmt(m.ssim, 3) << " / " << fmt(m.psnr_db, 1);
+      const TransientSummary &sbl = r.methods[1].transients, &rl = r.methods[2].transients, &tk = r.methods[3].transients;
+      md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fmt(sbl.mean_abs_shift, 2) << " / " << fmt(rl.mean_abs_shift, 2)
+         << " / " << fmt(tk.mean_abs_shift, 2) << " | " << fmt(sbl.mean_fwhm, 2) << " / " << fmt(rl.mean_fwhm, 2) << " / "
+         << fmt(tk.mean_fwhm, 2) << " | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
+      std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
+                  r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
+                  rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
+      Json j = Json::object();
+      j["name"] = c.name;
+      j["scene"] = c.scene;
+      j["irf"] = c.irf;
+      j["photons"] = c.photons;
+      j["background_per_bin"] = c.background;
+      j["seed"] = static_cast<double>(c.seed);
+      for (const MethodScore& m : r.methods) {
+        Json jm = Json::object();
+        jm["ssim"] = m.ssim;
+        jm["psnr_db"] = m.psnr_db;
+        jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
+        jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
+        jm["mean_transient_ssim"] = m.transients.mean_ssim;
+        j[m.name] = jm;
+      }
+      j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
+      j["sbl_lct_beats_lct"] = r.image_verdict;
+      j["sbl_closest_and_narrowest"] = r.transient_verdict;
+      results.push_back(j);
+      const char* labels[] = {"truth", "LCT", "SBL-LCT"};
+      for (int k = 0; k < 3; ++k) {
+        pictures.push_back(r.pictures[k]);
+        captions.push_back(std::to_string(i + 1) + " " + labels[k]);
+      }
+    }
+    md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
+       << " scenes; SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
+       << cases.size() << ". Transient columns: the LCT column's transients are the raw capture's.\n";
+    {
+      std::ofstream f(out.stage("scenes.md"));
+      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
+        << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling
+        << ", update " << sbl_update_name(sbl.update) << ".\n\n"
+        << md.str();
+    }
+    write_json_file(out.stage("scenes.json"), results);
+    write_png(out.stage("scenes.png"), labelled_grid(pictures, captions, 6));
+    for (const auto& f : out.commit()) std::printf("wrote %s\n", f.c_str());
+    std::printf("\n%s", md.str().c_str());
+  } catch (const nlos::InputError& e) {
+    std::fprintf(stderr, "nlos_evaluate_scenes: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
