@@ -199,6 +199,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+  const auto flag = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--first", "two", "--out", dir + "/out"});
+  EXPECT_EQ(flag.exit_code, 2);
+  EXPECT_NE(flag.err.find("--first expects"), std::string::npos) << flag.err;
   EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
 }
 

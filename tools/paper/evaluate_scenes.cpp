@@ -172,7 +172,7 @@ std::string photons_text(double p) {
 int main(int argc, char** argv) {
   std::string scenes_path = std::string(NLOS_SOURCE_DIR) + "/assets/scenes/evaluation_scenes.txt";
   std::string out_dir = "out/scenes";
-  std::size_t first = 0;  // 0 = all
+  std::size_t first = 0;  // 0 = all scenes
   SblSettings sbl;
   try {
     for (int i = 1; i < argc; i += 2) {
@@ -181,7 +181,11 @@ int main(int argc, char** argv) {
       const std::string v = argv[i + 1];
       if (k == "--scenes") scenes_path = v;
       else if (k == "--out") out_dir = v;
-      else if (k == "--first") first = static_cast<std::size_t>(std::max(0, std::atoi(v.c_str())));
+      else if (k == "--first") {
+        const int n = std::atoi(v.c_str());
+        if (n < 1 || std::to_string(n) != v) throw InputError("--first expects a positive number of scenes, got '" + v + "'");
+        first = static_cast<std::size_t>(n);
+      }
       else if (k == "--sbl-coupling") sbl.coupling = std::atof(v.c_str());
       else if (k == "--sbl-update") sbl.update = parse_sbl_update(v);
       else throw InputError("unknown flag " + k + " (usage: nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] "
