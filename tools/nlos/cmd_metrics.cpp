@@ -144,6 +144,10 @@ int run_metrics(const std::vector<std::string>& args) {
     }
     const std::optional<int> brightest = a.integer("brightest");
     if (brightest && (*brightest < 1 || !truth)) throw InputError("--brightest needs K >= 1 and a --truth-cube");
+    // Every cube has the truth's shape, so the brightest pixels are the same for all.
+    const std::vector<std::size_t> brightest_truth_pixels =
+        brightest ? brightest_pixels(truth->values, truth->shape[2], static_cast<std::size_t>(*brightest))
+                  : std::vector<std::size_t>{};
     std::printf("\n%-16s %7s %6s %6s %8s %10s %8s %7s\n", "cube", "pixel", "peak", "shift", "FWHM", "BG_STD", "SNR dB", "SSIM");
     Json transients = Json::object(), means = Json::object();
     std::vector<std::string> mean_lines;
@@ -192,8 +196,7 @@ int run_metrics(const std::vector<std::string>& args) {
       }
       transients[name] = list;
       if (brightest) {
-        const std::vector<std::size_t> pix = brightest_pixels(truth->values, nt, static_cast<std::size_t>(*brightest));
-        const TransientSummary m = summarise_transients(cube.values, truth->values, nt, pix, t0, len);
+        const TransientSummary m = summarise_transients(cube.values, truth->values, nt, brightest_truth_pixels, t0, len);
         char line[160];
         std::snprintf(line, sizeof line, "%-16s %7zu %10.2f %8.2f %7.4f", name.c_str(), m.pixels, m.mean_abs_shift, m.mean_fwhm, m.mean_ssim);
         mean_lines.push_back(line);

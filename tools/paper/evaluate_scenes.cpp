@@ -19,7 +19,7 @@
 #include "core/errors.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
-#include "front_view_picture.hpp"
+#include "report_format.hpp"
 #include "io/atomic_output.hpp"
 #include "io/json_writer.hpp"
 #include "metrics/metrics.hpp"
@@ -117,9 +117,18 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   ls.snr = 0.08;
   lct.prepare(ConfocalGeometry::of(noisy, "LCT"), ls);
 
+  std::vector<std::pair<std::string, RestorationResult>> restored;
+  for (auto [name, method] : {std::pair{"SBL-LCT", DeconvMethod::Sbl}, {"RL-LCT", DeconvMethod::RichardsonLucy},
+                              {"TK-LCT", DeconvMethod::Tikhonov}}) {
+    RestorationSettings rs;
+    rs.method = method;
+    rs.sbl = sbl_settings;
+    restored.emplace_back(name, restore_cube(noisy, 0, sim.irf, rs));
+  }
+  const TemporalWindow window = restored[0].second.span();  // every method gates the same data the same way
+
   SceneScore out;
   const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
-  TemporalWindow window;
   auto score = [&](const std::string& name, const TransientCube& cube) {
     const std::vector<double> front = max_over_depth(lct.run(cube));
     const ImageMetrics m = image_metrics(front, &truth, n, n);
@@ -132,16 +141,6 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
     if (name == "LCT" || name == "SBL-LCT") out.pictures.push_back(front_view_picture(front, n));
   };
   out.pictures.push_back(front_view_picture(truth, n));
-
-  std::vector<std::pair<std::string, RestorationResult>> restored;
-  for (auto [name, method] : {std::pair{"SBL-LCT", DeconvMethod::Sbl}, {"RL-LCT", DeconvMethod::RichardsonLucy},
-                              {"TK-LCT", DeconvMethod::Tikhonov}}) {
-    RestorationSettings rs;
-    rs.method = method;
-    rs.sbl = sbl_settings;
-    restored.emplace_back(name, restore_cube(noisy, 0, sim.irf, rs));
-  }
-  window = restored[0].second.span();  // every method gates the same data the same way
   score("LCT", noisy);
   for (const auto& [name, r] : restored) score(name, r.cube);
   out.sbl_cpu_seconds_per_pixel = restored[0].second.seconds_per_pixel;
@@ -151,12 +150,6 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   out.transient_verdict = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift) &&
                           sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
   return out;
-}
-
-std::string fmt(double v, int digits) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
 }
 
 std::string photons_text(double p) {
@@ -209,11 +202,11 @@ int main(int argc, char** argv) {
       image_wins += r.image_verdict;
       transient_wins += r.transient_verdict;
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background;
-      for (const MethodScore& m : r.methods) md << " | " << fmt(m.ssim, 3) << " / " << fmt(m.psnr_db, 1);
+      for (const MethodScore& m : r.methods) md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
       const TransientSummary &sbl = r.methods[1].transients, &rl = r.methods[2].transients, &tk = r.methods[3].transients;
-      md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fmt(sbl.mean_abs_shift, 2) << " / " << fmt(rl.mean_abs_shift, 2)
-         << " / " << fmt(tk.mean_abs_shift, 2) << " | " << fmt(sbl.mean_fwhm, 2) << " / " << fmt(rl.mean_fwhm, 2) << " / "
-         << fmt(tk.mean_fwhm, 2) << " | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
+      md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
+         << " / " << fixed_digits(tk.mean_abs_shift, 2) << " | " << fixed_digits(sbl.mean_fwhm, 2) << " / " << fixed_digits(rl.mean_fwhm, 2) << " / "
+         << fixed_digits(tk.mean_fwhm, 2) << " | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
-#include "front_view_picture.hpp"
+#include "report_format.hpp"
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
 #include "io/atomic_output.hpp"
@@ -28,12 +28,6 @@
 
 namespace {
 using namespace nlos;
-
-std::string fmt(double v, int digits = 4) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
 
 struct SceneResult {
   std::string letter;
@@ -81,8 +75,8 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   Json j2 = Json::object();
   auto row2 = [&](const char* name, const std::vector<double>& trace) {
     const TransientMetrics m = transient_metrics(trace, &truth_trace);
-    t2 << "| | " << name << " | " << m.peak + w.start << " | " << *m.shift << " | " << fmt(m.fwhm, 2) << " | " << fmt(m.bg_std, 5)
-       << " | " << fmt(m.snr_db, 2) << " | " << fmt(*m.ssim) << " |\n";
+    t2 << "| | " << name << " | " << m.peak + w.start << " | " << *m.shift << " | " << fixed_digits(m.fwhm, 2) << " | " << fixed_digits(m.bg_std, 5)
+       << " | " << fixed_digits(m.snr_db, 2) << " | " << fixed_digits(*m.ssim, 4) << " |\n";
     Json j = Json::object();
     j["peak_bin"] = m.peak + w.start;
     j["shift_bins"] = *m.shift;
@@ -102,7 +96,7 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   Json jm = Json::object();
   auto mean_row = [&](const char* name, const TransientCube& c) {
     const TransientSummary m = summarise_transients(c.counts, sim.impulse.counts, c.nt, bright, w.start, w.length);
-    t2 << "| | " << name << " | " << fmt(m.mean_abs_shift, 2) << " | " << fmt(m.mean_fwhm, 2) << " | " << fmt(m.mean_ssim) << " |\n";
+    t2 << "| | " << name << " | " << fixed_digits(m.mean_abs_shift, 2) << " | " << fixed_digits(m.mean_fwhm, 2) << " | " << fixed_digits(m.mean_ssim, 4) << " |\n";
     Json j = Json::object();
     j["mean_abs_shift_bins"] = m.mean_abs_shift;
     j["mean_fwhm_bins"] = m.mean_fwhm;
@@ -131,7 +125,7 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   auto row3 = [&](const std::string& name, const Volume& v) {
     const std::vector<double> f = max_over_depth(v);
     const ImageMetrics m = image_metrics(f, &truth, n, n);
-    t3 << "| " << letter << " | " << name << " | " << fmt(*m.ssim) << " | " << fmt(*m.psnr_db) << " | " << fmt(m.std) << " |\n";
+    t3 << "| " << letter << " | " << name << " | " << fixed_digits(*m.ssim, 4) << " | " << fixed_digits(*m.psnr_db, 4) << " | " << fixed_digits(m.std, 4) << " |\n";
     Json j = Json::object();
     j["ssim"] = *m.ssim;
     j["psnr_db"] = *m.psnr_db;
