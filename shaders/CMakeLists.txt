@@ -14,6 +14,7 @@ set(NLOS_SHADERS
   restore_facts
   sbl_init
   sbl_posterior
+  sbl_shared
   sbl_update
   sbl_finish
   rl_deconvolve

@@ -57,8 +57,11 @@ struct RestorationPush {
   float noise_floor, param;
   std::uint32_t noise_half_width;  // photon_noise_variance's smoothing
   std::uint32_t band_in_shared;    // SBL: small bands in shared memory (sbl_common.glsl)
+  // SBL's shared sparsity profile: the scan grid, the radius (SblSettings::neighbourhood) and,
+  // for sbl_shared, which neighbour it solves for.
+  std::uint32_t grid_nx, grid_ny, neighbourhood, neighbour;
 };
-static_assert(sizeof(RestorationPush) == 96);
+static_assert(sizeof(RestorationPush) == 112);
 
 // volume_projections.comp; mode 0 front + peak slice, 1 top, 2 side
 struct ProjectionPush {

@@ -8,5 +8,6 @@ layout(push_constant) uniform Push {
   uint learned_noise, nonnegative, stride, status_offset;  // stride: scratch floats per invocation
   float empty_sigma, tolerance, prune_threshold, coupling;
   float noise_floor, param;
-  uint noise_half_width, band_in_shared;  // band_in_shared: SBL may keep small bands in shared memory                    // param: RL iterations / filter length
+  uint noise_half_width, band_in_shared;
+  uint grid_nx, grid_ny, neighbourhood, neighbour;  // SBL's shared profile: scan grid, radius, which neighbour  // band_in_shared: SBL may keep small bands in shared memory                    // param: RL iterations / filter length
 } pc;

@@ -18,7 +18,7 @@ layout(std430, binding = 5) buffer Status { uint status[]; };
 
 // Per-pixel scratch: a block of scalars, then the arrays (offsets in floats from `base`).
 const uint kM = 0u, kSigma2 = 1u, kFloor = 2u, kTauNorm2 = 3u, kScale = 4u, kIterations = 5u, kState = 6u,
-           kHaveMu = 7u, kNoiseVariance = 8u, kScalars = 16u;
+           kHaveMu = 7u, kNoiseVariance = 8u, kNeighbours = 9u, kScalars = 16u;
 // States in the scalar block: the restoration states, plus running.
 const uint kRunning = 100u;
 
@@ -33,6 +33,14 @@ uint T, P, base, tid, pixel, local_pixel;
 #define WORK(a) scratch[base + kScalars + 6u * T + (a)]
 #define LB_SCRATCH(r, d) scratch[base + kScalars + 7u * T + (r) * (P + 1u) + (d)]
 #define ZB_SCRATCH(r, d) scratch[base + kScalars + 7u * T + T * (P + 1u) + (r) * (P + 1u) + (d)]
+// The shared sparsity profile (sbl.hpp: SharedProfile): MU2 the weighted mean of mu^2 over
+// the pixel and its neighbours on the active bins, NB_X a neighbour's solve, NB_KT(l, i) the
+// K^T tau of neighbour l in this pixel's units (kNeighbours of them).
+#define MU2(a) scratch[base + kScalars + 7u * T + 2u * T * (P + 1u) + (a)]
+#define NB_X(a) scratch[base + kScalars + 8u * T + 2u * T * (P + 1u) + (a)]
+#define NB_KT(l, i) scratch[base + kScalars + 9u * T + 2u * T * (P + 1u) + (l) * T + (i)]
+// The weight of each transient in MU2: the pixel and its neighbours count alike.
+float profile_weight() { return 1.0 / (1.0 + SCALAR(kNeighbours)); }
 // The Cholesky band LB and the band ZB of B^-1 live in shared memory while they fit one of
 // these arrays (a few tens of active bins through a measured SPAD IRF) and the host asks for
 // it, else in the scratch: two arrays of 7 KiB, within the 16 KiB every Vulkan device has.

@@ -53,8 +53,38 @@ void main() {
     const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
     for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * TAU(uint(i + k - o));
     KT(ui) = acc;
+  }
+  // The scan points within pc.neighbourhood grid steps (|dx| + |dy|), in the order of
+  // restore_cube: their K^T tau, scaled like this pixel's.
+  const int r = int(pc.neighbourhood), px = int(pixel / pc.grid_ny), py = int(pixel % pc.grid_ny);
+  uint neighbours = 0u;
+  for (int qx = max(0, px - r); qx <= min(int(pc.grid_nx) - 1, px + r); ++qx)
+    for (int qy = max(0, py - r); qy <= min(int(pc.grid_ny) - 1, py + r); ++qy) {
+      const int steps = abs(qx - px) + abs(qy - py);
+      if (steps == 0 || steps > r) continue;
+      const uint q = uint(qx) * pc.grid_ny + uint(qy);
+      for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
+        const int i = int(ui);
+        float acc = 0.0;
+        const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
+        for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * tau_in[q * T + uint(i + k - o)];
+        NB_KT(neighbours, ui) = acc / scale;
+      }
+      ++neighbours;
+    }
+  if (tid == 0u) SCALAR(kNeighbours) = float(neighbours);
+  sync();
+  // Matched-filter start on the shared profile: bins whose weighted mean K^T tau is positive,
+  // with the weighted mean squared amplitude of a lone return as prior variance.
+  const float w = 1.0 / (1.0 + float(neighbours));
+  for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
+    float kt = KT(ui), kt2 = KT(ui) * KT(ui);
+    for (uint l = 0u; l < neighbours; ++l) {
+      kt += NB_KT(l, ui);
+      kt2 += NB_KT(l, ui) * NB_KT(l, ui);
+    }
     const float d = gram(ui, ui);
-    GAMMA(ui) = acc > 0.0 && d > 0.0 ? (acc / d) * (acc / d) : 0.0;
+    GAMMA(ui) = kt > 0.0 && d > 0.0 ? w * kt2 / (d * d) : 0.0;
   }
   sync();
   if (tid == 0u) {

@@ -3,8 +3,8 @@
 // SBL iteration, first half: B = I + G K^T K G / sigma^2 on the active set (banded, half-
 // bandwidth p), its banded Cholesky (right-looking, the trailing triangle updated by all
 // threads), mu = G B^-1 G K^T tau / sigma^2 by forward and backward substitution
-// (sbl_factor_body.glsl), and the convergence test on the change of mu. pc.param: the
-// iteration number (1-based).
+// (sbl_factor_body.glsl), the pixel's share of the profile's mean mu^2, and the convergence
+// test on the change of mu. pc.param: the iteration number (1-based).
 #include "sbl_common.glsl"
 
 shared bool failed;
@@ -47,10 +47,12 @@ void main() {
   for (uint i = tid; i < T; i += gl_WorkGroupSize.x) { MU_PREV(i) = MU(i); MU(i) = 0.0; }
   sync();
   float bad = 0.0;
+  const float w = profile_weight();
   for (uint a = tid; a < m; a += gl_WorkGroupSize.x) {
     const float mu = sqrt(GAMMA(ACTIVE_BIN(a))) * WORK(a);
     if (isnan(mu) || isinf(mu)) bad = 1.0;
     MU(ACTIVE_BIN(a)) = mu;
+    MU2(a) = w * mu * mu;  // sbl_shared adds the neighbours'
   }
   sync();
   float mu_max = 0.0, change = 0.0;

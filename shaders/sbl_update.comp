@@ -48,8 +48,8 @@ void main() {
     well_sum += well;
     const float mu = MU(b);
     kt_mu += mu * KT(b);
-    const float mackay = mu * mu / well;
-    WORK(a) = pc.update == 0u ? sqrt(g_old * mackay) : pc.update == 1u ? mackay : mu * mu + sdiag;
+    const float mackay = MU2(a) / well;  // the shared profile's evidence, mu^2 when alone
+    WORK(a) = pc.update == 0u ? sqrt(g_old * mackay) : pc.update == 1u ? mackay : MU2(a) + sdiag;
   }
   well_sum = reduce_sum(well_sum);
   kt_mu = reduce_sum(kt_mu);

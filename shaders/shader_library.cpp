@@ -12,6 +12,7 @@
 #include "sbl_finish_spv.h"
 #include "sbl_init_spv.h"
 #include "sbl_posterior_spv.h"
+#include "sbl_shared_spv.h"
 #include "sbl_update_spv.h"
 #include "tikhonov_deconvolve_spv.h"
 #include "volume_projections_spv.h"
@@ -30,6 +31,7 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::RestoreFacts: return restore_facts_spv;
     case Shader::SblInit: return sbl_init_spv;
     case Shader::SblPosterior: return sbl_posterior_spv;
+    case Shader::SblShared: return sbl_shared_spv;
     case Shader::SblUpdate: return sbl_update_spv;
     case Shader::SblFinish: return sbl_finish_spv;
     case Shader::RlDeconvolve: return rl_deconvolve_spv;
@@ -51,6 +53,7 @@ const char* name(Shader s) {
     case Shader::RestoreFacts: return "restore_facts";
     case Shader::SblInit: return "sbl_init";
     case Shader::SblPosterior: return "sbl_posterior";
+    case Shader::SblShared: return "sbl_shared";
     case Shader::SblUpdate: return "sbl_update";
     case Shader::SblFinish: return "sbl_finish";
     case Shader::RlDeconvolve: return "rl_deconvolve";

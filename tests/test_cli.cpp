@@ -140,6 +140,17 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
   for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"converged\"", "\"cpu_seconds_per_pixel\"", "\"coupling\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
+  EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
+  const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0", "--out",
+                               dir + "/dec_alone", "--quiet"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  std::ifstream rep_alone(dir + "/dec_alone/report.json");
+  const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
+  const auto bad = run_nlos({"deconv", capture, "--sbl-neighbours", "-1", "--out", dir + "/dec_bad"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("sbl-neighbours"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/dec_bad/restored.npy"));
 
   for (const char* deconv : {"none", "sbl", "rl", "tikhonov"}) {
     const auto r = run_nlos({"reconstruct", capture, "--deconv", deconv, "--irf", dir + "/t_irf.csv", "--diffuse",

@@ -108,6 +108,99 @@ TEST(Sbl, BandedPosteriorAgreesWithTheDenseOne) {
   EXPECT_EQ(active_bandwidth({0, 5, 10}, 4), 0);
 }
 
+TEST(Sbl, BandedPosteriorSolvesSeveralTransientsWithOneFactor) {
+  const ConvolutionModel model(make_irf({1, 3, 4, 2, 1}, 2), 60);
+  std::vector<int> active;
+  for (int i = 0; i < 60; ++i)
+    if (i % 9 < 3) active.push_back(i);
+  const int m = static_cast<int>(active.size()), q = active_bandwidth(active, 4);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.1, 2.0);
+  Eigen::MatrixXd kt(m, 3);
+  Eigen::VectorXd gamma(m);
+  for (int a = 0; a < m; ++a) {
+    gamma[a] = u(rng);
+    for (int c = 0; c < 3; ++c) kt(a, c) = u(rng) - 1.0;
+  }
+  Eigen::MatrixXd mu;
+  Eigen::VectorXd sdiag;
+  ASSERT_TRUE(banded_posterior(model.gram(), 4, active, q, kt, gamma, 0.5, mu, sdiag));
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXd one, one_sdiag;
+    ASSERT_TRUE(banded_posterior(model.gram(), 4, active, q, Eigen::VectorXd(kt.col(c)), gamma, 0.5, one, one_sdiag));
+    EXPECT_LT((mu.col(c) - one).cwiseAbs().maxCoeff(), 1e-14 * one.cwiseAbs().maxCoeff()) << c;
+    EXPECT_LT((sdiag - one_sdiag).cwiseAbs().maxCoeff(), 1e-15) << c;
+  }
+}
+
+// A shared profile of transients identical to the pixel's own carries no new evidence: the
+// mean of their mu^2 is the pixel's, and SBL must return the lone pixel's solution.
+TEST(Sbl, SharedProfileOfIdenticalTransientsIsTheLonePixelsSolution) {
+  const PreparedIrf irf = make_irf({1, 3, 6, 4, 2, 1}, 2);
+  const int t = 90;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> y(t, 0.0), tau(t), lone(t), shared_out(t);
+  y[30] = 40;
+  y[31] = 25;
+  y[60] = 30;
+  model.forward(y.data(), tau.data());
+  std::mt19937_64 rng(4);
+  for (double& v : tau) v = static_cast<double>(std::poisson_distribution<long>(v + 0.05)(rng)) - 0.05;
+  const SblDeconvolver sbl(model, SblSettings{});
+  const SblStatus a = sbl.run(tau.data(), 2.0, lone.data());
+  SharedProfile copies;
+  for (int l = 0; l < 4; ++l) {
+    copies.transients.push_back(tau.data());
+    copies.weights.push_back(1.0);
+  }
+  const SblStatus b = sbl.run(tau.data(), 2.0, shared_out.data(), copies);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.active_bins, b.active_bins);
+  for (int i = 0; i < t; ++i) EXPECT_NEAR(shared_out[i], lone[i], 1e-9 * 40) << i;
+}
+
+// Behind a broad IRF a dim return is smeared over tens of bins and one pixel's photons place
+// it poorly. Its 4 neighbours see the same return with their own Poisson draws; learning the
+// profile from all five must put the pixel's restored peak nearer the truth.
+TEST(Sbl, NeighboursPlaceADimReturnBehindABroadIrf) {
+  std::vector<double> h(81);
+  for (int i = 0; i < 81; ++i) h[i] = std::exp(-0.5 * std::pow((i - 40) / 13.2, 2));  // 500 ps FWHM at 16 ps
+  const PreparedIrf irf = make_irf(h, 40);
+  const int t = 256, at = 120;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> y(t, 0.0), clean(t);
+  y[at] = 60;  // photons in the return
+  model.forward(y.data(), clean.data());
+  const double bg = 0.01;
+  std::mt19937_64 rng(21);
+  auto draw = [&] {
+    std::vector<double> tau(t);
+    for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + bg)(rng)) - bg;
+    return tau;
+  };
+  const SblDeconvolver sbl(model, SblSettings{});
+  double error_alone = 0, error_shared = 0;
+  const int trials = 40;
+  for (int trial = 0; trial < trials; ++trial) {
+    const std::vector<double> own = draw();
+    std::vector<std::vector<double>> others;
+    for (int l = 0; l < 4; ++l) others.push_back(draw());
+    SharedProfile profile;
+    for (const auto& o : others) {
+      profile.transients.push_back(o.data());
+      profile.weights.push_back(1.0);
+    }
+    const double variance = photon_noise_variance(own.data(), t, smoothing_half_width(irf), bg);
+    std::vector<double> alone(t), shared(t);
+    sbl.run(own.data(), variance, alone.data());
+    sbl.run(own.data(), variance, shared.data(), profile);
+    error_alone += std::abs(std::max_element(alone.begin(), alone.end()) - alone.begin() - at);
+    error_shared += std::abs(std::max_element(shared.begin(), shared.end()) - shared.begin() - at);
+  }
+  EXPECT_LT(error_shared, 0.8 * error_alone) << "mean |peak - truth| in bins: alone " << error_alone / trials
+                                             << ", shared " << error_shared / trials;
+}
+
 // Spikes through the measured IRF at its native 4 ps bins, Poisson noise, low background.
 struct SpikeCase {
   std::vector<int> positions;

@@ -5,6 +5,8 @@
 //   bin, the peak amplitude within 1e-2 relative (5e-2 for pixels at the iteration cap);
 //   RL and Tikhonov: restored cubes within relative L2 1e-4, the same state and background;
 //   restored-LCT front views of the two backends: SSIM >= 0.999.
+// SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
+// (the default) and 2.
 #include <algorithm>
 
 #include "deconv/irf_model.hpp"
@@ -125,6 +127,29 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
     }
   }
   gpu().sbl_shared_band(std::nullopt);
+}
+
+// The default shares each pixel's sparsity profile with its 4 grid neighbours (the tests
+// above); the paper's lone pixels and a wider profile (12 neighbours) must match as well.
+TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  sim_settings.scan.n = 10;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:T,depth=0.6,size=0.5"), sim_settings);
+  for (int radius : {0, 2}) {
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.neighbourhood = radius;
+    s.sbl.max_iterations = 40;
+    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s), s.sbl.max_iterations);
+    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+    EXPECT_LE(c.split_at_cap * 50, c.pixels) << "radius " << radius;
+    EXPECT_EQ(c.same_state, c.pixels) << "radius " << radius;
+    EXPECT_EQ(c.same_peak, c.pixels) << "radius " << radius;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << "radius " << radius;
+    EXPECT_GT(cpu.converged + cpu.not_converged, c.pixels / 4) << "the scene must give SBL work to do";
+  }
 }
 
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {

@@ -19,6 +19,15 @@ int active_bandwidth(const std::vector<int>& active, int p) {
 bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>& active, int q,
                       const Eigen::VectorXd& kt_a, const Eigen::VectorXd& gamma_a, double sigma2, Eigen::VectorXd& mu,
                       Eigen::VectorXd& sigma_diag) {
+  Eigen::MatrixXd mu_columns;
+  const bool ok = banded_posterior(gram, p, active, q, Eigen::MatrixXd(kt_a), gamma_a, sigma2, mu_columns, sigma_diag);
+  if (ok) mu = mu_columns.col(0);
+  return ok;
+}
+
+bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>& active, int q,
+                      const Eigen::MatrixXd& kt_a, const Eigen::VectorXd& gamma_a, double sigma2, Eigen::MatrixXd& mu,
+                      Eigen::VectorXd& sigma_diag) {
   const int m = static_cast<int>(active.size());
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
   // L(r, d) holds row r, column r - d of B, then of its Cholesky factor (d = 0..q).
@@ -44,17 +53,20 @@ bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>
       at(i, j) = v / ljj;
     }
   }
-  // mu: L w = G kt / sigma^2, L^T x = w, mu = G x.
-  Eigen::VectorXd x = g.cwiseProduct(kt_a) / sigma2;
-  for (int i = 0; i < m; ++i) {
-    for (int k = std::max(0, i - q); k < i; ++k) x[i] -= at(i, k) * x[k];
-    x[i] /= at(i, i);
+  // mu: L w = G kt / sigma^2, L^T x = w, mu = G x; per column.
+  mu.resize(m, kt_a.cols());
+  for (Eigen::Index c = 0; c < kt_a.cols(); ++c) {
+    Eigen::VectorXd x = g.cwiseProduct(kt_a.col(c)) / sigma2;
+    for (int i = 0; i < m; ++i) {
+      for (int k = std::max(0, i - q); k < i; ++k) x[i] -= at(i, k) * x[k];
+      x[i] /= at(i, i);
+    }
+    for (int i = m - 1; i >= 0; --i) {
+      for (int k = i + 1; k <= std::min(m - 1, i + q); ++k) x[i] -= at(k, i) * x[k];
+      x[i] /= at(i, i);
+    }
+    mu.col(c) = g.cwiseProduct(x);
   }
-  for (int i = m - 1; i >= 0; --i) {
-    for (int k = i + 1; k <= std::min(m - 1, i + q); ++k) x[i] -= at(k, i) * x[k];
-    x[i] /= at(i, i);
-  }
-  mu = g.cwiseProduct(x);
   // Takahashi: the band of Z = B^-1 from the last column back,
   //   Z(i, j) = -(1 / L_jj) sum_{k > j} L(k, j) Z(i, k)   (i > j, within the band)
   //   Z(j, j) = 1 / L_jj^2 - (1 / L_jj) sum_{k > j} L(k, j) Z(k, j).

@@ -22,6 +22,12 @@ bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>
                       const Eigen::VectorXd& kt_a, const Eigen::VectorXd& gamma_a, double sigma2, Eigen::VectorXd& mu,
                       Eigen::VectorXd& sigma_diag);
 
+// The same for several right-hand sides at once (one factorisation): column j of kt_a is one
+// transient's K^T tau on the active set, column j of mu its posterior mean.
+bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>& active, int q,
+                      const Eigen::MatrixXd& kt_a, const Eigen::VectorXd& gamma_a, double sigma2, Eigen::MatrixXd& mu,
+                      Eigen::VectorXd& sigma_diag);
+
 // mu^T K^T K mu on the active set, from the gram's band (learned noise).
 double banded_quadratic(const Eigen::MatrixXd& gram, int p, const std::vector<int>& active, const Eigen::VectorXd& mu);
 

@@ -239,20 +239,50 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     deconvolvers.emplace_back(models.back(), s.sbl);
   }
 
+  auto pixel_background = [&](const float* in) {
+    double bg = 0;
+    if (have_background) {
+      for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
+      bg /= (bg_end - bg_begin);
+    }
+    return bg;
+  };
+  // The background-free windows of the scan points within `radius` grid steps of pixel p
+  // (|dx| + |dy| <= radius: 4 neighbours at radius 1), stored in `store`, for SBL's shared
+  // sparsity profile (SblSettings::neighbourhood). The diagonal ones were left out because
+  // they widened the shared support and scored lower (README).
+  const int radius = s.method == DeconvMethod::Sbl ? s.sbl.neighbourhood : 0;
+  auto neighbour_windows = [&](std::size_t p, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
+    SharedProfile shared;
+    store.clear();
+    const int px = static_cast<int>(p / cube.ny), py = static_cast<int>(p % cube.ny);
+    for (int qx = std::max(0, px - radius); qx <= std::min(cube.nx - 1, px + radius); ++qx)
+      for (int qy = std::max(0, py - radius); qy <= std::min(cube.ny - 1, py + radius); ++qy) {
+        const int steps = std::abs(qx - px) + std::abs(qy - py);
+        if (steps == 0 || steps > radius) continue;
+        const float* in = cube.transient(qx, qy);
+        const double bg = pixel_background(in);
+        std::vector<double>& v = store.emplace_back(w.length);
+        for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - bg;
+      }
+    for (const std::vector<double>& v : store) {
+      shared.transients.push_back(v.data());
+      shared.weights.push_back(1.0);
+    }
+    return shared;
+  };
+
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   const std::size_t total = cube.pixel_count();
   parallel_for(total, [&](std::size_t begin, std::size_t end) {
     std::vector<double> tau, raw, y;
+    std::vector<std::vector<double>> neighbour_taus;
     for (std::size_t p = begin; p < end; ++p) {
       const float* in = cube.counts.data() + p * cube.nt;
       float* out = r.cube.counts.data() + p * cube.nt;
       PixelRestoration& st = r.pixels[p];
-      double bg = 0;
-      if (have_background) {
-        for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
-        bg /= (bg_end - bg_begin);
-      }
+      const double bg = pixel_background(in);
       st.background = static_cast<float>(bg);
       double strongest_counts = -1;
       for (std::size_t k = 0; k < r.windows.size(); ++k) {
@@ -279,7 +309,8 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         switch (s.method) {
           case DeconvMethod::Sbl: {
             const double variance = photon_noise_variance(raw.data(), w.length, smoothing_half_width(irf), bg);
-            const SblStatus status = deconvolvers[k].run(tau.data(), variance, y.data());
+            const SharedProfile shared = neighbour_windows(p, w, neighbour_taus);
+            const SblStatus status = deconvolvers[k].run(tau.data(), variance, y.data(), shared);
             iterations = status.iterations;
             active_bins = status.active_bins;
             sigma2 = static_cast<float>(status.sigma2);

@@ -28,9 +28,10 @@ const char* noise_model_name(NoiseModel n) { return n == NoiseModel::Fixed ? "fi
 
 namespace {
 
-// Posterior on an active set: gram and kt_tau restricted to it.
-bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::VectorXd& kt_tau_a, const Eigen::VectorXd& gamma_a,
-                      double sigma2, Eigen::VectorXd& mu, Eigen::VectorXd& sigma_diag) {
+// Posterior on an active set: gram and kt_tau restricted to it. Each column of kt_tau_a is
+// one transient's right-hand side; mu gets one column per transient.
+bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::MatrixXd& kt_tau_a, const Eigen::VectorXd& gamma_a,
+                      double sigma2, Eigen::MatrixXd& mu, Eigen::VectorXd& sigma_diag) {
   const Eigen::Index m = gamma_a.size();
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
   Eigen::MatrixXd b = (g.asDiagonal() * gram_a * g.asDiagonal()) / sigma2;
@@ -38,7 +39,7 @@ bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::VectorXd& kt_t
   Eigen::LLT<Eigen::MatrixXd> llt(b);
   if (llt.info() != Eigen::Success) return false;
   // mu = G B^-1 G K^T tau / sigma^2
-  mu = g.cwiseProduct(llt.solve(g.cwiseProduct(kt_tau_a) / sigma2));
+  mu = g.asDiagonal() * llt.solve(g.asDiagonal() * kt_tau_a / sigma2);
   // diag(B^-1) = column norms^2 of L^-1
   Eigen::MatrixXd linv = Eigen::MatrixXd::Identity(m, m);
   llt.matrixL().solveInPlace(linv);
@@ -51,12 +52,14 @@ bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::VectorXd& kt_t
 SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& kt_tau, const Eigen::VectorXd& gamma,
                            double sigma2) {
   SblPosterior p;
-  if (!posterior_scaled(gram, kt_tau, gamma, sigma2, p.mu, p.sigma_diag))
-    throw InputError("SBL posterior is not finite");
+  Eigen::MatrixXd mu;
+  if (!posterior_scaled(gram, kt_tau, gamma, sigma2, mu, p.sigma_diag)) throw InputError("SBL posterior is not finite");
+  p.mu = mu.col(0);
   return p;
 }
 
-SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, double* y) const {
+SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, double* y,
+                              const SharedProfile& neighbours) const {
   const int t = model_.bins();
   SblStatus st;
   std::fill(y, y + t, 0.0);
@@ -71,8 +74,21 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
   }
   Eigen::VectorXd tau(t);
   for (int i = 0; i < t; ++i) tau[i] = tau_in[i] / scale;
-  Eigen::VectorXd kt_tau(t);
-  model_.adjoint(tau.data(), kt_tau.data());
+  // Column 0: this pixel's K^T tau; then one column per neighbour sharing its profile, in
+  // the same units.
+  const int shared = static_cast<int>(neighbours.transients.size());
+  Eigen::MatrixXd kt_all(t, 1 + shared);
+  Eigen::VectorXd weight = Eigen::VectorXd::Ones(1 + shared);
+  model_.adjoint(tau.data(), kt_all.col(0).data());
+  for (int l = 0; l < shared; ++l) {
+    Eigen::VectorXd other(t);
+    for (int i = 0; i < t; ++i) other[i] = neighbours.transients[l][i] / scale;
+    model_.adjoint(other.data(), kt_all.col(1 + l).data());
+    weight[1 + l] = neighbours.weights[l];
+  }
+  weight /= weight.sum();
+  const Eigen::VectorXd kt_tau = kt_all.col(0);
+  const Eigen::VectorXd kt_shared = kt_all * weight;
   const double tau_norm2 = tau.squaredNorm();
   const double var_tau = std::max((tau.array() - tau.mean()).square().mean(), 1e-300);
   const double floor = s_.noise_floor * std::max(var_tau, 1.0);
@@ -84,9 +100,8 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
   std::vector<int> active;
   std::vector<double> gamma_all(t, 0.0);
   for (int i = 0; i < t; ++i)
-    if (kt_tau[i] > 0 && diag[i] > 0) {
-      const double amp = kt_tau[i] / diag[i];
-      gamma_all[i] = amp * amp;
+    if (kt_shared[i] > 0 && diag[i] > 0) {
+      gamma_all[i] = kt_all.row(i).array().square().matrix().dot(weight) / (diag[i] * diag[i]);
       active.push_back(i);
     }
   if (active.empty()) {
@@ -96,14 +111,16 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
   }
 
   const int band = std::min(static_cast<int>(model_.kernel().size()) - 1, t - 1);  // K^T K half-bandwidth
+  Eigen::MatrixXd mu_all;  // posterior means, one column per transient
   Eigen::VectorXd mu, sdiag;
   std::vector<int> mu_bins;  // the bins mu refers to (the active set it was computed on)
   std::vector<double> mu_full(t, 0.0), mu_prev(t, 0.0);
   for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
     const int m = static_cast<int>(active.size());
-    Eigen::VectorXd kt_a(m), gamma_a(m);
+    Eigen::MatrixXd kt_a(m, 1 + shared);
+    Eigen::VectorXd gamma_a(m);
     for (int a = 0; a < m; ++a) {
-      kt_a[a] = kt_tau[active[a]];
+      kt_a.row(a) = kt_all.row(active[a]);
       gamma_a[a] = gamma_all[active[a]];
     }
     // Banded work while the active set is sparse next to the IRF's band (m q^2 instead of m^3).
@@ -115,12 +132,15 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
       for (int a = 0; a < m; ++a)
         for (int b = 0; b < m; ++b) gram_a(a, b) = model_.gram()(active[a], active[b]);
     }
-    const bool ok = banded ? banded_posterior(model_.gram(), band, active, q, kt_a, gamma_a, sigma2, mu, sdiag)
-                           : posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu, sdiag);
+    const bool ok = banded ? banded_posterior(model_.gram(), band, active, q, kt_a, gamma_a, sigma2, mu_all, sdiag)
+                           : posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu_all, sdiag);
     if (!ok) {
       st.fallback = true;
       break;
     }
+    mu = mu_all.col(0);
+    // The evidence of every transient sharing the profile: their weighted mean of mu^2.
+    const Eigen::VectorXd mu2 = mu_all.array().square().matrix() * weight;
     mu_bins = active;
     std::fill(mu_full.begin(), mu_full.end(), 0.0);
     for (int a = 0; a < m; ++a) mu_full[active[a]] = mu[a];
@@ -143,10 +163,10 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
       const double g_old = gamma_a[a];
       const double well_determined = std::clamp(1.0 - sdiag[a] / g_old, 1e-12, 1.0);
       sum_g += well_determined;
-      const double mackay = mu[a] * mu[a] / well_determined;
+      const double mackay = mu2[a] / well_determined;
       double g_new = 0;
       switch (s_.update) {
-        case SblUpdate::Em: g_new = mu[a] * mu[a] + sdiag[a]; break;
+        case SblUpdate::Em: g_new = mu2[a] + sdiag[a]; break;
         case SblUpdate::MacKay: g_new = mackay; break;
         case SblUpdate::Mm: g_new = std::sqrt(g_old * mackay); break;
       }
@@ -157,7 +177,7 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
     if (s_.noise == NoiseModel::Learned) {
       // |tau - K mu|^2 = |tau|^2 - 2 mu^T K^T tau + mu^T K^T K mu
       const double quad = banded ? banded_quadratic(model_.gram(), band, active, mu) : mu.dot(gram_a * mu);
-      const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a) + quad);
+      const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a.col(0)) + quad);
       sigma2 = std::max(resid / std::max(1.0, t - sum_g), floor);
     }
     // prune and store

@@ -43,6 +43,14 @@ struct SblSettings {
   // pattern-coupled prior for returns that span runs of bins; 0 gives independent bins, the
   // paper's model. The default was chosen on simulated letters (see README).
   double coupling = 8.0;
+  // Each pixel's prior variances are learned together with the transients of the scan points
+  // within this many grid steps, |dx| + |dy| <= r (restore_cube passes them as a
+  // SharedProfile): one sparsity profile for the neighbourhood (at r = 1 the pixel and its 4
+  // neighbours), each pixel keeping its own posterior mean. A
+  // surface seen from neighbouring wall points returns at nearly the same times, so their
+  // photons vote together on where the returns are; 0 learns every pixel alone, the paper's
+  // model. The default was chosen on simulated letters (see README).
+  int neighbourhood = 1;
   double prune_threshold = 1e-6;    // drop bins with gamma < threshold * max gamma
   double noise_floor = 1e-6;        // learned sigma^2 >= floor * var(tau) (and >= floor * max(tau)^2)
   bool nonnegative = true;          // clip mu >= 0 after the last iteration
@@ -65,13 +73,23 @@ struct SblPosterior {
 SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& kt_tau,
                            const Eigen::VectorXd& gamma, double sigma2);
 
+// Transients that share one pixel's sparsity profile: its neighbours on the scan grid, each
+// over the same window with its background removed, with a weight (the pixel's own is 1).
+// SBL then learns one gamma from all of them (multiple-measurement-vector SBL) and returns
+// the pixel's own posterior mean.
+struct SharedProfile {
+  std::vector<const double*> transients;
+  std::vector<double> weights;
+  bool empty() const { return transients.empty(); }
+};
+
 class SblDeconvolver {
  public:
   SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings) : model_(model), s_(settings) {}
 
   // tau: background-subtracted window; noise_variance: sigma^2 for NoiseModel::Fixed (and
   // the starting value otherwise). Writes the restored window into y.
-  SblStatus run(const double* tau, double noise_variance, double* y) const;
+  SblStatus run(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours = {}) const;
 
  private:
   const ConvolutionModel& model_;

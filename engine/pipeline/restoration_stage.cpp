@@ -102,6 +102,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["update"] = sbl_update_name(s.sbl.update);
     settings["noise"] = noise_model_name(s.sbl.noise);
     settings["coupling"] = s.sbl.coupling;
+    settings["neighbourhood"] = s.sbl.neighbourhood;
     settings["max_iterations"] = s.sbl.max_iterations;
     settings["tolerance"] = s.sbl.tolerance;
     settings["prune_threshold"] = s.sbl.prune_threshold;

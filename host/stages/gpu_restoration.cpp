@@ -37,10 +37,13 @@ std::vector<float> tikhonov_response(const PreparedIrf& irf, int window_bins, do
 }
 
 constexpr std::size_t kSblScalars = 16;  // sbl_common.glsl: kScalars
-// Upper bounds of the loop iterations one thread runs in sbl_posterior and sbl_update for a
-// window of t bins, band p and work groups of wg threads (every loop counted, as lavapipe's
-// limiter counts them).
-std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg) {
+// The scan points within r grid steps (|dx| + |dy| <= r) of an inner one: SBL's shared profile.
+std::size_t profile_neighbours(int r) { return 2 * static_cast<std::size_t>(r) * (r + 1); }
+
+// Upper bounds of the loop iterations one thread runs in sbl_init (with `neighbours` shared-
+// profile transients), sbl_posterior, sbl_shared and sbl_update for a window of t bins, band p
+// and work groups of wg threads (every loop counted, as lavapipe's limiter counts them).
+std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::size_t neighbours) {
   const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
   const std::size_t row_pairs = ((p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
   const std::size_t triangle = row_pairs * (p + 3);
@@ -48,7 +51,9 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg) {
   const std::size_t posterior =
       per * (p + 1) + t * (triangle + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg + copy;
   const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1) + copy;
-  return std::max(posterior, update);
+  const std::size_t init = (1 + neighbours) * per * (p + 2) + 2 * per * (neighbours + 2) + t + 8 * log_wg + neighbours;
+  const std::size_t shared = 2 * t * (band + 2) + 2 * per;
+  return std::max({init, posterior, shared, update});
 }
 constexpr std::size_t kLavapipeLoopLimit = 65535;
 bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::string::npos; }
@@ -59,10 +64,10 @@ bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::s
 // bins). On a CPU device (lavapipe) a work group is run as SIMD fibres of subgroup-size lanes
 // and a barrier switches between all of them, so one fibre (8 lanes on AVX2) is fastest
 // (1.7x against 32 on the 16 x 16 benchmark); it grows only where the loop budget needs it.
-std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band) {
+std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band, std::size_t neighbours) {
   if (d.type == "cpu") {
     std::uint32_t wg = std::max<std::uint32_t>(d.subgroup_size, 4);
-    while (wg < 128 && is_lavapipe(d) && sbl_loop_budget(window, band, wg) > kLavapipeLoopLimit) wg *= 2;
+    while (wg < 128 && is_lavapipe(d) && sbl_loop_budget(window, band, wg, neighbours) > kLavapipeLoopLimit) wg *= 2;
     return std::min(wg, d.max_workgroup_invocations);
   }
   std::uint32_t wg = 32;
@@ -85,11 +90,12 @@ struct GpuRestoration::WindowTables {
 
 struct GpuRestoration::SblKernels {
   std::uint32_t workgroup;
-  ComputeKernel init, posterior, update, finish;
+  ComputeKernel init, posterior, shared, update, finish;
   SblKernels(VulkanContext& ctx, std::uint32_t wg)
       : workgroup(wg),
         init(make_kernel(ctx, Shader::SblInit, 6, sizeof(shaders::RestorationPush), wg)),
         posterior(make_kernel(ctx, Shader::SblPosterior, 6, sizeof(shaders::RestorationPush), wg)),
+        shared(make_kernel(ctx, Shader::SblShared, 6, sizeof(shaders::RestorationPush), wg)),
         update(make_kernel(ctx, Shader::SblUpdate, 6, sizeof(shaders::RestorationPush), wg)),
         finish(make_kernel(ctx, Shader::SblFinish, 6, sizeof(shaders::RestorationPush), wg)) {}
 };
@@ -125,10 +131,13 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
                        " is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
   background_ = background_bins(windows_, first_valid_bin, cube.nt);
   if (!background_.valid) notes_.push_back("no room outside the windows to measure background: taken as 0");
+  grid_nx_ = cube.nx;
+  grid_ny_ = cube.ny;
+  const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   if (s.method == DeconvMethod::Sbl && is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
       const int p = std::min(irf.length() - 1, w.length - 1);
-      if (sbl_loop_budget(w.length, p, sbl_workgroup(ctx_.info(), w.length, p)) > kLavapipeLoopLimit) {
+      if (sbl_loop_budget(w.length, p, sbl_workgroup(ctx_.info(), w.length, p, neighbours), neighbours) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
@@ -153,13 +162,14 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (s.method == DeconvMethod::Sbl) {
       const ConvolutionModel model(irf, w.length);
       t->band = std::min(irf.length() - 1, w.length - 1);
-      t->workgroup = sbl_workgroup(ctx_.info(), w.length, t->band);
+      t->workgroup = sbl_workgroup(ctx_.info(), w.length, t->band, neighbours);
       sbl_kernels(t->workgroup);  // built here, not while recording
       filter.assign(static_cast<std::size_t>(w.length) * (t->band + 1), 0.0f);
       for (int i = 0; i < w.length; ++i)
         for (int d = 0; d <= t->band && i + d < w.length; ++d)
           filter[static_cast<std::size_t>(i) * (t->band + 1) + d] = static_cast<float>(model.gram()(i, i + d));
-      t->sbl_stride = kSblScalars + 7 * static_cast<std::size_t>(w.length) +
+      // sbl_common.glsl's layout: the arrays, the two bands, MU2, NB_X and the neighbours' K^T tau.
+      t->sbl_stride = kSblScalars + (9 + neighbours) * static_cast<std::size_t>(w.length) +
                       2 * static_cast<std::size_t>(w.length) * (t->band + 1);
       t->sbl_batch = std::min(pixels_, std::max<std::size_t>(1, ctx_.binding_limit() / (t->sbl_stride * 4)));
       t->work = DeviceBuffer(ctx_, t->sbl_batch * t->sbl_stride * 4, "the SBL scratch");
@@ -213,6 +223,10 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor);
+      p.grid_nx = static_cast<std::uint32_t>(grid_nx_);
+      p.grid_ny = static_cast<std::uint32_t>(grid_ny_);
+      p.neighbourhood = static_cast<std::uint32_t>(settings_.sbl.neighbourhood);
+      const std::size_t neighbours = profile_neighbours(settings_.sbl.neighbourhood);
       for (std::size_t first = 0; first < pixels_; first += t.sbl_batch) {
         p.pixel_offset = static_cast<std::uint32_t>(first);
         p.pixel_count = static_cast<std::uint32_t>(std::min(t.sbl_batch, pixels_ - first));
@@ -222,6 +236,11 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
           p.param = static_cast<float>(it);
           rec.dispatch_groups(kernels.posterior, b, p, p.pixel_count);
           rec.barrier();
+          for (std::size_t l = 0; l < neighbours; ++l) {
+            p.neighbour = static_cast<std::uint32_t>(l);
+            rec.dispatch_groups(kernels.shared, b, p, p.pixel_count);
+            rec.barrier();
+          }
           rec.dispatch_groups(kernels.update, b, p, p.pixel_count);
           rec.barrier();
         }

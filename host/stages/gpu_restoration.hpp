@@ -4,8 +4,9 @@
 // cube's temporal profile; then restore_facts.comp (one invocation per pixel) gates, removes
 // the background and tests for an empty window, and the method's kernels deconvolve straight
 // into a device cube that the reconstruction reads next, in the same submission:
-//   SBL: one work group per pixel (sbl_init, then per iteration sbl_posterior + sbl_update,
-//        then sbl_finish), pixels in batches whose scratch fits one binding;
+//   SBL: one work group per pixel (sbl_init, then per iteration sbl_posterior, sbl_shared
+//        once per neighbour of the shared profile, sbl_update; then sbl_finish), pixels in
+//        batches whose scratch fits one binding;
 //   Richardson-Lucy, Tikhonov: one invocation per pixel and bin.
 // collect() reads back only the small per-pixel status and folds it as the CPU path does.
 #pragma once
@@ -57,6 +58,7 @@ class GpuRestoration {
   std::vector<std::string> notes_;
   BackgroundBins background_;
   int nt_ = 0;
+  int grid_nx_ = 0, grid_ny_ = 0;  // SBL's shared profile needs each pixel's neighbours
   bool shared_band_ = true;
   std::size_t pixels_ = 0;
   DeviceBuffer irf_buffer_, status_;
