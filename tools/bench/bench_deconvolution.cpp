@@ -1,7 +1,8 @@
 // Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
-// measured data_s_u capture with the measured IRF.
+// measured data_s_u capture with the measured IRF. SBL runs twice: with the default shared
+// profile (4 neighbours) and with every pixel alone.
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -21,18 +22,30 @@ constexpr double kPaperSblSecondsPerPixel = 0.016231;
 void bench(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
   std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
   std::printf("%-10s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
-  for (auto m : {DeconvMethod::Sbl, DeconvMethod::RichardsonLucy, DeconvMethod::Tikhonov}) {
+  // SBL with its default shared profile, then each pixel alone (the paper's model and the
+  // baseline of the shared profile's cost), then the classical baselines.
+  struct Row {
+    const char* name;
+    DeconvMethod method;
+    int neighbourhood;
+  };
+  double alone_seconds = 0, shared_seconds = 0;
+  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, 1}, Row{"sbl-alone", DeconvMethod::Sbl, 0},
+                         Row{"rl", DeconvMethod::RichardsonLucy, 0}, Row{"tikhonov", DeconvMethod::Tikhonov, 0}}) {
     RestorationSettings s;
-    s.method = m;
+    s.method = row.method;
+    s.sbl.neighbourhood = row.neighbourhood;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
     for (const TemporalWindow& w : r.windows) window_bins += w.length;
-    std::printf("%-10s %8d %8d %10.3f %10.1f %14.6f", deconv_method_name(m), pixels, window_bins, r.seconds,
-                r.mean_iterations, r.seconds_per_pixel);
-    if (m == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
+    std::printf("%-10s %8d %8d %10.3f %10.1f %14.6f", row.name, pixels, window_bins, r.seconds, r.mean_iterations,
+                r.seconds_per_pixel);
+    if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
+    if (row.method == DeconvMethod::Sbl) (row.neighbourhood ? shared_seconds : alone_seconds) = r.seconds;
   }
+  std::printf("shared profile (4 neighbours) / alone: %.2fx the wall time\n", shared_seconds / alone_seconds);
 }
 
 }  // namespace
