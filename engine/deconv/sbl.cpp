@@ -87,15 +87,15 @@ SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, doubl
     weight[1 + l] = neighbours.weights[l];
   }
   weight /= weight.sum();
-  const Eigen::VectorXd kt_tau = kt_all.col(0);
   const Eigen::VectorXd kt_shared = kt_all * weight;
   const double tau_norm2 = tau.squaredNorm();
   const double var_tau = std::max((tau.array() - tau.mean()).square().mean(), 1e-300);
   const double floor = s_.noise_floor * std::max(var_tau, 1.0);
   double sigma2 = std::max(noise_variance / (scale * scale), floor);
 
-  // Start from the matched filter: bins that correlate positively with the IRF, with the
-  // squared least-squares amplitude of a lone return there as their prior variance.
+  // Start from the matched filter: bins that correlate positively with the IRF (on the
+  // profile's weighted mean), with the weighted mean squared least-squares amplitude of a lone
+  // return there as their prior variance.
   const Eigen::VectorXd& diag = model_.gram().diagonal();
   std::vector<int> active;
   std::vector<double> gamma_all(t, 0.0);

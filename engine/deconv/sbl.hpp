@@ -8,6 +8,9 @@
 // threshold leave the active set, so the Cholesky is m x m with m the active bins (tens, once
 // the model has found the returns), and banded (banded_posterior.hpp) where the active set is
 // sparse next to the IRF's band. Every threshold is relative: counts range over 0..1e5.
+// With a SharedProfile the prior is learned from several transients at once (the pixel's
+// grid neighbours): one gamma, one factorisation, a posterior mean per transient, and gamma
+// updated from their weighted mean of mu^2 (multiple-measurement-vector SBL).
 #pragma once
 
 #include <Eigen/Dense>
