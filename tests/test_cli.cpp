@@ -213,6 +213,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const auto flag = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--first", "two", "--out", dir + "/out"});
   EXPECT_EQ(flag.exit_code, 2);
   EXPECT_NE(flag.err.find("--first expects"), std::string::npos) << flag.err;
+  const auto radius = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-neighbours", "-1", "--out", dir + "/out"});
+  EXPECT_EQ(radius.exit_code, 2);
+  EXPECT_NE(radius.err.find("--sbl-neighbours expects"), std::string::npos) << radius.err;
   EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
 }
 
