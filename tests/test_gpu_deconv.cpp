@@ -82,6 +82,19 @@ class GpuRestore : public test::GpuTest {
     r.settings = &s;
     return gpu().restore(cube, r, nullptr);
   }
+  // SBL on both backends: it ran on the device, and every pixel matches (see
+  // compare_restorations). Returns the CPU result.
+  RestorationResult expect_sbl_matches_cpu(const SimulatedCapture& sim, const RestorationSettings& s,
+                                           const std::string& label) {
+    RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s), s.sbl.max_iterations);
+    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+    EXPECT_LE(c.split_at_cap * 50, c.pixels) << label;
+    EXPECT_EQ(c.same_state, c.pixels) << label;
+    EXPECT_EQ(c.same_peak, c.pixels) << label;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    return cpu;
+  }
 };
 
 TEST_F(GpuRestore, SblMatchesTheCpuPixelByPixelBehindABroadIrf) {  // 300 ps: a 19-bin FWHM
@@ -117,13 +130,7 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
       s.method = DeconvMethod::Sbl;
       s.sbl.update = update;
       s.sbl.max_iterations = 40;
-      const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
-      const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s), s.sbl.max_iterations);
-      EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
-      EXPECT_LE(c.split_at_cap * 50, c.pixels) << label;
-      EXPECT_EQ(c.same_state, c.pixels) << label;
-      EXPECT_EQ(c.same_peak, c.pixels) << label;
-      EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+      expect_sbl_matches_cpu(sim, s, label);
     }
   }
   gpu().sbl_shared_band(std::nullopt);
@@ -141,14 +148,9 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
     s.method = DeconvMethod::Sbl;
     s.sbl.neighbourhood = radius;
     s.sbl.max_iterations = 40;
-    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
-    const Compared c = compare_restorations(cpu, on_gpu(sim.noisy, sim.irf, s), s.sbl.max_iterations);
-    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
-    EXPECT_LE(c.split_at_cap * 50, c.pixels) << "radius " << radius;
-    EXPECT_EQ(c.same_state, c.pixels) << "radius " << radius;
-    EXPECT_EQ(c.same_peak, c.pixels) << "radius " << radius;
-    EXPECT_EQ(c.close_amplitude, c.pixels) << "radius " << radius;
-    EXPECT_GT(cpu.converged + cpu.not_converged, c.pixels / 4) << "the scene must give SBL work to do";
+    const RestorationResult cpu = expect_sbl_matches_cpu(sim, s, "radius " + std::to_string(radius));
+    EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
+        << "the scene must give SBL work to do";
   }
 }
 
