@@ -239,14 +239,18 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     deconvolvers.emplace_back(models.back(), s.sbl);
   }
 
-  auto pixel_background = [&](const float* in) {
-    double bg = 0;
-    if (have_background) {
-      for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
-      bg /= (bg_end - bg_begin);
-    }
-    return bg;
-  };
+  // Every pixel's background once: a pixel's own windows and its neighbours' shared profiles
+  // all read it.
+  std::vector<double> backgrounds(cube.pixel_count(), 0.0);
+  if (have_background)
+    parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t p = begin; p < end; ++p) {
+        const float* in = cube.counts.data() + p * cube.nt;
+        double bg = 0;
+        for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
+        backgrounds[p] = bg / (bg_end - bg_begin);
+      }
+    });
   // The background-free windows of the scan points within `radius` grid steps of pixel p
   // (|dx| + |dy| <= radius: 4 neighbours at radius 1), stored in `store`, for SBL's shared
   // sparsity profile (SblSettings::neighbourhood). The diagonal ones were left out because
@@ -261,7 +265,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         const int steps = std::abs(qx - px) + std::abs(qy - py);
         if (steps == 0 || steps > radius) continue;
         const float* in = cube.transient(qx, qy);
-        const double bg = pixel_background(in);
+        const double bg = backgrounds[static_cast<std::size_t>(qx) * cube.ny + qy];
         std::vector<double>& v = store.emplace_back(w.length);
         for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - bg;
       }
@@ -282,7 +286,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
       const float* in = cube.counts.data() + p * cube.nt;
       float* out = r.cube.counts.data() + p * cube.nt;
       PixelRestoration& st = r.pixels[p];
-      const double bg = pixel_background(in);
+      const double bg = backgrounds[p];
       st.background = static_cast<float>(bg);
       double strongest_counts = -1;
       for (std::size_t k = 0; k < r.windows.size(); ++k) {

@@ -2,7 +2,7 @@
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
 // measured data_s_u capture with the measured IRF. SBL runs twice: with the default shared
-// profile (4 neighbours) and with every pixel alone.
+// profile and with every pixel alone.
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -30,7 +30,8 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     int neighbourhood;
   };
   double alone_seconds = 0, shared_seconds = 0;
-  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, 1}, Row{"sbl-alone", DeconvMethod::Sbl, 0},
+  const int default_neighbourhood = SblSettings{}.neighbourhood;
+  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood}, Row{"sbl-alone", DeconvMethod::Sbl, 0},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0}, Row{"tikhonov", DeconvMethod::Tikhonov, 0}}) {
     RestorationSettings s;
     s.method = row.method;
@@ -45,7 +46,8 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     std::printf("\n");
     if (row.method == DeconvMethod::Sbl) (row.neighbourhood ? shared_seconds : alone_seconds) = r.seconds;
   }
-  std::printf("shared profile (4 neighbours) / alone: %.2fx the wall time\n", shared_seconds / alone_seconds);
+  std::printf("shared profile (radius %d) / alone: %.2fx the wall time\n", default_neighbourhood,
+              shared_seconds / alone_seconds);
 }
 
 }  // namespace
