@@ -7,6 +7,7 @@ add_library(nlos_engine STATIC
   deconv/irf_model.cpp
   deconv/restoration.cpp
   deconv/banded_posterior.cpp
+  deconv/residual_smoothing.cpp
   deconv/sbl.cpp
   core/parallel.cpp
   io/atomic_output.cpp

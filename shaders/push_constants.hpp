@@ -60,8 +60,12 @@ struct RestorationPush {
   // SBL's shared sparsity profile: the scan grid, the radius (SblSettings::neighbourhood) and,
   // for sbl_shared, which neighbour it solves for.
   std::uint32_t grid_nx, grid_ny, neighbourhood, neighbour;
+  // sbl_finish: the Gaussian (bins) that smooths the residual added back, 0 = the posterior
+  // mean alone (SblSettings::keep_residual). 128 bytes: every device's push-constant minimum.
+  float residual_sigma;
+  std::uint32_t pad0, pad1, pad2;
 };
-static_assert(sizeof(RestorationPush) == 112);
+static_assert(sizeof(RestorationPush) == 128);
 
 // volume_projections.comp; mode 0 front + peak slice, 1 top, 2 side
 struct ProjectionPush {

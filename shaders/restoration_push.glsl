@@ -7,7 +7,9 @@ layout(push_constant) uniform Push {
   uint pixel_offset, pixel_count, max_iterations, update;  // update: 0 mm, 1 mackay, 2 em
   uint learned_noise, nonnegative, stride, status_offset;  // stride: scratch floats per invocation
   float empty_sigma, tolerance, prune_threshold, coupling;
-  float noise_floor, param;
-  uint noise_half_width, band_in_shared;
-  uint grid_nx, grid_ny, neighbourhood, neighbour;  // SBL's shared profile: scan grid, radius, which neighbour  // band_in_shared: SBL may keep small bands in shared memory                    // param: RL iterations / filter length
+  float noise_floor, param;                                // param: RL iterations / filter length / SBL iteration
+  uint noise_half_width, band_in_shared;                   // band_in_shared: SBL may keep small bands in shared memory
+  uint grid_nx, grid_ny, neighbourhood, neighbour;         // SBL's shared profile: scan grid, radius, which neighbour
+  float residual_sigma;                                    // sbl_finish: residual smoothing in bins, 0 = off
+  uint pad0, pad1, pad2;
 } pc;

@@ -141,12 +141,17 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"converged\"", "\"cpu_seconds_per_pixel\"", "\"coupling\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
-  const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0", "--out",
-                               dir + "/dec_alone", "--quiet"});
+  EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
+  const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
+                               "--sbl-residual", "off", "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
   const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
+  EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
+  const auto bad_residual = run_nlos({"deconv", capture, "--sbl-residual", "maybe", "--out", dir + "/dec_bad"});
+  EXPECT_EQ(bad_residual.exit_code, 2);
+  EXPECT_NE(bad_residual.err.find("--sbl-residual expects on or off"), std::string::npos) << bad_residual.err;
   const auto bad = run_nlos({"deconv", capture, "--sbl-neighbours", "-1", "--out", dir + "/dec_bad"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("sbl-neighbours"), std::string::npos) << bad.err;
@@ -216,6 +221,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const auto radius = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-neighbours", "-1", "--out", dir + "/out"});
   EXPECT_EQ(radius.exit_code, 2);
   EXPECT_NE(radius.err.find("--sbl-neighbours expects"), std::string::npos) << radius.err;
+  const auto residual = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-residual", "yes", "--out", dir + "/out"});
+  EXPECT_EQ(residual.exit_code, 2);
+  EXPECT_NE(residual.err.find("--sbl-residual expects on or off"), std::string::npos) << residual.err;
   EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "deconv/banded_posterior.hpp"
+#include "deconv/residual_smoothing.hpp"
 #include "deconv/restoration.hpp"
 #include "test_support.hpp"
 
@@ -199,6 +200,82 @@ TEST(Sbl, NeighboursPlaceADimReturnBehindABroadIrf) {
   }
   EXPECT_LT(error_shared, 0.8 * error_alone) << "mean |peak - truth| in bins: alone " << error_alone / trials
                                              << ", shared " << error_shared / trials;
+}
+
+TEST(ResidualSmoothing, LeavesAnExplainedWindowAloneAndSmoothsWhatIsNot) {
+  const PreparedIrf irf = make_irf({1, 4, 6, 4, 1}, 2);
+  const int t = 40;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> y(t, 0.0), tau(t);
+  y[10] = 5;
+  y[25] = 2;
+  model.forward(y.data(), tau.data());
+  std::vector<double> out = y;
+  add_smoothed_residual(model, tau.data(), 2.0, true, out.data());
+  for (int i = 0; i < t; ++i) EXPECT_NEAR(out[i], y[i], 1e-12) << "bin " << i;
+  // Nothing explained: the output is tau smoothed by the Gaussian, renormalised at the edges.
+  std::vector<double> impulse(t, 0.0), smoothed(t, 0.0);
+  impulse[20] = 1;
+  impulse[0] = 1;
+  add_smoothed_residual(model, impulse.data(), 2.0, true, smoothed.data());
+  const std::vector<double> taps = residual_smoothing_taps(2.0);
+  ASSERT_EQ(taps.size(), 13u);  // +-3 sigma
+  double all = 0, edge = 0;
+  for (double g : taps) all += g;
+  for (int d = 0; d <= 6; ++d) edge += taps[6 + d];
+  EXPECT_NEAR(smoothed[20], 1.0 / all, 1e-12);
+  EXPECT_NEAR(smoothed[23], std::exp(-0.5 * 9 / 4.0) / all, 1e-12);
+  EXPECT_NEAR(smoothed[0], 1.0 / edge, 1e-12);
+  EXPECT_EQ(smoothed[13], 0.0);
+  // A negative residual is clipped unless negative values are kept.
+  std::vector<double> negative(t, 0.0), kept(t, 0.0), clipped(t, 0.0);
+  negative[20] = -1;
+  add_smoothed_residual(model, negative.data(), 2.0, false, kept.data());
+  add_smoothed_residual(model, negative.data(), 2.0, true, clipped.data());
+  EXPECT_NEAR(kept[20], -1.0 / all, 1e-12);
+  EXPECT_EQ(clipped[20], 0.0);
+  EXPECT_EQ(residual_smoothing_bins(2.47), 2.0);
+  EXPECT_NEAR(residual_smoothing_bins(31.25), 31.25 / 2.3548200450309493, 1e-12);
+}
+
+// A surface's dense tail behind the measured IRF at 16 ps: a strong return, then 120 bins of
+// a fraction of a count each, ~20 photons in all with Poisson noise. The posterior mean keeps
+// the return and loses most of the tail; the residual added back restores the tail's light
+// and leaves the return within a bin of where the posterior mean put it.
+TEST(Sbl, ResidualAddedBackKeepsTheLightOfADenseTail) {
+  REQUIRE_SHARED_DATA();
+  const PreparedIrf irf = prepare_irf(load_irf(test::shared_file("spad_jitter_4ps_system.mat")), 16e-12);
+  const int t = 256, at = 60;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> y(t, 0.0), clean(t);
+  y[at] = 8;
+  for (int i = at + 4; i < at + 124; ++i) y[i] = 0.1;
+  model.forward(y.data(), clean.data());
+  const double bg = 0.01;
+  std::mt19937_64 rng(5);
+  SblSettings with, without;
+  without.keep_residual = false;
+  const SblDeconvolver sbl_with(model, with), sbl_without(model, without);
+  double tail_with = 0, tail_without = 0, tail_truth = 0;
+  const int trials = 20;
+  for (int trial = 0; trial < trials; ++trial) {
+    std::vector<double> tau(t), a(t), b(t);
+    for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + bg)(rng)) - bg;
+    const double variance = photon_noise_variance(tau.data(), t, smoothing_half_width(irf), bg);
+    sbl_with.run(tau.data(), variance, a.data());
+    sbl_without.run(tau.data(), variance, b.data());
+    const auto peak_with = std::max_element(a.begin(), a.end()) - a.begin();
+    const auto peak_without = std::max_element(b.begin(), b.end()) - b.begin();
+    EXPECT_LE(std::abs(peak_with - peak_without), 1) << "trial " << trial << ": the residual moved the return";
+    for (int i = at + 10; i < at + 124; ++i) {
+      tail_with += a[i];
+      tail_without += b[i];
+      tail_truth += y[i];
+    }
+  }
+  EXPECT_LT(tail_without, 0.5 * tail_truth) << "the posterior mean alone must lose the tail, or the test shows nothing";
+  EXPECT_GT(tail_with, 0.8 * tail_truth);
+  EXPECT_LT(tail_with, 1.3 * tail_truth);
 }
 
 // Spikes through the measured IRF at its native 4 ps bins, Poisson noise, low background.

@@ -5,6 +5,8 @@
 //   bin, the peak amplitude within 1e-2 relative (5e-2 for pixels at the iteration cap);
 //   RL and Tikhonov: restored cubes within relative L2 1e-4, the same state and background;
 //   restored-LCT front views of the two backends: SSIM >= 0.999.
+//   SBL with its residual added back (the default) and without it: the whole restored cube
+//   within relative L2 1e-4 as well.
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
 // (the default) and 2.
 #include <algorithm>
@@ -152,6 +154,43 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
     EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
         << "the scene must give SBL work to do";
   }
+}
+
+// The residual SBL adds back (deconv/residual_smoothing.hpp), on a photon-starved letter
+// behind the measured IRF where it holds most of the window's light: on and off, both
+// backends agree pixel by pixel and over the whole cube (relative L2 within
+// kResidualCubeTolerance), and on the device as on the CPU the residual restores the flux that
+// the posterior mean alone leaves out.
+constexpr double kResidualCubeTolerance = 1e-4;
+
+TEST_F(GpuRestore, SblAddsBackTheSmoothedResidualLikeTheCpu) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  sim_settings.scan.n = 10;
+  sim_settings.photons = 2e3;  // ~20 photons a pixel, as the starved M of the scene evaluation
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:M,depth=0.6,size=0.5"), sim_settings);
+  double flux[2] = {0, 0};
+  for (bool keep : {false, true}) {
+    const std::string label = keep ? "residual on" : "residual off";
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.keep_residual = keep;
+    s.sbl.max_iterations = 40;
+    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+    EXPECT_EQ(c.same_state, c.pixels) << label;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
+    EXPECT_LE(relative_l2(g.cube.counts, ref), kResidualCubeTolerance) << label;
+    for (float v : g.cube.counts) flux[keep] += v;
+  }
+  double measured = 0;  // the capture's counts above background
+  for (float v : sim.noisy.counts) measured += v;
+  measured -= sim_settings.background_per_bin * static_cast<double>(sim.noisy.counts.size());
+  EXPECT_LT(flux[0], 0.6 * measured) << "the posterior mean alone must lose light here, or the test shows nothing";
+  EXPECT_GT(flux[1], 0.8 * measured);
+  EXPECT_LT(flux[1], 1.2 * measured);
 }
 
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {

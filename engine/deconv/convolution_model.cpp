@@ -7,7 +7,7 @@
 namespace nlos {
 
 ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
-    : h_(irf.h), origin_(irf.origin), t_(window_bins) {
+    : h_(irf.h), origin_(irf.origin), fwhm_bins_(irf.fwhm_bins), t_(window_bins) {
   if (t_ < 1) throw InputError("deconvolution window must hold at least one bin");
   const int l = static_cast<int>(h_.size());
   gram_ = Eigen::MatrixXd::Zero(t_, t_);

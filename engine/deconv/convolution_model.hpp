@@ -35,6 +35,7 @@ class ConvolutionModel {
   int bins() const { return t_; }
   const std::vector<double>& kernel() const { return h_; }
   int origin() const { return origin_; }
+  double irf_fwhm_bins() const { return fwhm_bins_; }
 
   void forward(const double* y, double* tau) const;   // tau = K y
   void adjoint(const double* tau, double* out) const;  // out = K^T tau
@@ -44,6 +45,7 @@ class ConvolutionModel {
  private:
   std::vector<double> h_;
   int origin_ = 0;
+  double fwhm_bins_ = 0;
   int t_ = 0;
   Eigen::MatrixXd gram_;
   Eigen::VectorXd kt_ones_;

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "deconv/banded_posterior.hpp"
+#include "deconv/residual_smoothing.hpp"
 
 namespace nlos {
 
@@ -58,8 +59,22 @@ SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& k
   return p;
 }
 
-SblStatus SblDeconvolver::run(const double* tau_in, double noise_variance, double* y,
+bool parse_residual_switch(const std::string& text) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw InputError("--sbl-residual expects on or off, got '" + text + "'");
+}
+
+SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* y,
                               const SharedProfile& neighbours) const {
+  const SblStatus st = posterior_mean(tau, noise_variance, y, neighbours);
+  if (s_.keep_residual && !st.fallback)
+    add_smoothed_residual(model_, tau, residual_smoothing_bins(model_.irf_fwhm_bins()), s_.nonnegative, y);
+  return st;
+}
+
+SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_variance, double* y,
+                                         const SharedProfile& neighbours) const {
   const int t = model_.bins();
   SblStatus st;
   std::fill(y, y + t, 0.0);

@@ -36,6 +36,8 @@ SblUpdate parse_sbl_update(const std::string& name);
 NoiseModel parse_noise_model(const std::string& name);
 const char* sbl_update_name(SblUpdate u);
 const char* noise_model_name(NoiseModel n);
+// "on" / "off" of --sbl-residual (SblSettings::keep_residual).
+bool parse_residual_switch(const std::string& text);
 
 struct SblSettings {
   SblUpdate update = SblUpdate::Mm;
@@ -54,6 +56,10 @@ struct SblSettings {
   // photons vote together on where the returns are; 0 learns every pixel alone, the paper's
   // model. The default was chosen on simulated letters (see README).
   int neighbourhood = 1;
+  // The restored window is the posterior mean plus what it leaves unexplained, smoothed at
+  // the IRF's width (residual_smoothing.hpp): the low, dense returns of extended surfaces that
+  // the sparse prior prunes. false outputs the posterior mean alone, the paper's output.
+  bool keep_residual = true;
   double prune_threshold = 1e-6;    // drop bins with gamma < threshold * max gamma
   double noise_floor = 1e-6;        // learned sigma^2 >= floor * var(tau) (and >= floor * max(tau)^2)
   bool nonnegative = true;          // clip mu >= 0 after the last iteration
@@ -95,6 +101,9 @@ class SblDeconvolver {
   SblStatus run(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours = {}) const;
 
  private:
+  // run() without the residual: y = the (clipped) posterior mean, or tau on a fallback.
+  SblStatus posterior_mean(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours) const;
+
   const ConvolutionModel& model_;
   SblSettings s_;
 };

@@ -103,6 +103,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["noise"] = noise_model_name(s.sbl.noise);
     settings["coupling"] = s.sbl.coupling;
     settings["neighbourhood"] = s.sbl.neighbourhood;
+    settings["keep_residual"] = s.sbl.keep_residual;
     settings["max_iterations"] = s.sbl.max_iterations;
     settings["tolerance"] = s.sbl.tolerance;
     settings["prune_threshold"] = s.sbl.prune_threshold;

@@ -42,6 +42,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model)"},
+      {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
       {"rl-iterations", "N", "Richardson-Lucy iterations (default 50)"},
@@ -108,6 +109,7 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   if (auto n = a.text("sbl-noise")) s.sbl.noise = parse_noise_model(*n);
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.sbl.coupling = *c;
   if (auto r = a.integer_at_least("sbl-neighbours", 0)) s.sbl.neighbourhood = *r;
+  if (auto r = a.text("sbl-residual")) s.sbl.keep_residual = parse_residual_switch(*r);
   if (auto i = a.integer_at_least("sbl-iterations", 1)) s.sbl.max_iterations = *i;
   if (auto t = a.number_above("sbl-tolerance", 0)) s.sbl.tolerance = *t;
   if (auto i = a.integer_at_least("rl-iterations", 1)) s.rl.iterations = *i;

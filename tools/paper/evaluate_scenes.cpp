@@ -7,7 +7,7 @@
 // transients closer and narrower than both RL's and Tikhonov's.
 //
 //   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-neighbours R]
-//                        [--sbl-update U]
+//                        [--sbl-residual on|off] [--sbl-update U]
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
 #include <cstdio>
@@ -182,13 +182,14 @@ int main(int argc, char** argv) {
       }
       else if (k == "--sbl-coupling") sbl.coupling = std::atof(v.c_str());
       else if (k == "--sbl-update") sbl.update = parse_sbl_update(v);
+      else if (k == "--sbl-residual") sbl.keep_residual = parse_residual_switch(v);
       else if (k == "--sbl-neighbours") {
         const int r = std::atoi(v.c_str());
         if (r < 0 || std::to_string(r) != v) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + v + "'");
         sbl.neighbourhood = r;
       }
       else throw InputError("unknown flag " + k + " (usage: nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] "
-                            "[--sbl-coupling B] [--sbl-neighbours R] [--sbl-update mm|mackay|em])");
+                            "[--sbl-coupling B] [--sbl-neighbours R] [--sbl-residual on|off] [--sbl-update mm|mackay|em])");
     }
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (first && first < cases.size()) cases.resize(first);
@@ -249,7 +250,7 @@ int main(int argc, char** argv) {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling
-        << ", neighbourhood " << sbl.neighbourhood << ", update " << sbl_update_name(sbl.update) << ".\n\n"
+        << ", neighbourhood " << sbl.neighbourhood << ", residual " << (sbl.keep_residual ? "on" : "off") << ", update " << sbl_update_name(sbl.update) << ".\n\n"
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);
