@@ -3,7 +3,7 @@
 // rest, but on an extended surface much of the rest is light: the low, dense tail of returns
 // from the surface's far parts, a fraction of a count per bin over a hundred bins, which LCT
 // needs to place those parts. Behind a 36 ps SPAD IRF the posterior mean of a photon-starved
-// letter keeps about a third of the flux. So the restored window is the posterior mean plus
+// letter keeps about a third of its counts above background. So the restored window is the posterior mean plus
 // the residual tau - K mu low-passed by a Gaussian of the IRF's width (structure finer than
 // the IRF in what the model did not explain is noise): the sparse returns sharp, the rest as
 // measured but denoised, as a CLEAN image is its components plus the residual.
