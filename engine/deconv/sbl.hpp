@@ -1,6 +1,7 @@
 // Sparse Bayesian learning deconvolution of one transient (algorithms.md §5; the method of
 // ../shared/paper): tau = K y + n, prior y ~ N(0, diag gamma), noise variance sigma^2.
-// Posterior Sigma = (Gamma^-1 + K^T K / sigma^2)^-1, mu = Sigma K^T tau / sigma^2, output mu.
+// Posterior Sigma = (Gamma^-1 + K^T K / sigma^2)^-1, mu = Sigma K^T tau / sigma^2; output mu,
+// plus by default what mu leaves unexplained, smoothed (SblSettings::keep_residual).
 //
 // Computed in the scaled form B = I + G K^T K G / sigma^2 with G = Gamma^(1/2): B >= I, so its
 // Cholesky cannot fail from the small-gamma side and 1/gamma never appears;
