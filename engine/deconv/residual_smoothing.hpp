@@ -18,12 +18,17 @@ namespace nlos {
 // leaves a photon-starved residual too noisy to help LCT.
 double residual_smoothing_bins(double irf_fwhm_bins);
 
-// Taps of that Gaussian, tap d at index d + half_width (half_width = ceil(3 sigma)); not
-// normalised, because the window's edges renormalise over the taps inside it.
+// The taps on each side of that Gaussian: ceil(3 sigma). sbl_finish.comp computes the same
+// from the float sigma it is given, and the host's lavapipe loop budget counts them.
+int residual_smoothing_half_width(double sigma_bins);
+
+// Taps of that Gaussian, tap d at index d + half_width; not normalised, because the window's
+// edges renormalise over the taps inside it. Built once per window (SblDeconvolver).
 std::vector<double> residual_smoothing_taps(double sigma_bins);
 
-// y += smooth(tau - K y) over the model's window; clipped at zero when `nonnegative`.
-void add_smoothed_residual(const ConvolutionModel& model, const double* tau, double sigma_bins, bool nonnegative,
-                           double* y);
+// y += smooth(tau - K y) over the model's window with `taps` (residual_smoothing_taps);
+// clipped at zero when `nonnegative`.
+void add_smoothed_residual(const ConvolutionModel& model, const double* tau, const std::vector<double>& taps,
+                           bool nonnegative, double* y);
 
 }  // namespace nlos

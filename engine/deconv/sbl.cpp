@@ -65,11 +65,15 @@ bool parse_residual_switch(const std::string& text) {
   throw InputError("--sbl-residual expects on or off, got '" + text + "'");
 }
 
+SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings)
+    : model_(model), s_(settings) {
+  if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
+}
+
 SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* y,
                               const SharedProfile& neighbours) const {
   const SblStatus st = posterior_mean(tau, noise_variance, y, neighbours);
-  if (s_.keep_residual && !st.fallback)
-    add_smoothed_residual(model_, tau, residual_smoothing_bins(model_.irf_fwhm_bins()), s_.nonnegative, y);
+  if (s_.keep_residual && !st.fallback) add_smoothed_residual(model_, tau, residual_taps_, s_.nonnegative, y);
   return st;
 }
 

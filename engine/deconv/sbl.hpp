@@ -95,7 +95,7 @@ struct SharedProfile {
 
 class SblDeconvolver {
  public:
-  SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings) : model_(model), s_(settings) {}
+  SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings);
 
   // tau: background-subtracted window; noise_variance: sigma^2 for NoiseModel::Fixed (and
   // the starting value otherwise). Writes the restored window into y.
@@ -107,6 +107,7 @@ class SblDeconvolver {
 
   const ConvolutionModel& model_;
   SblSettings s_;
+  std::vector<double> residual_taps_;  // the residual's Gaussian (empty unless keep_residual)
 };
 
 }  // namespace nlos

@@ -3,7 +3,6 @@
 #include <unsupported/Eigen/FFT>
 
 #include <algorithm>
-#include <cmath>
 #include <complex>
 #include <cstring>
 
@@ -43,11 +42,13 @@ constexpr std::size_t kSblScalars = 16;  // sbl_common.glsl: kScalars
 std::size_t profile_neighbours(int r) { return 2 * static_cast<std::size_t>(r) * (r + 1); }
 
 // sbl_finish's residual Gaussian in bins (0: the posterior mean alone) and the half-width of
-// its taps, as engine/deconv/residual_smoothing.cpp computes them.
+// its taps, by engine/deconv/residual_smoothing's rules.
 float sbl_residual_sigma(const RestorationSettings& s, const PreparedIrf& irf) {
   return s.sbl.keep_residual ? static_cast<float>(residual_smoothing_bins(irf.fwhm_bins)) : 0.0f;
 }
-std::size_t residual_half_width(float sigma) { return static_cast<std::size_t>(std::ceil(3.0f * sigma)); }
+std::size_t residual_half_width(float sigma) {
+  return static_cast<std::size_t>(residual_smoothing_half_width(sigma));
+}
 
 // Upper bounds of the loop iterations one thread runs in sbl_init (with `neighbours` shared-
 // profile transients), sbl_posterior, sbl_shared, sbl_update and sbl_finish (its residual
