@@ -2,6 +2,7 @@
 // bad input giving one line on stderr, exit status 2 and no output files.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -190,11 +191,20 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_EQ(test::count_files(dir + "/out"), 3);
   std::ifstream md(dir + "/out/scenes.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(table.find("| letter L | gauss:500 | 2e5 | 0.01 |"), std::string::npos) << table;
+  const std::string row = "| letter L | gauss:500 | 2e5 | 0.01 | ";
+  const std::size_t at = table.find(row);
+  ASSERT_NE(at, std::string::npos) << table;
+  // The ideal-LCT column (LCT of the transients before the IRF and the noise) is the ceiling
+  // of any restoration: behind a 500 ps IRF it must lie well above LCT of the capture.
+  double ideal_ssim = 0, ideal_psnr = 0, lct_ssim = 0, lct_psnr = 0;
+  ASSERT_EQ(std::sscanf(table.c_str() + at + row.size(), "%lf / %lf | %lf / %lf", &ideal_ssim, &ideal_psnr, &lct_ssim, &lct_psnr), 4)
+      << table;
+  EXPECT_GT(ideal_ssim, lct_ssim + 0.05) << table;
+  EXPECT_GT(ideal_psnr, lct_psnr + 1.0) << table;
   EXPECT_NE(table.find("SBL-LCT above LCT in SSIM and PSNR on 1 of 1 scenes"), std::string::npos) << table;
   std::ifstream js(dir + "/out/scenes.json");
   const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
+  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
 }
 

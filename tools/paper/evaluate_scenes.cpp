@@ -96,6 +96,9 @@ struct MethodScore {
 
 struct SceneScore {
   std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
+  // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
+  // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
+  double ideal_ssim = 0, ideal_psnr_db = 0;
   double sbl_cpu_seconds_per_pixel = 0;
   bool image_verdict = false, transient_verdict = false;
   std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
@@ -145,6 +148,9 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   score("LCT", noisy);
   for (const auto& [name, r] : restored) score(name, r.cube);
   out.sbl_cpu_seconds_per_pixel = restored[0].second.seconds_per_pixel;
+  const ImageMetrics ideal = image_metrics(max_over_depth(lct.run(sim.impulse)), &truth, n, n);
+  out.ideal_ssim = *ideal.ssim;
+  out.ideal_psnr_db = *ideal.psnr_db;
 
   const MethodScore &lct_score = out.methods[0], &sbl = out.methods[1], &rl = out.methods[2], &tk = out.methods[3];
   out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
@@ -195,8 +201,8 @@ int main(int argc, char** argv) {
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
-    md << "| scene | IRF | photons | bg/bin | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK | "
-          "mean FWHM SBL / RL / TK | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK | "
+          "mean FWHM SBL / RL / TK | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
@@ -208,7 +214,8 @@ int main(int argc, char** argv) {
       const SceneScore r = evaluate(c, sbl);
       image_wins += r.image_verdict;
       transient_wins += r.transient_verdict;
-      md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background;
+      md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
+         << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       for (const MethodScore& m : r.methods) md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
       const TransientSummary &sbl = r.methods[1].transients, &rl = r.methods[2].transients, &tk = r.methods[3].transients;
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
@@ -233,6 +240,10 @@ int main(int argc, char** argv) {
         jm["mean_transient_ssim"] = m.transients.mean_ssim;
         j[m.name] = jm;
       }
+      Json ideal = Json::object();
+      ideal["ssim"] = r.ideal_ssim;
+      ideal["psnr_db"] = r.ideal_psnr_db;
+      j["ideal-LCT"] = ideal;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
       j["sbl_lct_beats_lct"] = r.image_verdict;
       j["sbl_closest_and_narrowest"] = r.transient_verdict;
@@ -245,7 +256,8 @@ int main(int argc, char** argv) {
     }
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
        << " scenes; SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
-       << cases.size() << ". Transient columns: the LCT column's transients are the raw capture's.\n";
+       << cases.size() << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
+          "restoration would score. Transient columns: the LCT column's transients are the raw capture's.\n";
     {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "

@@ -139,6 +139,9 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   row3("f-k", fk.run(noisy));
   row3("RL-LCT", lct.run(restored[1].result.cube));
   row3("TK-LCT", lct.run(restored[2].result.cube));
+  // LCT of the transients before the IRF and the noise: what a perfect restoration would
+  // score, the ceiling of every restoration's margin over LCT.
+  row3("ideal-LCT", lct.run(sim.impulse));
   out.table3 = t3.str();
   out.json["table3"] = j3;
   const RestorationResult& sbl = restored[0].result;
