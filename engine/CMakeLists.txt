@@ -9,6 +9,7 @@ add_library(nlos_engine STATIC
   deconv/banded_posterior.cpp
   deconv/residual_smoothing.cpp
   deconv/sbl.cpp
+  deconv/triangular_inverse.cpp
   core/parallel.cpp
   io/atomic_output.cpp
   metrics/metrics.cpp

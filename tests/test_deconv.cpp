@@ -11,6 +11,7 @@
 #include "deconv/banded_posterior.hpp"
 #include "deconv/residual_smoothing.hpp"
 #include "deconv/restoration.hpp"
+#include "deconv/triangular_inverse.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -73,6 +74,48 @@ TEST(Sbl, PosteriorMatchesTheClosedFormOnATinyProblem) {
     EXPECT_LT((p.mu - mu).cwiseAbs().maxCoeff(), 1e-12) << "T = " << t;
     EXPECT_LT((p.sigma_diag - sigma.diagonal()).cwiseAbs().maxCoeff(), 1e-12) << "T = " << t;
   }
+}
+
+// The recursive block inverse SBL takes diag(B^-1) from, at sizes on both sides of its
+// direct case (32) and odd splits, against the substitution L X = I.
+TEST(Sbl, TriangularInverseMatchesTheSubstitution) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int m : {1, 5, 32, 33, 100, 257}) {
+    Eigen::MatrixXd r(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j) r(i, j) = u(rng);
+    const Eigen::MatrixXd spd = r * r.transpose() + m * Eigen::MatrixXd::Identity(m, m);
+    const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(spd).matrixL();
+    Eigen::MatrixXd x = l;
+    invert_lower_triangular(x);
+    Eigen::MatrixXd reference = Eigen::MatrixXd::Identity(m, m);
+    l.triangularView<Eigen::Lower>().solveInPlace(reference);
+    EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-13 * reference.cwiseAbs().maxCoeff()) << "m = " << m;
+    EXPECT_LT((l * x - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff(), 1e-12) << "m = " << m;
+    EXPECT_EQ(x.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().cwiseAbs().maxCoeff(), 0.0) << "m = " << m;
+  }
+}
+
+// The dense posterior at a size where diag(B^-1) comes from the recursive inverse (T = 150)
+// against the textbook Sigma = (Gamma^-1 + K^T K / sigma^2)^-1.
+TEST(Sbl, PosteriorMatchesTheClosedFormOnAWideWindow) {
+  const int t = 150;
+  std::vector<double> h(41);
+  for (int i = 0; i < 41; ++i) h[i] = std::exp(-0.5 * std::pow((i - 20) / 6.0, 2));
+  const ConvolutionModel model(make_irf(h, 20), t);
+  const Eigen::MatrixXd k = dense_k(model);
+  Eigen::VectorXd tau(t), gamma(t);
+  for (int i = 0; i < t; ++i) {
+    tau[i] = 2.0 + std::sin(0.1 * i);
+    gamma[i] = 0.2 + 0.15 * (i % 7);
+  }
+  const double sigma2 = 0.4;
+  const Eigen::MatrixXd sigma = (Eigen::MatrixXd(gamma.cwiseInverse().asDiagonal()) + k.transpose() * k / sigma2).inverse();
+  const Eigen::VectorXd mu = sigma * k.transpose() * tau / sigma2;
+  const SblPosterior p = sbl_posterior(model.gram(), k.transpose() * tau, gamma, sigma2);
+  EXPECT_LT((p.mu - mu).cwiseAbs().maxCoeff(), 1e-9 * mu.cwiseAbs().maxCoeff());
+  EXPECT_LT((p.sigma_diag - sigma.diagonal()).cwiseAbs().maxCoeff(), 1e-9 * sigma.diagonal().cwiseAbs().maxCoeff());
 }
 
 // The banded path (Cholesky, substitutions and Takahashi's band of B^-1 on the active set)

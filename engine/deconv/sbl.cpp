@@ -6,6 +6,7 @@
 #include "core/errors.hpp"
 #include "deconv/banded_posterior.hpp"
 #include "deconv/residual_smoothing.hpp"
+#include "deconv/triangular_inverse.hpp"
 
 namespace nlos {
 
@@ -33,7 +34,6 @@ namespace {
 // one transient's right-hand side; mu gets one column per transient.
 bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::MatrixXd& kt_tau_a, const Eigen::VectorXd& gamma_a,
                       double sigma2, Eigen::MatrixXd& mu, Eigen::VectorXd& sigma_diag) {
-  const Eigen::Index m = gamma_a.size();
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
   Eigen::MatrixXd b = (g.asDiagonal() * gram_a * g.asDiagonal()) / sigma2;
   b.diagonal().array() += 1.0;
@@ -42,8 +42,8 @@ bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::MatrixXd& kt_t
   // mu = G B^-1 G K^T tau / sigma^2
   mu = g.asDiagonal() * llt.solve(g.asDiagonal() * kt_tau_a / sigma2);
   // diag(B^-1) = column norms^2 of L^-1
-  Eigen::MatrixXd linv = Eigen::MatrixXd::Identity(m, m);
-  llt.matrixL().solveInPlace(linv);
+  Eigen::MatrixXd linv = llt.matrixL();
+  invert_lower_triangular(linv);
   sigma_diag = gamma_a.cwiseProduct(linv.colwise().squaredNorm().transpose());
   return mu.allFinite() && sigma_diag.allFinite();
 }
