@@ -143,13 +143,21 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_NE(report.find(key), std::string::npos) << key;
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
+  EXPECT_NE(report.find("\"prune_threshold\": 0.0001"), std::string::npos) << report;
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
-                               "--sbl-residual", "off", "--out", dir + "/dec_alone", "--quiet"});
+                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
   const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
+  EXPECT_NE(report_alone.find("\"prune_threshold\": 1e-06"), std::string::npos) << report_alone;
+  for (const char* prune : {"1", "0", "-1e-4", "often"}) {
+    const auto bad_prune = run_nlos({"deconv", capture, "--sbl-prune", prune, "--out", dir + "/dec_bad"});
+    EXPECT_EQ(bad_prune.exit_code, 2) << prune;
+    EXPECT_NE(bad_prune.err.find("sbl-prune"), std::string::npos) << bad_prune.err;
+    EXPECT_EQ(std::count(bad_prune.err.begin(), bad_prune.err.end(), '\n'), 1) << bad_prune.err;
+  }
   const auto bad_residual = run_nlos({"deconv", capture, "--sbl-residual", "maybe", "--out", dir + "/dec_bad"});
   EXPECT_EQ(bad_residual.exit_code, 2);
   EXPECT_NE(bad_residual.err.find("--sbl-residual expects on or off"), std::string::npos) << bad_residual.err;
@@ -231,6 +239,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const auto radius = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-neighbours", "-1", "--out", dir + "/out"});
   EXPECT_EQ(radius.exit_code, 2);
   EXPECT_NE(radius.err.find("--sbl-neighbours expects"), std::string::npos) << radius.err;
+  const auto prune = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-prune", "2", "--out", dir + "/out"});
+  EXPECT_EQ(prune.exit_code, 2);
+  EXPECT_NE(prune.err.find("--sbl-prune expects"), std::string::npos) << prune.err;
   const auto residual = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-residual", "yes", "--out", dir + "/out"});
   EXPECT_EQ(residual.exit_code, 2);
   EXPECT_NE(residual.err.find("--sbl-residual expects on or off"), std::string::npos) << residual.err;

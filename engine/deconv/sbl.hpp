@@ -61,7 +61,12 @@ struct SblSettings {
   // the IRF's width (residual_smoothing.hpp): the low, dense returns of extended surfaces that
   // the sparse prior prunes. false outputs the posterior mean alone, the paper's output.
   bool keep_residual = true;
-  double prune_threshold = 1e-6;    // drop bins with gamma < threshold * max gamma
+  // Bins whose gamma falls below threshold * max gamma leave the active set. Keeping the bins
+  // whose prior standard deviation is under 1 % of the strongest bin's (1e-6) changed the
+  // restored E behind gauss:500 by 0.13 % (relative L2) and no evaluated scene's SSIM by more
+  // than 0.0003, for 15 % more bins in every Cholesky and 1.4x the time
+  // (nlos_bench_deconvolution prints both).
+  double prune_threshold = 1e-4;
   double noise_floor = 1e-6;        // learned sigma^2 >= floor * var(tau) (and >= floor * max(tau)^2)
   bool nonnegative = true;          // clip mu >= 0 after the last iteration
 };

@@ -1,13 +1,16 @@
 // Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
-// measured data_s_u capture with the measured IRF. SBL runs twice: with the default shared
-// profile and with every pixel alone.
+// measured data_s_u capture with the measured IRF. SBL runs three times: with its defaults,
+// with every pixel alone, and with the earlier prune threshold 1e-6 (its time and how far its
+// restored cube lies from the default's are the evidence for the default 1e-4).
 //
 //   nlos_bench_deconvolution [--threads N]
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
@@ -28,14 +31,22 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     const char* name;
     DeconvMethod method;
     int neighbourhood;
+    double prune_threshold;
   };
-  double alone_seconds = 0, shared_seconds = 0;
-  const int default_neighbourhood = SblSettings{}.neighbourhood;
-  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood}, Row{"sbl-alone", DeconvMethod::Sbl, 0},
-                         Row{"rl", DeconvMethod::RichardsonLucy, 0}, Row{"tikhonov", DeconvMethod::Tikhonov, 0}}) {
+  double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0;
+  std::vector<float> default_cube;
+  double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
+  const SblSettings defaults;
+  const int default_neighbourhood = defaults.neighbourhood;
+  const double prune = defaults.prune_threshold;
+  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune},
+                         Row{"sbl-alone", DeconvMethod::Sbl, 0, prune},
+                         Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6},
+                         Row{"rl", DeconvMethod::RichardsonLucy, 0, prune}, Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune}}) {
     RestorationSettings s;
     s.method = row.method;
     s.sbl.neighbourhood = row.neighbourhood;
+    s.sbl.prune_threshold = row.prune_threshold;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -44,10 +55,26 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
                 r.seconds_per_pixel);
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
-    if (row.method == DeconvMethod::Sbl) (row.neighbourhood ? shared_seconds : alone_seconds) = r.seconds;
+    if (row.method != DeconvMethod::Sbl) continue;
+    if (row.prune_threshold != prune) {
+      fine_prune_seconds = r.seconds;
+      double diff = 0, norm = 0;
+      for (std::size_t i = 0; i < default_cube.size(); ++i) {
+        diff += std::pow(double(r.cube.counts[i]) - default_cube[i], 2);
+        norm += std::pow(double(default_cube[i]), 2);
+      }
+      fine_prune_change = norm > 0 ? std::sqrt(diff / norm) : 0;
+    } else if (row.neighbourhood) {
+      shared_seconds = r.seconds;
+      default_cube = r.cube.counts;
+    } else {
+      alone_seconds = r.seconds;
+    }
   }
   std::printf("shared profile (radius %d) / alone: %.2fx the wall time\n", default_neighbourhood,
               shared_seconds / alone_seconds);
+  std::printf("prune threshold %g / 1e-6: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", prune,
+              shared_seconds / fine_prune_seconds, fine_prune_change);
 }
 
 }  // namespace

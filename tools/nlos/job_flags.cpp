@@ -45,6 +45,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
+      {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
       {"rl-iterations", "N", "Richardson-Lucy iterations (default 50)"},
       {"tikhonov-lambda", "L", "Tikhonov/Wiener regularisation, relative to |H(0)|^2 = 1 (default 0.01)"},
       {"empty-sigma", "K", "pixels whose window counts exceed background by less than K sigma are left alone (default 3)"},
@@ -112,6 +113,10 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   if (auto r = a.text("sbl-residual")) s.sbl.keep_residual = parse_residual_switch(*r);
   if (auto i = a.integer_at_least("sbl-iterations", 1)) s.sbl.max_iterations = *i;
   if (auto t = a.number_above("sbl-tolerance", 0)) s.sbl.tolerance = *t;
+  if (auto p = a.number_above("sbl-prune", 0)) {
+    if (*p >= 1) throw InputError("--sbl-prune expects a fraction of the largest prior variance below 1, got " + *a.text("sbl-prune"));
+    s.sbl.prune_threshold = *p;
+  }
   if (auto i = a.integer_at_least("rl-iterations", 1)) s.rl.iterations = *i;
   if (auto l = a.number_above("tikhonov-lambda", 0)) s.tikhonov.lambda = *l;
   if (auto k = a.number_at_least("empty-sigma", 0)) s.empty_sigma = *k;

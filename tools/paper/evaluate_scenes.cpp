@@ -189,13 +189,18 @@ int main(int argc, char** argv) {
       else if (k == "--sbl-coupling") sbl.coupling = std::atof(v.c_str());
       else if (k == "--sbl-update") sbl.update = parse_sbl_update(v);
       else if (k == "--sbl-residual") sbl.keep_residual = parse_residual_switch(v);
+      else if (k == "--sbl-prune") {
+        const double prune = std::atof(v.c_str());
+        if (!(prune > 0 && prune < 1)) throw InputError("--sbl-prune expects a fraction between 0 and 1, got '" + v + "'");
+        sbl.prune_threshold = prune;
+      }
       else if (k == "--sbl-neighbours") {
         const int r = std::atoi(v.c_str());
         if (r < 0 || std::to_string(r) != v) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + v + "'");
         sbl.neighbourhood = r;
       }
       else throw InputError("unknown flag " + k + " (usage: nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] "
-                            "[--sbl-coupling B] [--sbl-neighbours R] [--sbl-residual on|off] [--sbl-update mm|mackay|em])");
+                            "[--sbl-coupling B] [--sbl-neighbours R] [--sbl-residual on|off] [--sbl-prune P] [--sbl-update mm|mackay|em])");
     }
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (first && first < cases.size()) cases.resize(first);
@@ -262,7 +267,7 @@ int main(int argc, char** argv) {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling
-        << ", neighbourhood " << sbl.neighbourhood << ", residual " << (sbl.keep_residual ? "on" : "off") << ", update " << sbl_update_name(sbl.update) << ".\n\n"
+        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", update " << sbl_update_name(sbl.update) << ".\n\n"
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);
