@@ -64,7 +64,7 @@ struct SblSettings {
   // Bins whose gamma falls below threshold * max gamma leave the active set. Keeping the bins
   // whose prior standard deviation is under 1 % of the strongest bin's (1e-6) changed the
   // restored E behind gauss:500 by 0.13 % (relative L2) and no evaluated scene's SSIM by more
-  // than 0.0003, for 15 % more bins in every Cholesky and 1.4x the time
+  // than 0.0003, for 15 % more bins in every Cholesky and 1.2-1.5x the time
   // (nlos_bench_deconvolution prints both).
   double prune_threshold = 1e-4;
   double noise_floor = 1e-6;        // learned sigma^2 >= floor * var(tau) (and >= floor * max(tau)^2)

@@ -6,7 +6,6 @@
 // restored cube lies from the default's are the evidence for the default 1e-4).
 //
 //   nlos_bench_deconvolution [--threads N]
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -15,6 +14,7 @@
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
+#include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
 #include "sim/capture_simulator.hpp"
 
@@ -34,7 +34,7 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     double prune_threshold;
   };
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0;
-  std::vector<float> default_cube;
+  std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   const SblSettings defaults;
   const int default_neighbourhood = defaults.neighbourhood;
@@ -58,15 +58,10 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     if (row.method != DeconvMethod::Sbl) continue;
     if (row.prune_threshold != prune) {
       fine_prune_seconds = r.seconds;
-      double diff = 0, norm = 0;
-      for (std::size_t i = 0; i < default_cube.size(); ++i) {
-        diff += std::pow(double(r.cube.counts[i]) - default_cube[i], 2);
-        norm += std::pow(double(default_cube[i]), 2);
-      }
-      fine_prune_change = norm > 0 ? std::sqrt(diff / norm) : 0;
+      fine_prune_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.neighbourhood) {
       shared_seconds = r.seconds;
-      default_cube = r.cube.counts;
+      default_cube.assign(r.cube.counts.begin(), r.cube.counts.end());
     } else {
       alone_seconds = r.seconds;
     }
