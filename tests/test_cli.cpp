@@ -239,6 +239,13 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const auto radius = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-neighbours", "-1", "--out", dir + "/out"});
   EXPECT_EQ(radius.exit_code, 2);
   EXPECT_NE(radius.err.find("--sbl-neighbours expects"), std::string::npos) << radius.err;
+  // Numbers are parsed whole: a typo must not run the minutes of a scene file with a 0.
+  const auto coupling = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-coupling", "8x", "--out", dir + "/out"});
+  EXPECT_EQ(coupling.exit_code, 2);
+  EXPECT_NE(coupling.err.find("--sbl-coupling expects a number, got '8x'"), std::string::npos) << coupling.err;
+  const auto unknown = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-couplng", "8", "--out", dir + "/out"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("unknown flag --sbl-couplng"), std::string::npos) << unknown.err;
   const auto prune = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-prune", "2", "--out", dir + "/out"});
   EXPECT_EQ(prune.exit_code, 2);
   EXPECT_NE(prune.err.find("--sbl-prune expects"), std::string::npos) << prune.err;

@@ -18,7 +18,8 @@ target_compile_definitions(nlos_bench_reconstruction PRIVATE NLOS_SOURCE_DIR="${
 add_executable(nlos_reproduce_paper paper/reproduce_paper.cpp)
 target_link_libraries(nlos_reproduce_paper PRIVATE nlos_engine)
 
-add_executable(nlos_evaluate_scenes paper/evaluate_scenes.cpp)
+add_executable(nlos_evaluate_scenes paper/evaluate_scenes.cpp nlos/arguments.cpp)
+target_include_directories(nlos_evaluate_scenes PRIVATE nlos)
 target_link_libraries(nlos_evaluate_scenes PRIVATE nlos_engine)
 target_compile_definitions(nlos_evaluate_scenes PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -7,16 +7,16 @@
 // transients closer and narrower than both RL's and Tikhonov's.
 //
 //   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-neighbours R]
-//                        [--sbl-residual on|off] [--sbl-update U]
+//                        [--sbl-residual on|off] [--sbl-prune P] [--sbl-update U]   (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "core/errors.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
@@ -175,33 +175,40 @@ int main(int argc, char** argv) {
   std::size_t first = 0;  // 0 = all scenes
   SblSettings sbl;
   try {
-    for (int i = 1; i < argc; i += 2) {
-      const std::string k = argv[i];
-      if (i + 1 >= argc) throw InputError("missing value after " + k);
-      const std::string v = argv[i + 1];
-      if (k == "--scenes") scenes_path = v;
-      else if (k == "--out") out_dir = v;
-      else if (k == "--first") {
-        const int n = std::atoi(v.c_str());
-        if (n < 1 || std::to_string(n) != v) throw InputError("--first expects a positive number of scenes, got '" + v + "'");
-        first = static_cast<std::size_t>(n);
-      }
-      else if (k == "--sbl-coupling") sbl.coupling = std::atof(v.c_str());
-      else if (k == "--sbl-update") sbl.update = parse_sbl_update(v);
-      else if (k == "--sbl-residual") sbl.keep_residual = parse_residual_switch(v);
-      else if (k == "--sbl-prune") {
-        const double prune = std::atof(v.c_str());
-        if (!(prune > 0 && prune < 1)) throw InputError("--sbl-prune expects a fraction between 0 and 1, got '" + v + "'");
-        sbl.prune_threshold = prune;
-      }
-      else if (k == "--sbl-neighbours") {
-        const int r = std::atoi(v.c_str());
-        if (r < 0 || std::to_string(r) != v) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + v + "'");
-        sbl.neighbourhood = r;
-      }
-      else throw InputError("unknown flag " + k + " (usage: nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] "
-                            "[--sbl-coupling B] [--sbl-neighbours R] [--sbl-residual on|off] [--sbl-prune P] [--sbl-update mm|mackay|em])");
+    const std::vector<cli::FlagSpec> specs = {
+        {"scenes", "FILE", "scene file, one scene per line (default assets/scenes/evaluation_scenes.txt)"},
+        {"out", "DIR", "output folder (default out/scenes)"},
+        {"first", "N", "only the first N scenes"},
+        {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8)"},
+        {"sbl-neighbours", "R", "SBL shared-profile radius in grid steps (default 1)"},
+        {"sbl-residual", "on|off", "add back the smoothed residual (default on)"},
+        {"sbl-prune", "P", "SBL prune threshold, 0 < P < 1 (default 1e-4)"},
+        {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm)"},
+    };
+    const cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
+    if (a.help_requested()) {
+      std::printf("Usage: nlos_evaluate_scenes [flags]\n\nScores SBL-LCT, RL-LCT and TK-LCT against LCT on simulated scenes.\n\nFlags:\n%s",
+                  cli::Arguments::describe(specs).c_str());
+      return 0;
     }
+    if (!a.positional().empty()) throw InputError("unexpected argument '" + a.positional().front() + "' (see --help)");
+    if (auto v = a.text("scenes")) scenes_path = *v;
+    if (auto v = a.text("out")) out_dir = *v;
+    if (auto n = a.integer("first")) {
+      if (*n < 1) throw InputError("--first expects a positive number of scenes, got '" + *a.text("first") + "'");
+      first = static_cast<std::size_t>(*n);
+    }
+    if (auto c = a.number_at_least("sbl-coupling", 0)) sbl.coupling = *c;
+    if (auto r = a.integer("sbl-neighbours")) {
+      if (*r < 0) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + *a.text("sbl-neighbours") + "'");
+      sbl.neighbourhood = *r;
+    }
+    if (auto r = a.text("sbl-residual")) sbl.keep_residual = parse_residual_switch(*r);
+    if (auto p = a.number("sbl-prune")) {
+      if (!(*p > 0 && *p < 1)) throw InputError("--sbl-prune expects a fraction between 0 and 1, got '" + *a.text("sbl-prune") + "'");
+      sbl.prune_threshold = *p;
+    }
+    if (auto u = a.text("sbl-update")) sbl.update = parse_sbl_update(*u);
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
