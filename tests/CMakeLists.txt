@@ -26,8 +26,9 @@ foreach(name IN LISTS NLOS_TESTS)
   target_compile_definitions(${name} PRIVATE
     NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NLOS_EXE="$<TARGET_FILE:nlos>"
-    NLOS_EVALUATE_SCENES_EXE="$<TARGET_FILE:nlos_evaluate_scenes>")
-  add_dependencies(${name} nlos nlos_evaluate_scenes)
+    NLOS_EVALUATE_SCENES_EXE="$<TARGET_FILE:nlos_evaluate_scenes>"
+    NLOS_REPRODUCE_PAPER_EXE="$<TARGET_FILE:nlos_reproduce_paper>")
+  add_dependencies(${name} nlos nlos_evaluate_scenes nlos_reproduce_paper)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

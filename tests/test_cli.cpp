@@ -255,6 +255,29 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
 }
 
+// The paper reproduction's flags (its run itself is the README's, 30 s): numbers parsed whole,
+// unknown flags refused, one line, exit 2, nothing written.
+TEST(Cli, ReproducePaperRejectsBadFlags) {
+  const std::string dir = test::scratch_dir("paper-bad");
+  const struct {
+    std::vector<std::string> args;
+    std::string message;
+  } cases[] = {{{"--photons", "2e5x"}, "--photons expects a number, got '2e5x'"},
+               {{"--photons", "0"}, "--photons must be > 0"},
+               {{"--background", "-1"}, "--background must be >= 0"},
+               {{"--photon", "2e5"}, "unknown flag --photon"},
+               {{"E"}, "unexpected argument 'E'"}};
+  for (const auto& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.end(), {"--out", dir + "/out"});
+    const auto r = test::run_program(NLOS_REPRODUCE_PAPER_EXE, args);
+    EXPECT_EQ(r.exit_code, 2) << c.message;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------
 
 struct BadCase {

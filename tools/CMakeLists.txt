@@ -15,7 +15,8 @@ add_executable(nlos_bench_reconstruction bench/bench_reconstruction.cpp)
 target_link_libraries(nlos_bench_reconstruction PRIVATE nlos_engine)
 target_compile_definitions(nlos_bench_reconstruction PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(nlos_reproduce_paper paper/reproduce_paper.cpp)
+add_executable(nlos_reproduce_paper paper/reproduce_paper.cpp nlos/arguments.cpp)
+target_include_directories(nlos_reproduce_paper PRIVATE nlos)
 target_link_libraries(nlos_reproduce_paper PRIVATE nlos_engine)
 
 add_executable(nlos_evaluate_scenes paper/evaluate_scenes.cpp nlos/arguments.cpp)

@@ -2,7 +2,7 @@
 // letters E and F behind a broad IRF (a 500 ps FWHM laser pulse), restored by SBL, RL and
 // Tikhonov, reconstructed by LCT and f-k, scored against ground truth.
 //
-//   nlos_reproduce_paper [--out DIR] [--irf SPEC] [--photons N] [--background B]
+//   nlos_reproduce_paper [--out DIR] [--irf SPEC] [--photons N] [--background B]   (--help lists them)
 // Writes DIR/tables.md, DIR/figure5.png and DIR/results.json (default DIR: out/paper).
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
+#include "arguments.hpp"
 #include "core/errors.hpp"
 #include "report_format.hpp"
 #include "core/parallel.hpp"
@@ -162,18 +165,24 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
 int main(int argc, char** argv) {
   std::string out_dir = "out/paper";
   SimulationSettings s = paper_letter_settings();
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--out") out_dir = v;
-    else if (k == "--irf") s.irf = v;
-    else if (k == "--photons") s.photons = std::atof(v.c_str());
-    else if (k == "--background") s.background_per_bin = std::atof(v.c_str());
-    else {
-      std::fprintf(stderr, "nlos_reproduce_paper: error: unknown flag %s\n", k.c_str());
-      return 2;
-    }
-  }
   try {
+    const std::vector<cli::FlagSpec> specs = {
+        {"out", "DIR", "output folder (default out/paper)"},
+        {"irf", "SPEC", "IRF of the simulation and the restorations (default gauss:500)"},
+        {"photons", "N", "expected signal photons per capture (default 2e5)"},
+        {"background", "B", "expected background counts per bin and pixel (default 0.01)"},
+    };
+    const cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
+    if (a.help_requested()) {
+      std::printf("Usage: nlos_reproduce_paper [flags]\n\nOur analogues of the paper's Tables 2 and 3 and Figure 5.\n\nFlags:\n%s",
+                  cli::Arguments::describe(specs).c_str());
+      return 0;
+    }
+    if (!a.positional().empty()) throw InputError("unexpected argument '" + a.positional().front() + "' (see --help)");
+    if (auto v = a.text("out")) out_dir = *v;
+    if (auto v = a.text("irf")) s.irf = *v;
+    if (auto v = a.number_above("photons", 0)) s.photons = *v;
+    if (auto v = a.number_at_least("background", 0)) s.background_per_bin = *v;
     nlos::OutputFolder out(out_dir);
     std::string table2, table3;
     Json results = Json::object();
