@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "io/mat_file.hpp"
 #include "io/npy.hpp"
@@ -276,6 +277,27 @@ TEST(Cli, ReproducePaperRejectsBadFlags) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
+// The benchmarks check their flags like nlos: a typo ends in one line and exit 2 before any
+// timing starts.
+TEST(Cli, BenchmarksRejectBadFlags) {
+  std::vector<std::string> exes;
+  std::stringstream list(NLOS_BENCH_EXES);
+  for (std::string exe; std::getline(list, exe, '|');) exes.push_back(exe);  // '|': CMake splits definitions at ';'
+  ASSERT_EQ(exes.size(), 3u);
+  for (const std::string& exe : exes) {
+    const auto r = test::run_program(exe, {"--threds", "2"});
+    EXPECT_EQ(r.exit_code, 2) << exe;
+    EXPECT_NE(r.err.find("unknown flag --threds"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const auto repeats = test::run_program(exes[0], {"--repeats", "3x"});
+  EXPECT_EQ(repeats.exit_code, 2);
+  EXPECT_NE(repeats.err.find("--repeats expects an integer, got '3x'"), std::string::npos) << repeats.err;
+  const auto threads = test::run_program(exes[1], {"--threads", "0"});
+  EXPECT_EQ(threads.exit_code, 2);
+  EXPECT_NE(threads.err.find("--threads must be >= 1"), std::string::npos) << threads.err;
 }
 
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------

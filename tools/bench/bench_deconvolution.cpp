@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
@@ -75,9 +76,15 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--threads") set_worker_threads(std::atoi(argv[i + 1]));
   try {
+    const std::vector<cli::FlagSpec> specs = {{"threads", "N", "worker threads (default: all cores)"}};
+    const cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
+    if (a.help_requested()) {
+      std::printf("Usage: nlos_bench_deconvolution [flags]\n\nFlags:\n%s", cli::Arguments::describe(specs).c_str());
+      return 0;
+    }
+    if (!a.positional().empty()) throw InputError("unexpected argument '" + a.positional().front() + "' (see --help)");
+    if (auto t = a.integer_at_least("threads", 1)) set_worker_threads(*t);
     std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
                 worker_threads());
     const SimulationSettings s = paper_letter_settings();

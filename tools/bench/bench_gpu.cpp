@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "io/capture_reader.hpp"
@@ -41,14 +42,22 @@ int main(int argc, char** argv) {
   std::string capture = std::string(NLOS_SOURCE_DIR) + "/../shared/data/data_s_u.mat";
   int repeats = 3, sbl_grid = 16;
   nlos::gpu::ContextOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--device" && i + 1 < argc) options.device_selector = argv[++i];
-    else if (a == "--sbl-grid" && i + 1 < argc) sbl_grid = std::max(2, std::atoi(argv[++i]));
-    else capture = a;
-  }
   try {
+    const std::vector<nlos::cli::FlagSpec> specs = {
+        {"repeats", "N", "runs per measurement, the median is reported (default 3)"},
+        {"device", "INDEX|NAME", "Vulkan device (default: as nlos chooses)"},
+        {"sbl-grid", "N", "scan points per side of the simulated SBL letter (default 16)"},
+    };
+    const nlos::cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
+    if (a.help_requested()) {
+      std::printf("Usage: nlos_bench_gpu [CAPTURE.mat] [flags]\n\nFlags:\n%s", nlos::cli::Arguments::describe(specs).c_str());
+      return 0;
+    }
+    if (a.positional().size() > 1) throw nlos::InputError("expected at most one capture, got '" + a.positional()[1] + "' too");
+    if (!a.positional().empty()) capture = a.positional().front();
+    if (auto n = a.integer_at_least("repeats", 1)) repeats = *n;
+    if (auto d = a.text("device")) options.device_selector = *d;
+    if (auto n = a.integer_at_least("sbl-grid", 2)) sbl_grid = *n;
     nlos::gpu::GpuBackend gpu(options);
     gpu.force_device_sbl(true);
     nlos::CpuBackend cpu;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "io/capture_reader.hpp"
@@ -36,15 +37,21 @@ int main(int argc, char** argv) {
   std::string capture = std::string(NLOS_SOURCE_DIR) + "/../shared/data/data_s_u.mat";
   std::string refs = std::string(NLOS_SOURCE_DIR) + "/../shared/data/reference";
   int repeats = 3;
-  std::vector<std::string> pos;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else pos.push_back(a);
-  }
-  if (pos.size() > 0) capture = pos[0];
-  if (pos.size() > 1) refs = pos[1];
   try {
+    const std::vector<nlos::cli::FlagSpec> specs = {
+        {"repeats", "N", "runs per measurement, the median is reported (default 3)"},
+    };
+    const nlos::cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
+    if (a.help_requested()) {
+      std::printf("Usage: nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [flags]\n\nFlags:\n%s",
+                  nlos::cli::Arguments::describe(specs).c_str());
+      return 0;
+    }
+    const std::vector<std::string>& pos = a.positional();
+    if (pos.size() > 2) throw nlos::InputError("expected a capture and a reference folder at most, got '" + pos[2] + "' too");
+    if (pos.size() > 0) capture = pos[0];
+    if (pos.size() > 1) refs = pos[1];
+    if (auto n = a.integer_at_least("repeats", 1)) repeats = *n;
     nlos::ReconstructionJob job;
     job.input = capture;
     const nlos::Capture cap = nlos::read_capture(capture, {});
