@@ -78,12 +78,9 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
 int main(int argc, char** argv) {
   try {
     const std::vector<cli::FlagSpec> specs = {{"threads", "N", "worker threads (default: all cores)"}};
-    const cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
-    if (a.help_requested()) {
-      std::printf("Usage: nlos_bench_deconvolution [flags]\n\nFlags:\n%s", cli::Arguments::describe(specs).c_str());
-      return 0;
-    }
-    if (!a.positional().empty()) throw InputError("unexpected argument '" + a.positional().front() + "' (see --help)");
+    const auto parsed = cli::Arguments::for_program("Usage: nlos_bench_deconvolution [flags]", specs, argc, argv);
+    if (!parsed) return 0;
+    const cli::Arguments& a = *parsed;
     if (auto t = a.integer_at_least("threads", 1)) set_worker_threads(*t);
     std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
                 worker_threads());

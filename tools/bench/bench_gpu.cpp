@@ -48,12 +48,9 @@ int main(int argc, char** argv) {
         {"device", "INDEX|NAME", "Vulkan device (default: as nlos chooses)"},
         {"sbl-grid", "N", "scan points per side of the simulated SBL letter (default 16)"},
     };
-    const nlos::cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
-    if (a.help_requested()) {
-      std::printf("Usage: nlos_bench_gpu [CAPTURE.mat] [flags]\n\nFlags:\n%s", nlos::cli::Arguments::describe(specs).c_str());
-      return 0;
-    }
-    if (a.positional().size() > 1) throw nlos::InputError("expected at most one capture, got '" + a.positional()[1] + "' too");
+    const auto parsed = nlos::cli::Arguments::for_program("Usage: nlos_bench_gpu [CAPTURE.mat] [flags]", specs, argc, argv, 1);
+    if (!parsed) return 0;
+    const nlos::cli::Arguments& a = *parsed;
     if (!a.positional().empty()) capture = a.positional().front();
     if (auto n = a.integer_at_least("repeats", 1)) repeats = *n;
     if (auto d = a.text("device")) options.device_selector = *d;

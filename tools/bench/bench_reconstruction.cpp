@@ -41,14 +41,11 @@ int main(int argc, char** argv) {
     const std::vector<nlos::cli::FlagSpec> specs = {
         {"repeats", "N", "runs per measurement, the median is reported (default 3)"},
     };
-    const nlos::cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
-    if (a.help_requested()) {
-      std::printf("Usage: nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [flags]\n\nFlags:\n%s",
-                  nlos::cli::Arguments::describe(specs).c_str());
-      return 0;
-    }
+    const auto parsed =
+        nlos::cli::Arguments::for_program("Usage: nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [flags]", specs, argc, argv, 2);
+    if (!parsed) return 0;
+    const nlos::cli::Arguments& a = *parsed;
     const std::vector<std::string>& pos = a.positional();
-    if (pos.size() > 2) throw nlos::InputError("expected a capture and a reference folder at most, got '" + pos[2] + "' too");
     if (pos.size() > 0) capture = pos[0];
     if (pos.size() > 1) refs = pos[1];
     if (auto n = a.integer_at_least("repeats", 1)) repeats = *n;

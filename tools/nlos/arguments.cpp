@@ -1,6 +1,7 @@
 #include "arguments.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -116,6 +117,19 @@ std::optional<int> Arguments::integer_at_least(const std::string& name, int low)
   const auto v = integer(name);
   if (v && *v < low) throw InputError("--" + name + " must be >= " + std::to_string(low));
   return v;
+}
+
+std::optional<Arguments> Arguments::for_program(const std::string& usage, std::vector<FlagSpec> specs, int argc,
+                                                char** argv, std::size_t max_positional) {
+  const std::string help = describe(specs);
+  Arguments a(std::move(specs), std::vector<std::string>(argv + 1, argv + argc));
+  if (a.help_requested()) {
+    std::printf("%s\n\nFlags:\n%s", usage.c_str(), help.c_str());
+    return std::nullopt;
+  }
+  if (a.positional().size() > max_positional)
+    throw InputError("unexpected argument '" + a.positional()[max_positional] + "' (see --help)");
+  return a;
 }
 
 std::string Arguments::describe(const std::vector<FlagSpec>& specs) {

@@ -35,6 +35,12 @@ class Arguments {
 
   static std::string describe(const std::vector<FlagSpec>& specs);
 
+  // The flags of a single-purpose program (a benchmark, a paper tool): argv parsed against
+  // `specs`, at most `max_positional` plain arguments (more: InputError). On --help prints
+  // `usage`, a blank line and the flag list, and returns nothing: the program exits 0.
+  static std::optional<Arguments> for_program(const std::string& usage, std::vector<FlagSpec> specs, int argc,
+                                              char** argv, std::size_t max_positional = 0);
+
  private:
   const FlagSpec& spec(const std::string& name) const;
   std::vector<FlagSpec> specs_;

@@ -185,13 +185,10 @@ int main(int argc, char** argv) {
         {"sbl-prune", "P", "SBL prune threshold, 0 < P < 1 (default 1e-4)"},
         {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm)"},
     };
-    const cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
-    if (a.help_requested()) {
-      std::printf("Usage: nlos_evaluate_scenes [flags]\n\nScores SBL-LCT, RL-LCT and TK-LCT against LCT on simulated scenes.\n\nFlags:\n%s",
-                  cli::Arguments::describe(specs).c_str());
-      return 0;
-    }
-    if (!a.positional().empty()) throw InputError("unexpected argument '" + a.positional().front() + "' (see --help)");
+    const auto parsed = cli::Arguments::for_program(
+        "Usage: nlos_evaluate_scenes [flags]\n\nScores SBL-LCT, RL-LCT and TK-LCT against LCT on simulated scenes.", specs, argc, argv);
+    if (!parsed) return 0;
+    const cli::Arguments& a = *parsed;
     if (auto v = a.text("scenes")) scenes_path = *v;
     if (auto v = a.text("out")) out_dir = *v;
     if (auto n = a.integer("first")) {

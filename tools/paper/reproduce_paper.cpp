@@ -172,13 +172,10 @@ int main(int argc, char** argv) {
         {"photons", "N", "expected signal photons per capture (default 2e5)"},
         {"background", "B", "expected background counts per bin and pixel (default 0.01)"},
     };
-    const cli::Arguments a(specs, std::vector<std::string>(argv + 1, argv + argc));
-    if (a.help_requested()) {
-      std::printf("Usage: nlos_reproduce_paper [flags]\n\nOur analogues of the paper's Tables 2 and 3 and Figure 5.\n\nFlags:\n%s",
-                  cli::Arguments::describe(specs).c_str());
-      return 0;
-    }
-    if (!a.positional().empty()) throw InputError("unexpected argument '" + a.positional().front() + "' (see --help)");
+    const auto parsed = cli::Arguments::for_program(
+        "Usage: nlos_reproduce_paper [flags]\n\nOur analogues of the paper's Tables 2 and 3 and Figure 5.", specs, argc, argv);
+    if (!parsed) return 0;
+    const cli::Arguments& a = *parsed;
     if (auto v = a.text("out")) out_dir = *v;
     if (auto v = a.text("irf")) s.irf = *v;
     if (auto v = a.number_above("photons", 0)) s.photons = *v;
