@@ -61,9 +61,11 @@ struct RestorationPush {
   // for sbl_shared, which neighbour it solves for.
   std::uint32_t grid_nx, grid_ny, neighbourhood, neighbour;
   // sbl_finish: the Gaussian (bins) that smooths the residual added back, 0 = the posterior
-  // mean alone (SblSettings::keep_residual). 128 bytes: every device's push-constant minimum.
-  float residual_sigma;
-  std::uint32_t pad0, pad1, pad2;
+  // mean alone (SblSettings::keep_residual), and the restoring beam the posterior mean is
+  // rendered with, 0 = none (SblSettings::restoring_beam_bins, as applied).
+  // 128 bytes: every device's push-constant minimum.
+  float residual_sigma, beam_sigma;
+  std::uint32_t pad0, pad1;
 };
 static_assert(sizeof(RestorationPush) == 128);
 

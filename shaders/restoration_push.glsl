@@ -10,6 +10,6 @@ layout(push_constant) uniform Push {
   float noise_floor, param;                                // param: RL iterations / filter length / SBL iteration
   uint noise_half_width, band_in_shared;                   // band_in_shared: SBL may keep small bands in shared memory
   uint grid_nx, grid_ny, neighbourhood, neighbour;         // SBL's shared profile: scan grid, radius, which neighbour
-  float residual_sigma;                                    // sbl_finish: residual smoothing in bins, 0 = off
-  uint pad0, pad1, pad2;
+  float residual_sigma, beam_sigma;                        // sbl_finish: residual smoothing and restoring beam in bins, 0 = off
+  uint pad0, pad1;
 } pc;

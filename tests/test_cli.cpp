@@ -145,14 +145,34 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
   EXPECT_NE(report.find("\"prune_threshold\": 0.0001"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"restoring_beam_bins\": 1,"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"restoring_beam_applied_bins\": 1,"), std::string::npos) << "a 1-bin beam behind a broad IRF";
+  // A beam wider than the IRF is applied at the IRF's standard deviation; 0 turns it off.
+  const auto wide = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-beam", "500", "--out", dir + "/dec_wide", "--quiet"});
+  ASSERT_EQ(wide.exit_code, 0) << wide.err;
+  std::ifstream rep_wide(dir + "/dec_wide/report.json");
+  const std::string report_wide((std::istreambuf_iterator<char>(rep_wide)), std::istreambuf_iterator<char>());
+  const auto applied_at = report_wide.find("\"restoring_beam_applied_bins\": ");
+  const auto fwhm_at = report_wide.find("\"fwhm_bins\": ");
+  ASSERT_NE(applied_at, std::string::npos) << report_wide;
+  ASSERT_NE(fwhm_at, std::string::npos) << report_wide;
+  const double applied = std::stod(report_wide.substr(applied_at + 31)), fwhm = std::stod(report_wide.substr(fwhm_at + 13));
+  EXPECT_NEAR(applied, fwhm / 2.3548200450309493, 1e-6) << report_wide;
+  for (const char* beam : {"-1", "wide"}) {
+    const auto bad_beam = run_nlos({"deconv", capture, "--sbl-beam", beam, "--out", dir + "/dec_bad"});
+    EXPECT_EQ(bad_beam.exit_code, 2) << beam;
+    EXPECT_NE(bad_beam.err.find("sbl-beam"), std::string::npos) << bad_beam.err;
+    EXPECT_EQ(std::count(bad_beam.err.begin(), bad_beam.err.end(), '\n'), 1) << bad_beam.err;
+  }
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
-                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--out", dir + "/dec_alone", "--quiet"});
+                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
   const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
   EXPECT_NE(report_alone.find("\"prune_threshold\": 1e-06"), std::string::npos) << report_alone;
+  EXPECT_NE(report_alone.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report_alone;
   for (const char* prune : {"1", "0", "-1e-4", "often"}) {
     const auto bad_prune = run_nlos({"deconv", capture, "--sbl-prune", prune, "--out", dir + "/dec_bad"});
     EXPECT_EQ(bad_prune.exit_code, 2) << prune;
@@ -250,6 +270,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const auto prune = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-prune", "2", "--out", dir + "/out"});
   EXPECT_EQ(prune.exit_code, 2);
   EXPECT_NE(prune.err.find("--sbl-prune expects"), std::string::npos) << prune.err;
+  const auto beam = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-beam", "-0.5", "--out", dir + "/out"});
+  EXPECT_EQ(beam.exit_code, 2);
+  EXPECT_NE(beam.err.find("--sbl-beam"), std::string::npos) << beam.err;
   const auto residual = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-residual", "yes", "--out", dir + "/out"});
   EXPECT_EQ(residual.exit_code, 2);
   EXPECT_NE(residual.err.find("--sbl-residual expects on or off"), std::string::npos) << residual.err;

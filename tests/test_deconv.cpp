@@ -281,6 +281,57 @@ TEST(ResidualSmoothing, LeavesAnExplainedWindowAloneAndSmoothsWhatIsNot) {
   EXPECT_NEAR(residual_smoothing_bins(31.25), 31.25 / 2.3548200450309493, 1e-12);
 }
 
+// The restoring beam: the posterior mean convolved with a Gaussian of the beam's width (taps
+// by hand, renormalised at the window's edges), never wider than the IRF's standard
+// deviation, the residual added on top as before.
+TEST(ResidualSmoothing, RestoringBeamRendersThePosteriorMeanAtItsWidth) {
+  EXPECT_EQ(restoring_beam_bins(1.0, 2.47), 1.0);
+  EXPECT_NEAR(restoring_beam_bins(1.0, 1.2), 1.2 / 2.3548200450309493, 1e-12) << "an IRF narrower than the beam caps it";
+  EXPECT_EQ(restoring_beam_bins(0.0, 31.0), 0.0);
+  EXPECT_TRUE(residual_smoothing_taps(0.0).empty());
+  const PreparedIrf irf = make_irf({1, 4, 6, 4, 1}, 2);
+  const int t = 40;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> mu(t, 0.0), tau(t);
+  mu[10] = 5;
+  mu[0] = 2;
+  model.forward(mu.data(), tau.data());
+  tau[30] += 1.0;  // one count the posterior mean does not explain
+  std::vector<double> out = mu;
+  const std::vector<double> beam = residual_smoothing_taps(1.0), residual = residual_smoothing_taps(2.0);
+  ASSERT_EQ(beam.size(), 7u);  // +-3 sigma
+  render_restored_window(model, tau.data(), beam, residual, true, out.data());
+  double all = 0, edge = 0, all_residual = 0;
+  for (double g : beam) all += g;
+  for (int d = 0; d <= 3; ++d) edge += beam[3 + d];
+  for (double g : residual) all_residual += g;
+  EXPECT_NEAR(out[10], 5 / all, 1e-12);
+  EXPECT_NEAR(out[11], 5 * std::exp(-0.5) / all, 1e-12);
+  EXPECT_NEAR(out[13], 5 * std::exp(-4.5) / all, 1e-12);
+  EXPECT_EQ(out[14], 0.0);
+  EXPECT_NEAR(out[0], 2 / edge, 1e-12);
+  EXPECT_NEAR(out[30], 1 / all_residual, 1e-12) << "the residual is added as without a beam";
+  EXPECT_NEAR(out[33], std::exp(-0.5 * 9 / 4.0) / all_residual, 1e-12);
+  double interior = 0;
+  for (int i = 7; i <= 13; ++i) interior += out[i];
+  EXPECT_NEAR(interior, 5.0, 1e-12) << "the beam keeps a return's counts";
+  // Through SBL: a window with no detectable echo is rendered from mu = 0, so it is its
+  // counts smoothed by the residual's Gaussian; without the residual, its counts clipped at 0.
+  SblSettings with, without;
+  without.keep_residual = false;
+  std::vector<double> counts(t, 0.0), smoothed(t), kept(t);
+  counts[20] = 1;
+  counts[21] = -0.5;
+  SblDeconvolver(model, with).restore_empty(counts.data(), smoothed.data());
+  SblDeconvolver(model, without).restore_empty(counts.data(), kept.data());
+  EXPECT_NEAR(smoothed[20], (1 - 0.5 * std::exp(-0.5 / 4.0)) / all_residual, 1e-12);
+  EXPECT_NEAR(smoothed[18], (std::exp(-0.5 * 4 / 4.0) - 0.5 * std::exp(-0.5 * 9 / 4.0)) / all_residual, 1e-12);
+  EXPECT_EQ(smoothed[24], 0.0) << "more negative than positive counts around it: clipped";
+  EXPECT_EQ(kept[20], 1.0);
+  EXPECT_EQ(kept[21], 0.0);
+  EXPECT_EQ(kept[24], 0.0);
+}
+
 // A surface's dense tail behind the measured IRF at 16 ps: a strong return, then 120 bins of
 // a fraction of a count each, ~20 photons in all with Poisson noise. The posterior mean keeps
 // the return and loses most of the tail; the residual added back restores the tail's light
@@ -474,6 +525,27 @@ TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
   for (int t = 0; t < 400; ++t)
     if (r.cube.at(0, 0, t) > r.cube.at(0, 0, peak)) peak = t;
   EXPECT_NEAR(peak, 250, 1);
+  // The empty pixel's window is its background-free counts smoothed by the residual's
+  // Gaussian (SBL's restoration from mu = 0); Richardson-Lucy leaves it as gated counts.
+  const TemporalWindow& w = r.windows[0];
+  const std::vector<double> g = residual_smoothing_taps(residual_smoothing_bins(irf.fwhm_bins));
+  const int half = static_cast<int>(g.size() / 2);
+  const double bg = r.pixels[1].background;
+  double worst = 0;
+  for (int i = 0; i < w.length; ++i) {
+    double sum = 0, weight = 0;
+    for (int j = std::max(0, i - half); j <= std::min(w.length - 1, i + half); ++j) {
+      sum += g[j - i + half] * (cube.at(1, 0, w.start + j) - bg);
+      weight += g[j - i + half];
+    }
+    worst = std::max(worst, std::abs(r.cube.at(1, 0, w.start + i) - std::max(0.0, sum / weight)));
+  }
+  EXPECT_LT(worst, 1e-4);
+  RestorationSettings rl;
+  rl.method = DeconvMethod::RichardsonLucy;
+  const RestorationResult by_rl = restore_cube(cube, 0, irf, rl);
+  for (int i = 0; i < w.length; ++i)
+    ASSERT_NEAR(by_rl.cube.at(1, 0, w.start + i), std::max(0.0, cube.at(1, 0, w.start + i) - bg), 1e-4) << i;
   // An explicit window is used as given and checked.
   s.windows = {TemporalWindow{100, 200}};
   EXPECT_EQ(restore_cube(cube, 0, irf, s).windows[0].start, 100);

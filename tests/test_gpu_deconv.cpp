@@ -193,6 +193,47 @@ TEST_F(GpuRestore, SblAddsBackTheSmoothedResidualLikeTheCpu) {
   EXPECT_LT(flux[1], 1.2 * measured);
 }
 
+// The restoring beam and the empty windows, on a letter starved so far (about 10 photons a
+// pixel behind the measured IRF) that many windows hold no detectable echo and are rendered
+// from mu = 0 as their smoothed counts: with the beam off, at its default and asked wider
+// than the IRF (applied at the IRF's standard deviation), both backends agree pixel by pixel
+// and over the cube within kResidualCubeTolerance, and the empty windows are not left as
+// their raw counts.
+TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  sim_settings.scan.n = 10;
+  sim_settings.photons = 1e3;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+  for (double beam : {0.0, 1.0, 5.0}) {
+    const std::string label = "beam " + std::to_string(beam);
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.restoring_beam_bins = beam;
+    s.sbl.max_iterations = 40;
+    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    ASSERT_GT(cpu.empty, static_cast<int>(cpu.pixels.size()) / 10) << "the scene must have empty windows";
+    const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+    EXPECT_EQ(c.same_state, c.pixels) << label;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
+    EXPECT_LE(relative_l2(g.cube.counts, ref), kResidualCubeTolerance) << label;
+    int smoothed = 0;  // empty pixels whose restored window differs from their gated counts
+    for (std::size_t p = 0; p < cpu.pixels.size(); ++p) {
+      if (cpu.pixels[p].state != PixelState::Empty) continue;
+      const TemporalWindow& w = cpu.windows[0];
+      double gap = 0;
+      for (int t = 0; t < w.length; ++t) {
+        const std::size_t at = p * sim.noisy.nt + w.start + t;
+        gap = std::max<double>(gap, std::abs(g.cube.counts[at] - std::max(0.0f, sim.noisy.counts[at] - g.pixels[p].background)));
+      }
+      smoothed += gap > 0.1;
+    }
+    EXPECT_EQ(smoothed, cpu.empty) << label;
+  }
+}
+
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {
   const SimulatedCapture sim = letter_capture("gauss:500", 12, 5);
   for (DeconvMethod m : {DeconvMethod::RichardsonLucy, DeconvMethod::Tikhonov}) {

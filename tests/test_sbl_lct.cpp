@@ -17,10 +17,13 @@ struct Scores {
   ImageMetrics lct, sbl_lct;
 };
 
-Scores score(const std::string& scene, double photons, std::uint64_t seed) {
+Scores score(const std::string& scene, double photons, std::uint64_t seed, const std::string& irf = "",
+             double background = 0.01, double beam = SblSettings{}.restoring_beam_bins) {
   SimulationSettings s = paper_letter_settings();
   s.seed = seed;
   s.photons = photons;
+  s.background_per_bin = background;
+  if (!irf.empty()) s.irf = irf;
   const SimulatedCapture sim = simulate_capture(parse_scene(scene), s);
   const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
   LightConeTransform lct;
@@ -30,6 +33,7 @@ Scores score(const std::string& scene, double photons, std::uint64_t seed) {
   lct.prepare(ConfocalGeometry::of(sim.noisy, "LCT"), ls);
   RestorationSettings rs;
   rs.method = DeconvMethod::Sbl;
+  rs.sbl.restoring_beam_bins = beam;
   const RestorationResult restored = restore_cube(sim.noisy, 0, sim.irf, rs);
   return {image_metrics(max_over_depth(lct.run(sim.noisy)), &truth, 32, 32),
           image_metrics(max_over_depth(lct.run(restored.cube)), &truth, 32, 32)};
@@ -49,6 +53,19 @@ TEST(SblLct, BeatsLctOnAPhotonStarvedLetter) {
   const Scores r = score("letter:H,depth=0.6,size=0.5", 2e4, 1);
   EXPECT_GT(*r.sbl_lct.ssim, *r.lct.ssim) << "SSIM " << *r.sbl_lct.ssim << " vs " << *r.lct.ssim;
   EXPECT_GT(*r.sbl_lct.psnr_db, *r.lct.psnr_db + 0.5) << "PSNR " << *r.sbl_lct.psnr_db << " vs " << *r.lct.psnr_db;
+}
+
+// Behind the measured 36 ps SPAD IRF (2.5 bins at 16 ps) at 0.1 background counts per bin
+// LCT of the capture is within 0.001 SSIM of LCT of the noise-free transients, so there is
+// almost no blur to undo; here the restoration must not cost the image. With the posterior
+// mean on whole bins (no restoring beam) SBL-LCT lost in SSIM (0.337 against 0.340).
+TEST(SblLct, BeatsLctBehindTheMeasuredIrfWithBackground) {
+  const std::string irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  const Scores r = score("letter:S,depth=0.6,size=0.5", 2e5, 1, irf, 0.1);
+  EXPECT_GT(*r.sbl_lct.ssim, *r.lct.ssim) << "SSIM " << *r.sbl_lct.ssim << " vs " << *r.lct.ssim;
+  EXPECT_GT(*r.sbl_lct.psnr_db, *r.lct.psnr_db) << "PSNR " << *r.sbl_lct.psnr_db << " vs " << *r.lct.psnr_db;
+  const Scores on_whole_bins = score("letter:S,depth=0.6,size=0.5", 2e5, 1, irf, 0.1, 0.0);
+  EXPECT_GT(*r.sbl_lct.ssim, *on_whole_bins.sbl_lct.ssim) << "the beam is what makes the difference here";
 }
 
 }  // namespace

@@ -304,7 +304,12 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         const bool empty = !(counts - expected > s.empty_sigma * std::sqrt(expected + 1.0));
         if (empty || s.method == DeconvMethod::None) {
           if (!empty && st.state == PixelState::Empty) st.state = PixelState::Restored;
-          for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(std::max(0.0, tau[t]));
+          if (s.method == DeconvMethod::Sbl) {
+            deconvolvers[k].restore_empty(tau.data(), y.data());
+            for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(y[t]);
+          } else {
+            for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(std::max(0.0, tau[t]));
+          }
           continue;
         }
         PixelState state = PixelState::Restored;

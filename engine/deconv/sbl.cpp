@@ -67,14 +67,28 @@ bool parse_residual_switch(const std::string& text) {
 
 SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings)
     : model_(model), s_(settings) {
-  if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
+  if (s_.keep_residual) residual_sigma_ = residual_smoothing_bins(model_.irf_fwhm_bins());
+  beam_sigma_ = restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins());
+  residual_taps_ = residual_smoothing_taps(residual_sigma_);
+  beam_taps_ = residual_smoothing_taps(beam_sigma_);
 }
 
 SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* y,
                               const SharedProfile& neighbours) const {
   const SblStatus st = posterior_mean(tau, noise_variance, y, neighbours);
-  if (s_.keep_residual && !st.fallback) add_smoothed_residual(model_, tau, residual_taps_, s_.nonnegative, y);
+  if (!st.fallback && !(beam_taps_.empty() && residual_taps_.empty()))
+    render_restored_window(model_, tau, beam_taps_, residual_taps_, s_.nonnegative, y);
   return st;
+}
+
+void SblDeconvolver::restore_empty(const double* tau, double* y) const {
+  const int t = model_.bins();
+  if (residual_taps_.empty()) {
+    for (int i = 0; i < t; ++i) y[i] = std::max(0.0, tau[i]);  // as every method leaves an empty window
+    return;
+  }
+  std::fill(y, y + t, 0.0);
+  render_restored_window(model_, tau, {}, residual_taps_, s_.nonnegative, y);
 }
 
 SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_variance, double* y,

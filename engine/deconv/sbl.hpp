@@ -1,7 +1,8 @@
 // Sparse Bayesian learning deconvolution of one transient (algorithms.md §5; the method of
 // ../shared/paper): tau = K y + n, prior y ~ N(0, diag gamma), noise variance sigma^2.
 // Posterior Sigma = (Gamma^-1 + K^T K / sigma^2)^-1, mu = Sigma K^T tau / sigma^2; output mu,
-// plus by default what mu leaves unexplained, smoothed (SblSettings::keep_residual).
+// plus by default what mu leaves unexplained, smoothed (SblSettings::keep_residual), with mu
+// itself rendered at about a bin's resolution (SblSettings::restoring_beam_bins).
 //
 // Computed in the scaled form B = I + G K^T K G / sigma^2 with G = Gamma^(1/2): B >= I, so its
 // Cholesky cannot fail from the small-gamma side and 1/gamma never appears;
@@ -59,8 +60,15 @@ struct SblSettings {
   int neighbourhood = 1;
   // The restored window is the posterior mean plus what it leaves unexplained, smoothed at
   // the IRF's width (residual_smoothing.hpp): the low, dense returns of extended surfaces that
-  // the sparse prior prunes. false outputs the posterior mean alone, the paper's output.
+  // the sparse prior prunes. false outputs the posterior mean alone (with restoring_beam_bins
+  // = 0 as well: the paper's output).
   bool keep_residual = true;
+  // The posterior mean is convolved with a Gaussian of this many bins, at most the IRF's own
+  // standard deviation, before the residual is added (residual_smoothing.hpp: the restoring
+  // beam); 0 outputs it as it is. 1 bin was chosen on the measured-IRF scenes of the
+  // evaluation (README): 0.7 and 1.5 bins scored lower there, and behind broad IRFs it moves
+  // the images by at most 0.007 SSIM.
+  double restoring_beam_bins = 1.0;
   // Bins whose gamma falls below threshold * max gamma leave the active set. Keeping the bins
   // whose prior standard deviation is under 1 % of the strongest bin's (1e-6) changed the
   // restored E behind gauss:500 by 0.13 % (relative L2) and no evaluated scene's SSIM by more
@@ -106,13 +114,24 @@ class SblDeconvolver {
   // the starting value otherwise). Writes the restored window into y.
   SblStatus run(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours = {}) const;
 
+  // The restoration of a window without a detectable echo (restore_cube's empty test): its
+  // posterior mean is zero, so with the residual kept it is the smoothed tau, else tau, both
+  // clipped at zero when the output is non-negative.
+  void restore_empty(const double* tau, double* y) const;
+
+  // The Gaussians' standard deviations the windows are rendered with, in bins (0: not used).
+  double residual_sigma_bins() const { return residual_sigma_; }
+  double beam_sigma_bins() const { return beam_sigma_; }
+
  private:
   // run() without the residual: y = the (clipped) posterior mean, or tau on a fallback.
   SblStatus posterior_mean(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours) const;
 
   const ConvolutionModel& model_;
   SblSettings s_;
+  double residual_sigma_ = 0, beam_sigma_ = 0;
   std::vector<double> residual_taps_;  // the residual's Gaussian (empty unless keep_residual)
+  std::vector<double> beam_taps_;      // the restoring beam (empty when its width is 0)
 };
 
 }  // namespace nlos

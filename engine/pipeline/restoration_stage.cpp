@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "deconv/residual_smoothing.hpp"
 
 namespace nlos {
 namespace fs = std::filesystem;
@@ -104,6 +105,9 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["coupling"] = s.sbl.coupling;
     settings["neighbourhood"] = s.sbl.neighbourhood;
     settings["keep_residual"] = s.sbl.keep_residual;
+    // The beam asked for, and the one applied (at most the IRF's standard deviation).
+    settings["restoring_beam_bins"] = s.sbl.restoring_beam_bins;
+    settings["restoring_beam_applied_bins"] = restoring_beam_bins(s.sbl.restoring_beam_bins, irf.fwhm_bins);
     settings["max_iterations"] = s.sbl.max_iterations;
     settings["tolerance"] = s.sbl.tolerance;
     settings["prune_threshold"] = s.sbl.prune_threshold;

@@ -41,21 +41,27 @@ constexpr std::size_t kSblScalars = 16;  // sbl_common.glsl: kScalars
 // The scan points within r grid steps (|dx| + |dy| <= r) of an inner one: SBL's shared profile.
 std::size_t profile_neighbours(int r) { return 2 * static_cast<std::size_t>(r) * (r + 1); }
 
-// sbl_finish's residual Gaussian in bins (0: the posterior mean alone) and the half-width of
-// its taps, by engine/deconv/residual_smoothing's rules.
+// sbl_finish's residual Gaussian and restoring beam in bins (0: not used), and the taps each
+// side of both together, by engine/deconv/residual_smoothing's rules.
 float sbl_residual_sigma(const RestorationSettings& s, const PreparedIrf& irf) {
   return s.sbl.keep_residual ? static_cast<float>(residual_smoothing_bins(irf.fwhm_bins)) : 0.0f;
 }
-std::size_t residual_half_width(float sigma) {
-  return static_cast<std::size_t>(residual_smoothing_half_width(sigma));
+float sbl_beam_sigma(const RestorationSettings& s, const PreparedIrf& irf) {
+  return static_cast<float>(restoring_beam_bins(s.sbl.restoring_beam_bins, irf.fwhm_bins));
+}
+std::size_t finish_half_widths(const RestorationSettings& s, const PreparedIrf& irf) {
+  std::size_t taps = 0;
+  for (float sigma : {sbl_residual_sigma(s, irf), sbl_beam_sigma(s, irf)})
+    if (sigma > 0) taps += static_cast<std::size_t>(residual_smoothing_half_width(sigma));
+  return taps;
 }
 
 // Upper bounds of the loop iterations one thread runs in sbl_init (with `neighbours` shared-
 // profile transients), sbl_posterior, sbl_shared, sbl_update and sbl_finish (its residual
-// Gaussian `residual_half_width` taps each side) for a window of t bins, band p and work groups
-// of wg threads (every loop counted, as lavapipe's limiter counts them).
+// Gaussian and restoring beam `half_widths` taps each side together) for a window of t bins,
+// band p and work groups of wg threads (every loop counted, as lavapipe's limiter counts them).
 std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::size_t neighbours,
-                            std::size_t residual_half_width) {
+                            std::size_t half_widths) {
   const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
   const std::size_t row_pairs = ((p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
   const std::size_t triangle = row_pairs * (p + 3);
@@ -65,7 +71,7 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::s
   const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1) + copy;
   const std::size_t init = (1 + neighbours) * per * (p + 2) + 2 * per * (neighbours + 2) + t + 8 * log_wg + neighbours;
   const std::size_t shared = 2 * t * (band + 2) + 2 * per;
-  const std::size_t finish = per * (p + 2) + per * (2 * residual_half_width + 2) + 2 * log_wg;
+  const std::size_t finish = per * (p + 2) + per * (2 * half_widths + 4) + 2 * log_wg;
   return std::max({init, posterior, shared, update, finish});
 }
 constexpr std::size_t kLavapipeLoopLimit = 65535;
@@ -78,11 +84,11 @@ bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::s
 // and a barrier switches between all of them, so one fibre (8 lanes on AVX2) is fastest
 // (1.7x against 32 on the 16 x 16 benchmark); it grows only where the loop budget needs it.
 std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band, std::size_t neighbours,
-                            std::size_t residual_half_width) {
+                            std::size_t half_widths) {
   if (d.type == "cpu") {
     std::uint32_t wg = std::max<std::uint32_t>(d.subgroup_size, 4);
     while (wg < 128 && is_lavapipe(d) &&
-           sbl_loop_budget(window, band, wg, neighbours, residual_half_width) > kLavapipeLoopLimit)
+           sbl_loop_budget(window, band, wg, neighbours, half_widths) > kLavapipeLoopLimit)
       wg *= 2;
     return std::min(wg, d.max_workgroup_invocations);
   }
@@ -150,7 +156,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   grid_nx_ = cube.nx;
   grid_ny_ = cube.ny;
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
-  const std::size_t half_width = residual_half_width(sbl_residual_sigma(s, irf));
+  const std::size_t half_width = finish_half_widths(s, irf);
   if (s.method == DeconvMethod::Sbl && is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
       const int p = std::min(irf.length() - 1, w.length - 1);
@@ -245,6 +251,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.grid_ny = static_cast<std::uint32_t>(grid_ny_);
       p.neighbourhood = static_cast<std::uint32_t>(settings_.sbl.neighbourhood);
       p.residual_sigma = sbl_residual_sigma(settings_, irf_);
+      p.beam_sigma = sbl_beam_sigma(settings_, irf_);
       const std::size_t neighbours = profile_neighbours(settings_.sbl.neighbourhood);
       for (std::size_t first = 0; first < pixels_; first += t.sbl_batch) {
         p.pixel_offset = static_cast<std::uint32_t>(first);

@@ -43,6 +43,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model)"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
+      {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default 1; 0 = as it is, the paper's output with --sbl-residual off)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
       {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
@@ -111,6 +112,7 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.sbl.coupling = *c;
   if (auto r = a.integer_at_least("sbl-neighbours", 0)) s.sbl.neighbourhood = *r;
   if (auto r = a.text("sbl-residual")) s.sbl.keep_residual = parse_residual_switch(*r);
+  if (auto b = a.number_at_least("sbl-beam", 0)) s.sbl.restoring_beam_bins = *b;
   if (auto i = a.integer_at_least("sbl-iterations", 1)) s.sbl.max_iterations = *i;
   if (auto t = a.number_above("sbl-tolerance", 0)) s.sbl.tolerance = *t;
   if (auto p = a.number_above("sbl-prune", 0)) {

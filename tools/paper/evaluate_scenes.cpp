@@ -7,7 +7,8 @@
 // transients closer and narrower than both RL's and Tikhonov's.
 //
 //   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-neighbours R]
-//                        [--sbl-residual on|off] [--sbl-prune P] [--sbl-update U]   (--help lists them)
+//                        [--sbl-residual on|off] [--sbl-prune P] [--sbl-beam BINS] [--sbl-update U]
+//                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
 #include <cstdio>
@@ -183,6 +184,7 @@ int main(int argc, char** argv) {
         {"sbl-neighbours", "R", "SBL shared-profile radius in grid steps (default 1)"},
         {"sbl-residual", "on|off", "add back the smoothed residual (default on)"},
         {"sbl-prune", "P", "SBL prune threshold, 0 < P < 1 (default 1e-4)"},
+        {"sbl-beam", "BINS", "SBL restoring beam in bins, at most the IRF's sigma (default 1; 0 = none)"},
         {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm)"},
     };
     const auto parsed = cli::Arguments::for_program(
@@ -205,6 +207,7 @@ int main(int argc, char** argv) {
       if (!(*p > 0 && *p < 1)) throw InputError("--sbl-prune expects a fraction between 0 and 1, got '" + *a.text("sbl-prune") + "'");
       sbl.prune_threshold = *p;
     }
+    if (auto b = a.number_at_least("sbl-beam", 0)) sbl.restoring_beam_bins = *b;
     if (auto u = a.text("sbl-update")) sbl.update = parse_sbl_update(*u);
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (first && first < cases.size()) cases.resize(first);
@@ -271,7 +274,7 @@ int main(int argc, char** argv) {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling
-        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", update " << sbl_update_name(sbl.update) << ".\n\n"
+        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ".\n\n"
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);
