@@ -233,7 +233,7 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_NE(table.find("SBL-LCT above LCT in SSIM and PSNR on 1 of 1 scenes"), std::string::npos) << table;
   std::ifstream js(dir + "/out/scenes.json");
   const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
+  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"truth_mean_fwhm_bins\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
 }
 

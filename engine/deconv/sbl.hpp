@@ -66,8 +66,8 @@ struct SblSettings {
   // The posterior mean is convolved with a Gaussian of this many bins, at most the IRF's own
   // standard deviation, before the residual is added (residual_smoothing.hpp: the restoring
   // beam); 0 outputs it as it is. 1 bin was chosen on the measured-IRF scenes of the
-  // evaluation (README): 0.7 and 1.5 bins scored lower there, and behind broad IRFs it moves
-  // the images by at most 0.007 SSIM.
+  // evaluation (README): 0.7 bins scored lower there, 1.5 alike with wider transients, and
+  // behind broad IRFs it moves the images by at most 0.007 SSIM.
   double restoring_beam_bins = 1.0;
   // Bins whose gamma falls below threshold * max gamma leave the active set. Keeping the bins
   // whose prior standard deviation is under 1 % of the strongest bin's (1e-6) changed the

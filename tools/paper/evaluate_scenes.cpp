@@ -100,6 +100,9 @@ struct SceneScore {
   // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
   // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
   double ideal_ssim = 0, ideal_psnr_db = 0;
+  // The truth's own mean FWHM over the same pixels and window: an extended surface returns
+  // over a run of bins, so a restoration far narrower than this is sharper than the truth.
+  double truth_fwhm = 0;
   double sbl_cpu_seconds_per_pixel = 0;
   bool image_verdict = false, transient_verdict = false;
   std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
@@ -150,6 +153,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   for (const auto& [name, r] : restored) score(name, r.cube);
   out.sbl_cpu_seconds_per_pixel = restored[0].second.seconds_per_pixel;
   const ImageMetrics ideal = image_metrics(max_over_depth(lct.run(sim.impulse)), &truth, n, n);
+  out.truth_fwhm =
+      summarise_transients(sim.impulse.counts, sim.impulse.counts, noisy.nt, bright, window.start, window.length).mean_fwhm;
   out.ideal_ssim = *ideal.ssim;
   out.ideal_psnr_db = *ideal.psnr_db;
 
@@ -214,7 +219,7 @@ int main(int argc, char** argv) {
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
     md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK | "
-          "mean FWHM SBL / RL / TK | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "mean FWHM SBL / RL / TK (truth) | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
@@ -232,7 +237,7 @@ int main(int argc, char** argv) {
       const TransientSummary &sbl = r.methods[1].transients, &rl = r.methods[2].transients, &tk = r.methods[3].transients;
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
          << " / " << fixed_digits(tk.mean_abs_shift, 2) << " | " << fixed_digits(sbl.mean_fwhm, 2) << " / " << fixed_digits(rl.mean_fwhm, 2) << " / "
-         << fixed_digits(tk.mean_fwhm, 2) << " | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
+         << fixed_digits(tk.mean_fwhm, 2) << " (" << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
@@ -256,6 +261,7 @@ int main(int argc, char** argv) {
       ideal["ssim"] = r.ideal_ssim;
       ideal["psnr_db"] = r.ideal_psnr_db;
       j["ideal-LCT"] = ideal;
+      j["truth_mean_fwhm_bins"] = r.truth_fwhm;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
       j["sbl_lct_beats_lct"] = r.image_verdict;
       j["sbl_closest_and_narrowest"] = r.transient_verdict;
