@@ -67,10 +67,8 @@ bool parse_residual_switch(const std::string& text) {
 
 SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings)
     : model_(model), s_(settings) {
-  if (s_.keep_residual) residual_sigma_ = residual_smoothing_bins(model_.irf_fwhm_bins());
-  beam_sigma_ = restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins());
-  residual_taps_ = residual_smoothing_taps(residual_sigma_);
-  beam_taps_ = residual_smoothing_taps(beam_sigma_);
+  if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
+  beam_taps_ = residual_smoothing_taps(restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins()));
 }
 
 SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* y,

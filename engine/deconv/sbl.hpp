@@ -115,21 +115,17 @@ class SblDeconvolver {
   SblStatus run(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours = {}) const;
 
   // The restoration of a window without a detectable echo (restore_cube's empty test): its
-  // posterior mean is zero, so with the residual kept it is the smoothed tau, else tau, both
-  // clipped at zero when the output is non-negative.
+  // posterior mean is zero, so with the residual kept it is the smoothed tau (clipped at zero
+  // when the output is non-negative), else tau clipped at zero, as every method leaves one.
   void restore_empty(const double* tau, double* y) const;
 
-  // The Gaussians' standard deviations the windows are rendered with, in bins (0: not used).
-  double residual_sigma_bins() const { return residual_sigma_; }
-  double beam_sigma_bins() const { return beam_sigma_; }
-
  private:
-  // run() without the residual: y = the (clipped) posterior mean, or tau on a fallback.
+  // run() before the rendering (beam and residual): y = the (clipped) posterior mean, or tau
+  // on a fallback.
   SblStatus posterior_mean(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours) const;
 
   const ConvolutionModel& model_;
   SblSettings s_;
-  double residual_sigma_ = 0, beam_sigma_ = 0;
   std::vector<double> residual_taps_;  // the residual's Gaussian (empty unless keep_residual)
   std::vector<double> beam_taps_;      // the restoring beam (empty when its width is 0)
 };
