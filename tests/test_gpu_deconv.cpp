@@ -10,6 +10,7 @@
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
 // (the default) and 2.
 #include <algorithm>
+#include <utility>
 
 #include "deconv/irf_model.hpp"
 #include "gpu_test_support.hpp"
@@ -30,6 +31,9 @@ struct Compared {
 
 // Peak amplitudes within 1e-2 relative on every pixel, those at the iteration cap included.
 constexpr double kAmplitudeTolerance = 1e-2;
+// The whole restored cube, relative L2, where SBL renders its windows (measured on the starved
+// M: 3e-6 - 6e-6).
+constexpr double kRenderedCubeTolerance = 1e-4;
 
 // Per-pixel comparison of two restorations of one cube, over their windows.
 // States must agree, with one exception: both runs reached the iteration cap and the last
@@ -97,6 +101,22 @@ class GpuRestore : public test::GpuTest {
     EXPECT_EQ(c.close_amplitude, c.pixels) << label;
     return cpu;
   }
+
+  // Where SBL's window is rendered (residual, restoring beam, empty windows: deconv/
+  // residual_smoothing.hpp): the same state and peak amplitude on every pixel and the whole
+  // cube within kRenderedCubeTolerance. Returns both restorations.
+  std::pair<RestorationResult, RestorationResult> expect_rendered_cube_matches_cpu(const SimulatedCapture& sim,
+                                                                                   const RestorationSettings& s,
+                                                                                   const std::string& label) {
+    RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+    EXPECT_EQ(c.same_state, c.pixels) << label;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
+    EXPECT_LE(relative_l2(g.cube.counts, ref), kRenderedCubeTolerance) << label;
+    return {std::move(cpu), std::move(g)};
+  }
 };
 
 TEST_F(GpuRestore, SblMatchesTheCpuPixelByPixelBehindABroadIrf) {  // 300 ps: a 19-bin FWHM
@@ -159,9 +179,8 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
 // The residual SBL adds back (deconv/residual_smoothing.hpp), on a photon-starved letter
 // behind the measured IRF where it holds most of the window's light: on and off, both
 // backends agree pixel by pixel and over the whole cube (relative L2 within
-// kResidualCubeTolerance), and on the device as on the CPU the residual restores the flux that
+// kRenderedCubeTolerance), and on the device as on the CPU the residual restores the flux that
 // the posterior mean alone leaves out.
-constexpr double kResidualCubeTolerance = 1e-4;
 
 TEST_F(GpuRestore, SblAddsBackTheSmoothedResidualLikeTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
@@ -176,13 +195,7 @@ TEST_F(GpuRestore, SblAddsBackTheSmoothedResidualLikeTheCpu) {
     s.method = DeconvMethod::Sbl;
     s.sbl.keep_residual = keep;
     s.sbl.max_iterations = 40;
-    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
-    const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
-    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
-    EXPECT_EQ(c.same_state, c.pixels) << label;
-    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
-    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
-    EXPECT_LE(relative_l2(g.cube.counts, ref), kResidualCubeTolerance) << label;
+    const auto [cpu, g] = expect_rendered_cube_matches_cpu(sim, s, label);
     for (float v : g.cube.counts) flux[keep] += v;
   }
   double measured = 0;  // the capture's counts above background
@@ -197,7 +210,7 @@ TEST_F(GpuRestore, SblAddsBackTheSmoothedResidualLikeTheCpu) {
 // pixel behind the measured IRF) that many windows hold no detectable echo and are rendered
 // from mu = 0 as their smoothed counts: with the beam off, at its default and asked wider
 // than the IRF (applied at the IRF's standard deviation), both backends agree pixel by pixel
-// and over the cube within kResidualCubeTolerance, and the empty windows are not left as
+// and over the cube within kRenderedCubeTolerance, and the empty windows are not left as
 // their raw counts.
 TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
@@ -211,14 +224,8 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
     s.method = DeconvMethod::Sbl;
     s.sbl.restoring_beam_bins = beam;
     s.sbl.max_iterations = 40;
-    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const auto [cpu, g] = expect_rendered_cube_matches_cpu(sim, s, label);
     ASSERT_GT(cpu.empty, static_cast<int>(cpu.pixels.size()) / 10) << "the scene must have empty windows";
-    const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
-    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
-    EXPECT_EQ(c.same_state, c.pixels) << label;
-    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
-    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
-    EXPECT_LE(relative_l2(g.cube.counts, ref), kResidualCubeTolerance) << label;
     int smoothed = 0;  // empty pixels whose restored window differs from their gated counts
     for (std::size_t p = 0; p < cpu.pixels.size(); ++p) {
       if (cpu.pixels[p].state != PixelState::Empty) continue;
