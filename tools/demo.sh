@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and reconstructs the bundled real capture (assets/data_s_u.mat: the letters
-# S and U at two depths) with LCT and f-k. Pictures land in out/demo/lct and out/demo/fk.
+# S and U at two depths) with LCT, f-k and SBL-LCT. Pictures land in out/demo/lct, out/demo/fk
+# and out/demo/sbl_lct.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
@@ -8,5 +9,7 @@ bash tools/build.sh
 for method in lct fk; do
   ./build/bin/nlos reconstruct assets/data_s_u.mat --method "$method" --out "out/demo/$method"
 done
+# SBL-LCT: every transient restored behind the bundled measured SPAD IRF, then LCT.
+./build/bin/nlos reconstruct assets/data_s_u.mat --deconv sbl --out out/demo/sbl_lct
 echo
-echo "Pictures: out/demo/lct/{front,top,side,depth}.png and out/demo/fk/{front,top,side,depth}.png"
+echo "Pictures: out/demo/{lct,fk,sbl_lct}/{front,top,side,depth}.png"
