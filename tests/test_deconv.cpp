@@ -254,13 +254,13 @@ TEST(ResidualSmoothing, LeavesAnExplainedWindowAloneAndSmoothsWhatIsNot) {
   y[25] = 2;
   model.forward(y.data(), tau.data());
   std::vector<double> out = y;
-  add_smoothed_residual(model, tau.data(), residual_smoothing_taps(2.0), true, out.data());
+  render_restored_window(model, tau.data(), {}, residual_smoothing_taps(2.0), true, out.data());
   for (int i = 0; i < t; ++i) EXPECT_NEAR(out[i], y[i], 1e-12) << "bin " << i;
   // Nothing explained: the output is tau smoothed by the Gaussian, renormalised at the edges.
   std::vector<double> impulse(t, 0.0), smoothed(t, 0.0);
   impulse[20] = 1;
   impulse[0] = 1;
-  add_smoothed_residual(model, impulse.data(), residual_smoothing_taps(2.0), true, smoothed.data());
+  render_restored_window(model, impulse.data(), {}, residual_smoothing_taps(2.0), true, smoothed.data());
   const std::vector<double> taps = residual_smoothing_taps(2.0);
   ASSERT_EQ(taps.size(), 13u);  // +-3 sigma
   double all = 0, edge = 0;
@@ -273,8 +273,8 @@ TEST(ResidualSmoothing, LeavesAnExplainedWindowAloneAndSmoothsWhatIsNot) {
   // A negative residual is clipped unless negative values are kept.
   std::vector<double> negative(t, 0.0), kept(t, 0.0), clipped(t, 0.0);
   negative[20] = -1;
-  add_smoothed_residual(model, negative.data(), residual_smoothing_taps(2.0), false, kept.data());
-  add_smoothed_residual(model, negative.data(), residual_smoothing_taps(2.0), true, clipped.data());
+  render_restored_window(model, negative.data(), {}, residual_smoothing_taps(2.0), false, kept.data());
+  render_restored_window(model, negative.data(), {}, residual_smoothing_taps(2.0), true, clipped.data());
   EXPECT_NEAR(kept[20], -1.0 / all, 1e-12);
   EXPECT_EQ(clipped[20], 0.0);
   EXPECT_EQ(residual_smoothing_bins(2.47), 2.0);

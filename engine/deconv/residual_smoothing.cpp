@@ -58,9 +58,4 @@ void render_restored_window(const ConvolutionModel& model, const double* tau, co
   }
 }
 
-void add_smoothed_residual(const ConvolutionModel& model, const double* tau, const std::vector<double>& taps,
-                           bool nonnegative, double* y) {
-  render_restored_window(model, tau, {}, taps, nonnegative, y);
-}
-
 }  // namespace nlos

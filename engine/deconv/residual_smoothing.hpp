@@ -46,8 +46,4 @@ std::vector<double> residual_smoothing_taps(double sigma_bins);
 void render_restored_window(const ConvolutionModel& model, const double* tau, const std::vector<double>& beam_taps,
                             const std::vector<double>& residual_taps, bool nonnegative, double* y);
 
-// y += smooth(tau - K y): render_restored_window without a beam.
-void add_smoothed_residual(const ConvolutionModel& model, const double* tau, const std::vector<double>& taps,
-                           bool nonnegative, double* y);
-
 }  // namespace nlos
