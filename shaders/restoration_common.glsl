@@ -1,7 +1,8 @@
 // Shared by the restoration kernels (mirrors engine/deconv/restoration.cpp). Per (window,
 // pixel) the status buffer holds kStatusWords words from pc.status_offset:
 //   0 state, 1 iterations, 2 active bins, 3 sigma^2 (float bits), 4 background (float bits),
-//   5 window counts (float bits), 6 sum of max(0, counts - background) (float bits), 7 unused.
+//   5 window counts (float bits), 6 sum of max(0, counts - background) (float bits), 7 1 when
+//   the window was empty alone and restored on its neighbourhood's echo (SBL).
 // The tau buffer holds the window's background-subtracted counts, pixel-major (T per pixel);
 // kernels that restore bin by bin dispatch one invocation per (pixel, bin).
 // lavapipe ends every shader invocation after 65535 loop iterations in total (all loops

@@ -5,7 +5,10 @@
 // background by empty_sigma Poisson standard deviations), SBL's noise variance (the expected
 // count where the photons are: photon_noise_variance in engine/deconv/restoration),
 // tau = counts - background into the tau buffer, and for an empty window its gated,
-// background-free counts straight into the restored cube.
+// background-free counts straight into the restored cube. Under SBL's shared profile
+// (pc.neighbourhood > 0) a window empty alone is tested again with its profile neighbours'
+// counts and backgrounds summed in (holds_echo and restore_cube's neighbourhood test);
+// status word 7 marks a window restored on that neighbourhood echo.
 #include "common.glsl"
 
 layout(std430, binding = 0) readonly buffer Cube { float cube[]; };
@@ -16,15 +19,39 @@ layout(std430, binding = 3) writeonly buffer Status { uint status[]; };
 #include "restoration_push.glsl"
 #include "restoration_common.glsl"
 
-void main() {
-  const uint pixel = flat_index();
-  if (pixel >= pc.pixel_count) return;
-  const uint base = pixel * pc.nt;
+float background_of(uint base) {
   float bg = 0.0;
   if (pc.bg_end > pc.bg_begin) {
     for (uint t = pc.bg_begin; t < pc.bg_end; ++t) bg += cube[base + t];
     bg /= float(pc.bg_end - pc.bg_begin);
   }
+  return bg;
+}
+
+bool holds_echo(float counts, float expected) {
+  return counts - expected > pc.empty_sigma * sqrt(expected + 1.0);
+}
+
+// The window's counts and expected background summed over the pixel's profile neighbours
+// (|dx| + |dy| <= pc.neighbourhood, as in sbl_init), added to the pixel's own.
+bool neighbourhood_holds_echo(uint pixel, float counts, float expected) {
+  const int r = int(pc.neighbourhood), px = int(pixel / pc.grid_ny), py = int(pixel % pc.grid_ny);
+  for (int qx = max(0, px - r); qx <= min(int(pc.grid_nx) - 1, px + r); ++qx)
+    for (int qy = max(0, py - r); qy <= min(int(pc.grid_ny) - 1, py + r); ++qy) {
+      const int steps = abs(qx - px) + abs(qy - py);
+      if (steps == 0 || steps > r) continue;
+      const uint base = uint(qx * int(pc.grid_ny) + qy) * pc.nt;
+      expected += background_of(base) * float(pc.window_bins);
+      for (uint t = 0u; t < pc.window_bins; ++t) counts += cube[base + pc.window_start + t];
+    }
+  return holds_echo(counts, expected);
+}
+
+void main() {
+  const uint pixel = flat_index();
+  if (pixel >= pc.pixel_count) return;
+  const uint base = pixel * pc.nt;
+  const float bg = background_of(base);
   float counts = 0.0, weighted = 0.0, positive = 0.0, running = 0.0;
   const uint w0 = base + pc.window_start, tau0 = pixel * pc.window_bins;
   const int n = int(pc.window_bins), h = int(pc.noise_half_width);
@@ -39,7 +66,12 @@ void main() {
     if (c != 0.0) weighted += c * running / float(hi - lo + 1);
   }
   const float expected = bg * float(pc.window_bins);
-  const bool empty = !(counts - expected > pc.empty_sigma * sqrt(expected + 1.0));
+  bool empty = !holds_echo(counts, expected);
+  bool from_neighbourhood = false;
+  if (empty && pc.neighbourhood > 0u && neighbourhood_holds_echo(pixel, counts, expected)) {
+    empty = false;
+    from_neighbourhood = true;
+  }
   if (empty)
     for (uint t = 0u; t < pc.window_bins; ++t) restored[w0 + t] = max(0.0, cube[w0 + t] - bg);
   const uint s = status_index(pixel);
@@ -50,5 +82,5 @@ void main() {
   status[s + 4u] = floatBitsToUint(bg);
   status[s + 5u] = floatBitsToUint(counts);
   status[s + 6u] = floatBitsToUint(positive);
-  status[s + 7u] = 0u;
+  status[s + 7u] = from_neighbourhood ? 1u : 0u;
 }

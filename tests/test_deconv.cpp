@@ -497,7 +497,9 @@ TEST(Restoration, PhotonNoiseVarianceIsTheExpectedCountWhereThePhotonsAre) {
 
 TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
   const PreparedIrf irf = prepare_irf(load_irf("gauss:64"), 16e-12);
-  TransientCube cube(2, 1, 400, 16e-12, 0.5);
+  // A row of three scan points: an echo, then background only twice. The middle one has the
+  // echo in its SBL neighbourhood (|dx| + |dy| <= 1), the last one does not.
+  TransientCube cube(3, 1, 400, 16e-12, 0.5);
   std::mt19937_64 rng(5);
   std::vector<double> y(400, 0.0), clean(400);
   y[250] = 3000;
@@ -507,6 +509,7 @@ TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
     std::poisson_distribution<long> with_echo(clean[t] + 2.0), background(2.0);
     cube.at(0, 0, t) = static_cast<float>(with_echo(rng));
     cube.at(1, 0, t) = static_cast<float>(background(rng));
+    cube.at(2, 0, t) = static_cast<float>(background(rng));
   }
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
@@ -515,10 +518,22 @@ TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
   ASSERT_EQ(r.windows.size(), 1u) << "one echo: one window";
   EXPECT_LE(r.windows[0].start, 240);
   EXPECT_GE(r.windows[0].start + r.windows[0].length, 260);
-  EXPECT_EQ(r.pixels[1].state, PixelState::Empty);
   EXPECT_NE(r.pixels[0].state, PixelState::Empty);
+  EXPECT_FALSE(r.pixels[0].echo_from_neighbourhood);
+  EXPECT_NE(r.pixels[1].state, PixelState::Empty) << "empty alone, but its neighbourhood holds the echo";
+  EXPECT_TRUE(r.pixels[1].echo_from_neighbourhood);
+  EXPECT_EQ(r.pixels[2].state, PixelState::Empty);
   EXPECT_NEAR(r.pixels[0].background, 2.0, 0.5);
   EXPECT_EQ(r.empty, 1);
+  EXPECT_EQ(r.echo_from_neighbourhood, 1);
+  // Every pixel alone (the paper's model), and Richardson-Lucy, which has no neighbourhood:
+  // both background pixels are empty.
+  RestorationSettings alone = s;
+  alone.sbl.neighbourhood = 0;
+  const RestorationResult by_pixel = restore_cube(cube, 0, irf, alone);
+  EXPECT_EQ(by_pixel.pixels[1].state, PixelState::Empty);
+  EXPECT_EQ(by_pixel.empty, 2);
+  EXPECT_EQ(by_pixel.echo_from_neighbourhood, 0);
   // Outside the window the restored cube is zero; the echo is back at bin 250.
   EXPECT_EQ(r.cube.at(0, 0, r.windows[0].start - 1), 0.0f);
   int peak = 0;
@@ -530,22 +545,23 @@ TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
   const TemporalWindow& w = r.windows[0];
   const std::vector<double> g = residual_smoothing_taps(residual_smoothing_bins(irf.fwhm_bins));
   const int half = static_cast<int>(g.size() / 2);
-  const double bg = r.pixels[1].background;
+  const double bg = r.pixels[2].background;
   double worst = 0;
   for (int i = 0; i < w.length; ++i) {
     double sum = 0, weight = 0;
     for (int j = std::max(0, i - half); j <= std::min(w.length - 1, i + half); ++j) {
-      sum += g[j - i + half] * (cube.at(1, 0, w.start + j) - bg);
+      sum += g[j - i + half] * (cube.at(2, 0, w.start + j) - bg);
       weight += g[j - i + half];
     }
-    worst = std::max(worst, std::abs(r.cube.at(1, 0, w.start + i) - std::max(0.0, sum / weight)));
+    worst = std::max(worst, std::abs(r.cube.at(2, 0, w.start + i) - std::max(0.0, sum / weight)));
   }
   EXPECT_LT(worst, 1e-4);
   RestorationSettings rl;
   rl.method = DeconvMethod::RichardsonLucy;
   const RestorationResult by_rl = restore_cube(cube, 0, irf, rl);
+  EXPECT_EQ(by_rl.empty, 2);
   for (int i = 0; i < w.length; ++i)
-    ASSERT_NEAR(by_rl.cube.at(1, 0, w.start + i), std::max(0.0, cube.at(1, 0, w.start + i) - bg), 1e-4) << i;
+    ASSERT_NEAR(by_rl.cube.at(2, 0, w.start + i), std::max(0.0, cube.at(2, 0, w.start + i) - bg), 1e-4) << i;
   // An explicit window is used as given and checked.
   s.windows = {TemporalWindow{100, 200}};
   EXPECT_EQ(restore_cube(cube, 0, irf, s).windows[0].start, 100);
@@ -561,7 +577,7 @@ TEST(Restoration, GatesMeasuresBackgroundAndSkipsEmptyPixels) {
 TEST(Restoration, SplitsEchoGroupsSeparatedByAQuietGapIntoWindows) {
   const PreparedIrf irf = prepare_irf(load_irf("gauss:64"), 16e-12);
   constexpr int kBins = 1600;
-  TransientCube cube(4, 1, kBins, 16e-12, 0.5);
+  TransientCube cube(5, 1, kBins, 16e-12, 0.5);
   std::mt19937_64 rng(9);
   const ConvolutionModel full(irf, kBins);
   auto fill = [&](int x, std::vector<std::pair<int, double>> spikes) {
@@ -577,6 +593,7 @@ TEST(Restoration, SplitsEchoGroupsSeparatedByAQuietGapIntoWindows) {
   fill(1, {{300, 3000}});
   fill(2, {{1300, 1000}});
   fill(3, {});
+  fill(4, {});
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
   const RestorationResult r = restore_cube(cube, 0, irf, s);
@@ -601,7 +618,8 @@ TEST(Restoration, SplitsEchoGroupsSeparatedByAQuietGapIntoWindows) {
   for (int t = gap_begin; t < gap_end; ++t) ASSERT_EQ(r.cube.at(0, 0, t), 0.0f) << t;
   EXPECT_NE(r.pixels[1].state, PixelState::Empty);
   EXPECT_NE(r.pixels[2].state, PixelState::Empty);
-  EXPECT_EQ(r.pixels[3].state, PixelState::Empty);
+  EXPECT_TRUE(r.pixels[3].echo_from_neighbourhood) << "the far echo is in its neighbourhood";
+  EXPECT_EQ(r.pixels[4].state, PixelState::Empty);
   EXPECT_NEAR(r.pixels[0].background, 1.0, 0.3);
 }
 

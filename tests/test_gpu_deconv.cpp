@@ -216,7 +216,7 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
   sim_settings.scan.n = 10;
-  sim_settings.photons = 1e3;
+  sim_settings.photons = 3e2;  // a few photons per pixel: windows empty alone, some with their neighbours too
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
   for (double beam : {0.0, 1.0, 5.0}) {
     const std::string label = "beam " + std::to_string(beam);
@@ -226,6 +226,11 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
     s.sbl.max_iterations = 40;
     const auto [cpu, g] = expect_rendered_cube_matches_cpu(sim, s, label);
     ASSERT_GT(cpu.empty, static_cast<int>(cpu.pixels.size()) / 10) << "the scene must have empty windows";
+    ASSERT_GT(cpu.echo_from_neighbourhood, static_cast<int>(cpu.pixels.size()) / 10)
+        << "and windows restored on their neighbourhood's echo";
+    EXPECT_EQ(g.echo_from_neighbourhood, cpu.echo_from_neighbourhood) << label;
+    for (std::size_t p = 0; p < cpu.pixels.size(); ++p)
+      EXPECT_EQ(g.pixels[p].echo_from_neighbourhood, cpu.pixels[p].echo_from_neighbourhood) << label << " pixel " << p;
     int smoothed = 0;  // empty pixels whose restored window differs from their gated counts
     for (std::size_t p = 0; p < cpu.pixels.size(); ++p) {
       if (cpu.pixels[p].state != PixelState::Empty) continue;

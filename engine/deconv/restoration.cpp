@@ -172,8 +172,12 @@ void add_window_status(PixelRestoration& st, PixelState state, int iterations, i
   if (rank(state) > rank(st.state)) st.state = state;
 }
 
+bool holds_echo(double counts, double expected, double sigmas) {
+  return counts - expected > sigmas * std::sqrt(expected + 1.0);
+}
+
 void summarise_restoration(RestorationResult& r, double seconds, double workers) {
-  r.empty = r.converged = r.not_converged = r.fallback = r.restored = 0;
+  r.empty = r.converged = r.not_converged = r.fallback = r.restored = r.echo_from_neighbourhood = 0;
   double iters = 0, active = 0, bg_sum = 0;
   int deconvolved = 0;
   for (const PixelRestoration& st : r.pixels) {
@@ -186,6 +190,7 @@ void summarise_restoration(RestorationResult& r, double seconds, double workers)
       case PixelState::Restored: ++r.restored; break;
     }
     ++deconvolved;
+    r.echo_from_neighbourhood += st.echo_from_neighbourhood ? 1 : 0;
     iters += st.iterations;
     active += st.active_bins;
   }
@@ -239,36 +244,58 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     deconvolvers.emplace_back(models.back(), s.sbl);
   }
 
-  // Every pixel's background once: a pixel's own windows and its neighbours' shared profiles
-  // all read it.
-  std::vector<double> backgrounds(cube.pixel_count(), 0.0);
-  if (have_background)
-    parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t p = begin; p < end; ++p) {
-        const float* in = cube.counts.data() + p * cube.nt;
-        double bg = 0;
-        for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
-        backgrounds[p] = bg / (bg_end - bg_begin);
-      }
-    });
-  // The background-free windows of the scan points within `radius` grid steps of pixel p
-  // (|dx| + |dy| <= radius: 4 neighbours at radius 1), stored in `store`, for SBL's shared
-  // sparsity profile (SblSettings::neighbourhood). The diagonal ones were left out because
-  // they widened the shared support and scored lower (README).
+  // The scan points within `radius` grid steps of pixel p (|dx| + |dy| <= radius: 4
+  // neighbours at radius 1), for SBL's shared sparsity profile (SblSettings::neighbourhood).
+  // The diagonal ones were left out because they widened the shared support and scored lower
+  // (README).
   const int radius = s.method == DeconvMethod::Sbl ? s.sbl.neighbourhood : 0;
-  auto neighbour_windows = [&](std::size_t p, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
-    SharedProfile shared;
-    store.clear();
+  auto for_each_neighbour = [&](std::size_t p, auto&& visit) {
     const int px = static_cast<int>(p / cube.ny), py = static_cast<int>(p % cube.ny);
     for (int qx = std::max(0, px - radius); qx <= std::min(cube.nx - 1, px + radius); ++qx)
       for (int qy = std::max(0, py - radius); qy <= std::min(cube.ny - 1, py + radius); ++qy) {
         const int steps = std::abs(qx - px) + std::abs(qy - py);
-        if (steps == 0 || steps > radius) continue;
-        const float* in = cube.transient(qx, qy);
-        const double bg = backgrounds[static_cast<std::size_t>(qx) * cube.ny + qy];
-        std::vector<double>& v = store.emplace_back(w.length);
-        for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - bg;
+        if (steps != 0 && steps <= radius) visit(static_cast<std::size_t>(qx) * cube.ny + qy);
       }
+  };
+
+  // Every pixel's background and window counts once: a pixel's own windows, its neighbours'
+  // shared profiles and their empty tests all read them.
+  std::vector<double> backgrounds(cube.pixel_count(), 0.0);
+  std::vector<double> window_counts(cube.pixel_count() * r.windows.size(), 0.0);  // pixel-major
+  parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      const float* in = cube.counts.data() + p * cube.nt;
+      if (have_background) {
+        double bg = 0;
+        for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
+        backgrounds[p] = bg / (bg_end - bg_begin);
+      }
+      for (std::size_t k = 0; k < r.windows.size(); ++k) {
+        double c = 0;
+        for (int t = 0; t < r.windows[k].length; ++t) c += in[r.windows[k].start + t];
+        window_counts[p * r.windows.size() + k] = c;
+      }
+    }
+  });
+  // Window k of pixel p is empty alone; does its neighbourhood hold an echo?
+  auto neighbourhood_holds_echo = [&](std::size_t p, std::size_t k) {
+    const double length = r.windows[k].length;
+    double counts = window_counts[p * r.windows.size() + k], expected = backgrounds[p] * length;
+    for_each_neighbour(p, [&](std::size_t q) {
+      counts += window_counts[q * r.windows.size() + k];
+      expected += backgrounds[q] * length;
+    });
+    return holds_echo(counts, expected, s.empty_sigma);
+  };
+  // The background-free windows of pixel p's neighbours, stored in `store`.
+  auto neighbour_windows = [&](std::size_t p, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
+    SharedProfile shared;
+    store.clear();
+    for_each_neighbour(p, [&](std::size_t q) {
+      const float* in = cube.counts.data() + q * cube.nt;
+      std::vector<double>& v = store.emplace_back(w.length);
+      for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - backgrounds[q];
+    });
     for (const std::vector<double>& v : store) {
       shared.transients.push_back(v.data());
       shared.weights.push_back(1.0);
@@ -294,14 +321,16 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         tau.resize(w.length);
         raw.resize(w.length);
         y.resize(w.length);
-        double counts = 0;
         for (int t = 0; t < w.length; ++t) {
           raw[t] = in[w.start + t];
           tau[t] = raw[t] - bg;
-          counts += raw[t];
         }
-        const double expected = bg * w.length;
-        const bool empty = !(counts - expected > s.empty_sigma * std::sqrt(expected + 1.0));
+        const double counts = window_counts[p * r.windows.size() + k];
+        bool empty = !holds_echo(counts, bg * w.length, s.empty_sigma);
+        if (empty && radius > 0 && neighbourhood_holds_echo(p, k)) {
+          empty = false;
+          st.echo_from_neighbourhood = true;
+        }
         if (empty || s.method == DeconvMethod::None) {
           if (!empty && st.state == PixelState::Empty) st.state = PixelState::Restored;
           if (s.method == DeconvMethod::Sbl) {

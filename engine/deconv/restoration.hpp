@@ -11,7 +11,11 @@
 // first window (or after the last window when there is no room before the first).
 // Empty: a pixel's window whose counts are not above the background by `empty_sigma`
 // Poisson standard deviations is not deconvolved; like every window it is gated and has
-// its background removed. A pixel is empty when all its windows are.
+// its background removed. A pixel is empty when all its windows are. Under SBL with a
+// shared profile the test sums the pixel's window with its profile neighbours' (the same
+// scan points whose evidence the prior shares): a photon-starved pixel whose own few counts
+// cannot show an echo, but whose neighbourhood does, is restored with the neighbours'
+// support instead of being left as noise.
 // The restored cube is zero outside the windows; inside it holds the restored transients
 // (restored windows) or max(0, counts - background) (empty windows).
 #pragma once
@@ -61,6 +65,7 @@ struct PixelRestoration {
   int active_bins = 0;
   float sigma2 = 0;
   float background = 0;  // counts per bin
+  bool echo_from_neighbourhood = false;  // a window too dim alone, restored on its neighbourhood's echo
 };
 
 struct RestorationResult {
@@ -70,6 +75,7 @@ struct RestorationResult {
   TemporalWindow span() const;          // first window's start to last window's end
   std::vector<PixelRestoration> pixels;  // indexed like the cube's pixels
   int empty = 0, converged = 0, not_converged = 0, fallback = 0, restored = 0;
+  int echo_from_neighbourhood = 0;  // restored pixels with a window empty alone (SBL's shared profile)
   double seconds = 0;
   double seconds_per_pixel = 0;  // over the pixels actually deconvolved (CPU-seconds on the CPU path)
   double mean_iterations = 0, mean_active_bins = 0;
@@ -96,6 +102,10 @@ BackgroundBins background_bins(const std::vector<TemporalWindow>& windows, int f
 // per-pixel statuses; used by the CPU path and the GPU twin alike. `workers`: the parallel
 // workers the seconds were spent on (per-pixel time is seconds x workers / pixels).
 void summarise_restoration(RestorationResult& r, double seconds, double workers);
+
+// The empty test: a window's `counts` stand `sigmas` Poisson standard deviations above the
+// `expected` background counts (for a neighbourhood: both summed over its pixels).
+bool holds_echo(double counts, double expected, double sigmas);
 
 // The rule that folds one window's outcome into its pixel's status (see PixelRestoration).
 void add_window_status(PixelRestoration& pixel, PixelState window_state, int iterations, int active_bins, float sigma2,

@@ -120,6 +120,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   Json px = Json::object();
   px["total"] = static_cast<long>(r.pixels.size());
   px["skipped_empty"] = r.empty;
+  px["echo_from_neighbourhood"] = r.echo_from_neighbourhood;  // empty alone, restored on SBL's neighbourhood
   px["converged"] = r.converged;
   px["not_converged"] = r.not_converged;
   px["fallback"] = r.fallback;

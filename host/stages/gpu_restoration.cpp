@@ -74,6 +74,12 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::s
   const std::size_t finish = per * (p + 2) + per * (2 * half_widths + 4) + 2 * log_wg;
   return std::max({init, posterior, shared, update, finish});
 }
+// restore_facts's loop iterations for a window of t bins with a background range of
+// `background` bins: the pixel's background, window and running sums, and the background and
+// window of each of SBL's `neighbours` when it tests the neighbourhood of a window empty alone.
+std::size_t facts_loop_budget(std::size_t t, std::size_t background, std::size_t neighbours) {
+  return (1 + neighbours) * (background + t) + 3 * t;
+}
 constexpr std::size_t kLavapipeLoopLimit = 65535;
 bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::string::npos; }
 
@@ -161,10 +167,17 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     for (const TemporalWindow& w : windows_) {
       const int p = std::min(irf.length() - 1, w.length - 1);
       const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width);
+      const std::size_t background = background_.valid ? background_.end - background_.begin : 0;
       if (sbl_loop_budget(w.length, p, wg, neighbours, half_width) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
+        return false;
+      }
+      if (facts_loop_budget(w.length, background, neighbours) > kLavapipeLoopLimit) {
+        if (why_not)
+          *why_not = "SBL's empty test over " + std::to_string(neighbours) + " neighbours with a " +
+                     std::to_string(background) + "-bin background range exceeds lavapipe's 65535 loop iterations per invocation";
         return false;
       }
     }
@@ -228,6 +241,11 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.param = static_cast<float>(t.filter_length);
     p.noise_half_width = static_cast<std::uint32_t>(smoothing_half_width(irf_));
     p.band_in_shared = shared_band_ ? 1 : 0;
+    // restore_facts tests a window empty alone again on SBL's profile neighbourhood.
+    p.grid_nx = static_cast<std::uint32_t>(grid_nx_);
+    p.grid_ny = static_cast<std::uint32_t>(grid_ny_);
+    p.neighbourhood =
+        settings_.method == DeconvMethod::Sbl ? static_cast<std::uint32_t>(settings_.sbl.neighbourhood) : 0;
     const KernelBindings& facts = rec.hold(std::make_unique<KernelBindings>(
         ctx_, facts_, std::vector<BufferRange>{{&cube}, {&restored}, {&t.tau}, {&status_}}));
     rec.dispatch_items(facts_, facts, p, pixels_);
@@ -247,9 +265,6 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor);
-      p.grid_nx = static_cast<std::uint32_t>(grid_nx_);
-      p.grid_ny = static_cast<std::uint32_t>(grid_ny_);
-      p.neighbourhood = static_cast<std::uint32_t>(settings_.sbl.neighbourhood);
       p.residual_sigma = sbl_residual_sigma(settings_, irf_);
       p.beam_sigma = sbl_beam_sigma(settings_, irf_);
       const std::size_t neighbours = profile_neighbours(settings_.sbl.neighbourhood);
@@ -323,6 +338,7 @@ RestorationResult GpuRestoration::collect(double seconds) const {
       const int iterations = sbl ? static_cast<int>(w[1]) : state == PixelState::Empty ? 0 : rl_iterations;
       add_window_status(st, state, iterations, sbl ? static_cast<int>(w[2]) : 0, sbl ? as_float(w[3]) : 0.0f,
                         as_float(w[5]), strongest);
+      if (w[7] != 0) st.echo_from_neighbourhood = true;
     }
   }
   summarise_restoration(r, seconds, 1.0);
