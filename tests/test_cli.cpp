@@ -140,7 +140,8 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_EQ(read_npy(dir + "/dec/restored.npy").shape, (std::vector<std::size_t>{16, 16, 256}));
   std::ifstream rep(dir + "/dec/report.json");
   const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"converged\"", "\"cpu_seconds_per_pixel\"", "\"coupling\""})
+  for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"echo_from_neighbourhood\"", "\"converged\"",
+                          "\"cpu_seconds_per_pixel\"", "\"coupling\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
@@ -173,6 +174,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
   EXPECT_NE(report_alone.find("\"prune_threshold\": 1e-06"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report_alone;
+  EXPECT_NE(report_alone.find("\"echo_from_neighbourhood\": 0,"), std::string::npos) << "no neighbourhood alone";
   for (const char* prune : {"1", "0", "-1e-4", "often"}) {
     const auto bad_prune = run_nlos({"deconv", capture, "--sbl-prune", prune, "--out", dir + "/dec_bad"});
     EXPECT_EQ(bad_prune.exit_code, 2) << prune;

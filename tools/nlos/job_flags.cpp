@@ -41,7 +41,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
       {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
-      {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model)"},
+      {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default 1; 0 = as it is, the paper's output with --sbl-residual off)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
@@ -49,7 +49,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
       {"rl-iterations", "N", "Richardson-Lucy iterations (default 50)"},
       {"tikhonov-lambda", "L", "Tikhonov/Wiener regularisation, relative to |H(0)|^2 = 1 (default 0.01)"},
-      {"empty-sigma", "K", "pixels whose window counts exceed background by less than K sigma are left alone (default 3)"},
+      {"empty-sigma", "K", "pixels whose window counts exceed background by less than K sigma are left alone (default 3; under SBL unless their neighbourhood's do)"},
       {"allow-negative", "", "keep negative values of SBL and Tikhonov (default: clip at 0)"},
   };
 }

@@ -218,8 +218,8 @@ int main(int argc, char** argv) {
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
-    md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK | "
-          "mean FWHM SBL / RL / TK (truth) | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
+          "mean FWHM SBL / RL / TK (raw, truth) | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
@@ -234,10 +234,12 @@ int main(int argc, char** argv) {
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       for (const MethodScore& m : r.methods) md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
-      const TransientSummary &sbl = r.methods[1].transients, &rl = r.methods[2].transients, &tk = r.methods[3].transients;
+      const TransientSummary &raw = r.methods[0].transients, &sbl = r.methods[1].transients, &rl = r.methods[2].transients,
+                             &tk = r.methods[3].transients;
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
-         << " / " << fixed_digits(tk.mean_abs_shift, 2) << " | " << fixed_digits(sbl.mean_fwhm, 2) << " / " << fixed_digits(rl.mean_fwhm, 2) << " / "
-         << fixed_digits(tk.mean_fwhm, 2) << " (" << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
+         << " / " << fixed_digits(tk.mean_abs_shift, 2) << " (" << fixed_digits(raw.mean_abs_shift, 2) << ") | " << fixed_digits(sbl.mean_fwhm, 2)
+         << " / " << fixed_digits(rl.mean_fwhm, 2) << " / " << fixed_digits(tk.mean_fwhm, 2) << " (" << fixed_digits(raw.mean_fwhm, 2) << ", "
+         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
@@ -275,7 +277,8 @@ int main(int argc, char** argv) {
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
        << " scenes; SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
        << cases.size() << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
-          "restoration would score. Transient columns: the LCT column's transients are the raw capture's.\n";
+          "restoration would score. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
+          "simulation's transients before the IRF and the noise.\n";
     {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
