@@ -17,6 +17,53 @@ namespace {
 constexpr int kMarginBins = 8;
 constexpr int kMinBackgroundBins = 16;
 
+// Visits the scan points within `radius` grid steps of pixel p (|dx| + |dy| <= radius, p
+// itself left out: 4 neighbours at radius 1), SBL's shared-profile neighbourhood
+// (SblSettings::neighbourhood). The diagonal ones were left out because they widened the
+// shared support and scored lower (README).
+template <class Visit>
+void for_each_neighbour(const TransientCube& cube, int radius, std::size_t p, Visit&& visit) {
+  const int px = static_cast<int>(p / cube.ny), py = static_cast<int>(p % cube.ny);
+  for (int qx = std::max(0, px - radius); qx <= std::min(cube.nx - 1, px + radius); ++qx)
+    for (int qy = std::max(0, py - radius); qy <= std::min(cube.ny - 1, py + radius); ++qy) {
+      const int steps = std::abs(qx - px) + std::abs(qy - py);
+      if (steps != 0 && steps <= radius) visit(static_cast<std::size_t>(qx) * cube.ny + qy);
+    }
+}
+
+// Every pixel's background (counts per bin; 0 without background bins) and its counts in
+// each window, measured once: a pixel's own windows, its neighbours' shared profiles and
+// their empty tests all read them.
+struct PixelFacts {
+  std::vector<double> background;
+  std::vector<double> window_counts;  // pixel-major: pixel p's window k at p * windows + k
+  std::size_t windows = 0;
+  double counts(std::size_t p, std::size_t k) const { return window_counts[p * windows + k]; }
+};
+
+PixelFacts measure_pixels(const TransientCube& cube, const std::vector<TemporalWindow>& windows, const BackgroundBins& bg) {
+  PixelFacts f;
+  f.windows = windows.size();
+  f.background.assign(cube.pixel_count(), 0.0);
+  f.window_counts.assign(cube.pixel_count() * windows.size(), 0.0);
+  parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      const float* in = cube.counts.data() + p * cube.nt;
+      if (bg.valid) {
+        double sum = 0;
+        for (int t = bg.begin; t < bg.end; ++t) sum += in[t];
+        f.background[p] = sum / (bg.end - bg.begin);
+      }
+      for (std::size_t k = 0; k < windows.size(); ++k) {
+        double c = 0;
+        for (int t = 0; t < windows[k].length; ++t) c += in[windows[k].start + t];
+        f.window_counts[p * windows.size() + k] = c;
+      }
+    }
+  });
+  return f;
+}
+
 }  // namespace
 
 DeconvMethod parse_deconv_method(const std::string& n) {
@@ -228,9 +275,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
                         " is shorter than the IRF (" + std::to_string(irf.length()) + " bins)");
 
   const BackgroundBins bgb = background_bins(r.windows, first_valid_bin, cube.nt);
-  const int bg_begin = bgb.begin, bg_end = bgb.end;
-  const bool have_background = bgb.valid;
-  if (!have_background) r.notes.push_back("no room outside the windows to measure background: taken as 0");
+  if (!bgb.valid) r.notes.push_back("no room outside the windows to measure background: taken as 0");
 
   r.cube = TransientCube(cube.nx, cube.ny, cube.nt, cube.bin_width_s, cube.wall_half_width_m);
   r.cube.confocal = cube.confocal;
@@ -244,46 +289,15 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     deconvolvers.emplace_back(models.back(), s.sbl);
   }
 
-  // The scan points within `radius` grid steps of pixel p (|dx| + |dy| <= radius: 4
-  // neighbours at radius 1), for SBL's shared sparsity profile (SblSettings::neighbourhood).
-  // The diagonal ones were left out because they widened the shared support and scored lower
-  // (README).
+  const PixelFacts facts = measure_pixels(cube, r.windows, bgb);
   const int radius = s.method == DeconvMethod::Sbl ? s.sbl.neighbourhood : 0;
-  auto for_each_neighbour = [&](std::size_t p, auto&& visit) {
-    const int px = static_cast<int>(p / cube.ny), py = static_cast<int>(p % cube.ny);
-    for (int qx = std::max(0, px - radius); qx <= std::min(cube.nx - 1, px + radius); ++qx)
-      for (int qy = std::max(0, py - radius); qy <= std::min(cube.ny - 1, py + radius); ++qy) {
-        const int steps = std::abs(qx - px) + std::abs(qy - py);
-        if (steps != 0 && steps <= radius) visit(static_cast<std::size_t>(qx) * cube.ny + qy);
-      }
-  };
-
-  // Every pixel's background and window counts once: a pixel's own windows, its neighbours'
-  // shared profiles and their empty tests all read them.
-  std::vector<double> backgrounds(cube.pixel_count(), 0.0);
-  std::vector<double> window_counts(cube.pixel_count() * r.windows.size(), 0.0);  // pixel-major
-  parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t p = begin; p < end; ++p) {
-      const float* in = cube.counts.data() + p * cube.nt;
-      if (have_background) {
-        double bg = 0;
-        for (int t = bg_begin; t < bg_end; ++t) bg += in[t];
-        backgrounds[p] = bg / (bg_end - bg_begin);
-      }
-      for (std::size_t k = 0; k < r.windows.size(); ++k) {
-        double c = 0;
-        for (int t = 0; t < r.windows[k].length; ++t) c += in[r.windows[k].start + t];
-        window_counts[p * r.windows.size() + k] = c;
-      }
-    }
-  });
   // Window k of pixel p is empty alone; does its neighbourhood hold an echo?
   auto neighbourhood_holds_echo = [&](std::size_t p, std::size_t k) {
     const double length = r.windows[k].length;
-    double counts = window_counts[p * r.windows.size() + k], expected = backgrounds[p] * length;
-    for_each_neighbour(p, [&](std::size_t q) {
-      counts += window_counts[q * r.windows.size() + k];
-      expected += backgrounds[q] * length;
+    double counts = facts.counts(p, k), expected = facts.background[p] * length;
+    for_each_neighbour(cube, radius, p, [&](std::size_t q) {
+      counts += facts.counts(q, k);
+      expected += facts.background[q] * length;
     });
     return holds_echo(counts, expected, s.empty_sigma);
   };
@@ -291,10 +305,10 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
   auto neighbour_windows = [&](std::size_t p, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
     SharedProfile shared;
     store.clear();
-    for_each_neighbour(p, [&](std::size_t q) {
+    for_each_neighbour(cube, radius, p, [&](std::size_t q) {
       const float* in = cube.counts.data() + q * cube.nt;
       std::vector<double>& v = store.emplace_back(w.length);
-      for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - backgrounds[q];
+      for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - facts.background[q];
     });
     for (const std::vector<double>& v : store) {
       shared.transients.push_back(v.data());
@@ -313,7 +327,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
       const float* in = cube.counts.data() + p * cube.nt;
       float* out = r.cube.counts.data() + p * cube.nt;
       PixelRestoration& st = r.pixels[p];
-      const double bg = backgrounds[p];
+      const double bg = facts.background[p];
       st.background = static_cast<float>(bg);
       double strongest_counts = -1;
       for (std::size_t k = 0; k < r.windows.size(); ++k) {
@@ -325,7 +339,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
           raw[t] = in[w.start + t];
           tau[t] = raw[t] - bg;
         }
-        const double counts = window_counts[p * r.windows.size() + k];
+        const double counts = facts.counts(p, k);
         bool empty = !holds_echo(counts, bg * w.length, s.empty_sigma);
         if (empty && radius > 0 && neighbourhood_holds_echo(p, k)) {
           empty = false;
