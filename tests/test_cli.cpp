@@ -237,6 +237,15 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"truth_mean_fwhm_bins\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
+  // The verdict's two halves are counted in the summary as the JSON states them.
+  const bool closest = json.find("\"sbl_closest\": true") != std::string::npos;
+  const bool narrowest = json.find("\"sbl_narrowest\": true") != std::string::npos;
+  EXPECT_NE(json.find(closest ? "\"sbl_closest\": true" : "\"sbl_closest\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find(narrowest ? "\"sbl_narrowest\": true" : "\"sbl_narrowest\": false"), std::string::npos) << json;
+  const std::string split = "(closest on " + std::to_string(closest ? 1 : 0) + ", narrowest on " + std::to_string(narrowest ? 1 : 0) + ")";
+  EXPECT_NE(table.find(split), std::string::npos) << table;
+  // The transient cells carry the raw capture's figures, and the FWHM cell the truth's, in brackets.
+  EXPECT_NE(table.find("(raw, truth)"), std::string::npos) << table;
 }
 
 TEST(Cli, EvaluateScenesRejectsABadScenesFile) {

@@ -105,6 +105,7 @@ struct SceneScore {
   double truth_fwhm = 0;
   double sbl_cpu_seconds_per_pixel = 0;
   bool image_verdict = false, transient_verdict = false;
+  bool closest = false, narrowest = false;  // the transient verdict's two halves
   std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
 };
 
@@ -160,8 +161,9 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
 
   const MethodScore &lct_score = out.methods[0], &sbl = out.methods[1], &rl = out.methods[2], &tk = out.methods[3];
   out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
-  out.transient_verdict = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift) &&
-                          sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
+  out.closest = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift);
+  out.narrowest = sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
+  out.transient_verdict = out.closest && out.narrowest;
   return out;
 }
 
@@ -223,7 +225,7 @@ int main(int argc, char** argv) {
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
-    int image_wins = 0, transient_wins = 0;
+    int image_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
@@ -231,6 +233,8 @@ int main(int argc, char** argv) {
       const SceneScore r = evaluate(c, sbl);
       image_wins += r.image_verdict;
       transient_wins += r.transient_verdict;
+      closest_wins += r.closest;
+      narrowest_wins += r.narrowest;
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       for (const MethodScore& m : r.methods) md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
@@ -266,6 +270,8 @@ int main(int argc, char** argv) {
       j["truth_mean_fwhm_bins"] = r.truth_fwhm;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
       j["sbl_lct_beats_lct"] = r.image_verdict;
+      j["sbl_closest"] = r.closest;
+      j["sbl_narrowest"] = r.narrowest;
       j["sbl_closest_and_narrowest"] = r.transient_verdict;
       results.push_back(j);
       const char* labels[] = {"truth", "LCT", "SBL-LCT"};
@@ -276,7 +282,7 @@ int main(int argc, char** argv) {
     }
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
        << " scenes; SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
-       << cases.size() << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
+       << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins << "). ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     {
