@@ -246,6 +246,37 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
   }
 }
 
+// restore_facts walks the neighbourhood of a window empty alone, reading each neighbour's
+// background range and window. lavapipe ends a shader invocation silently after 65535 loop
+// iterations, so there a neighbourhood and background range too large for that are refused
+// before anything runs and the restoration runs on the CPU, saying why; a device without the
+// limit runs it and must match the CPU.
+TEST_F(GpuRestore, AnEmptyTestTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  sim_settings.scan.n = 6;
+  sim_settings.scan.nt = 2048;
+  sim_settings.photons = 2e4;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:L,depth=2.5,size=0.5"), sim_settings);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.neighbourhood = 5;  // 60 neighbours: (1 + 60) x (background + window) > 65535
+  s.sbl.max_iterations = 20;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  ASSERT_GT(cpu.windows[0].start, 900) << "a long background range before the echo";
+  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  const std::string report = gpu().report().dump();
+  if (gpu().context().info().name.find("llvmpipe") != std::string::npos) {
+    EXPECT_NE(report.find("empty test over 60 neighbours"), std::string::npos) << report;
+    EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
+  } else {
+    EXPECT_EQ(report.find("deconvolution_on_cpu"), std::string::npos) << report;
+    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+    EXPECT_EQ(c.same_state, c.pixels);
+    EXPECT_EQ(c.close_amplitude, c.pixels);
+  }
+}
+
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {
   const SimulatedCapture sim = letter_capture("gauss:500", 12, 5);
   for (DeconvMethod m : {DeconvMethod::RichardsonLucy, DeconvMethod::Tikhonov}) {

@@ -17,7 +17,8 @@
 // cannot show an echo, but whose neighbourhood does, is restored with the neighbours'
 // support instead of being left as noise.
 // The restored cube is zero outside the windows; inside it holds the restored transients
-// (restored windows) or max(0, counts - background) (empty windows).
+// (restored windows) or max(0, counts - background) (empty windows; SBL with its residual
+// smooths those at the IRF's width, SblDeconvolver::restore_empty).
 #pragma once
 
 #include <cstdint>
