@@ -1,14 +1,6 @@
-// Restoring a whole cube: temporal gating, per-pixel background, then the chosen
-// deconvolution of every pixel that has an echo, in parallel.
+// Restoring a whole cube: temporal gating (deconv/temporal_gating.hpp), per-pixel
+// background, then the chosen deconvolution of every pixel that has an echo, in parallel.
 //
-// Gating: windows of bins around the cube's echo energy, chosen from the temporal profile
-// unless given. The paper deconvolves one 256-bin window around the dominant return; we do
-// the same whenever the echoes fit such a window. When they span more (surfaces at very
-// different depths) and the profile falls quiet between them for longer than the IRF, each
-// echo group gets a window of its own, so the empty bins between them cost nothing. Every
-// window's start leaves room for the IRF's rise and its end for the IRF's tail.
-// Background: per pixel, the mean of the bins between the trimmed direct return and the
-// first window (or after the last window when there is no room before the first).
 // Empty: a pixel's window whose counts are not above the background by `empty_sigma`
 // Poisson standard deviations is not deconvolved; like every window it is gated and has
 // its background removed. A pixel is empty when all its windows are. Under SBL with a
@@ -30,20 +22,13 @@
 #include "deconv/baselines.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/sbl.hpp"
+#include "deconv/temporal_gating.hpp"
 
 namespace nlos {
 
 enum class DeconvMethod { None, Sbl, RichardsonLucy, Tikhonov };
 DeconvMethod parse_deconv_method(const std::string& name);  // throws InputError
 const char* deconv_method_name(DeconvMethod m);
-
-struct TemporalWindow {
-  int start = 0;
-  int length = 0;
-};
-TemporalWindow parse_window(const std::string& start_colon_length);  // "START:LEN", throws InputError
-// "START:LEN[,START:LEN...]", throws InputError.
-std::vector<TemporalWindow> parse_windows(const std::string& list);
 
 struct RestorationSettings {
   DeconvMethod method = DeconvMethod::None;  // None: gating and background removal only
@@ -90,15 +75,6 @@ using PixelProgressFn = std::function<void(std::size_t done, std::size_t total)>
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& settings, const PixelProgressFn& progress = nullptr);
 
-// Where each pixel's background is measured: between the trimmed direct return and the first
-// window, or after the last window when there is no room before it; `valid` is false when
-// neither leaves kMinBackgroundBins (the background is then taken as 0).
-struct BackgroundBins {
-  int begin = 0, end = 0;
-  bool valid = false;
-};
-BackgroundBins background_bins(const std::vector<TemporalWindow>& windows, int first_valid_bin, int nt);
-
 // The whole-cube summary (counts per state, means, time per deconvolved pixel) from the
 // per-pixel statuses; used by the CPU path and the GPU twin alike. `workers`: the parallel
 // workers the seconds were spent on (per-pixel time is seconds x workers / pixels).
@@ -122,9 +98,5 @@ void add_window_status(PixelRestoration& pixel, PixelState window_state, int ite
 // background's own variance (`background`, counts per bin); 1 for a window without counts.
 double photon_noise_variance(const double* counts, int length, int half_width, double background);
 int smoothing_half_width(const PreparedIrf& irf);
-
-// The windows restore_cube would choose (exposed for reporting and tests); checks given ones.
-std::vector<TemporalWindow> choose_windows(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
-                                           const RestorationSettings& settings, std::string* chosen_by = nullptr);
 
 }  // namespace nlos

@@ -151,7 +151,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   irf_ = irf;
   nt_ = cube.nt;
   pixels_ = cube.pixel_count();
-  windows_ = choose_windows(cube, first_valid_bin, irf, s, &chosen_by_);
+  windows_ = choose_windows(cube, first_valid_bin, irf, s.windows, s.default_window_bins, &chosen_by_);
   notes_.clear();
   for (const TemporalWindow& w : windows_)
     if (w.length < irf.length())
