@@ -189,11 +189,16 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(bad.err.find("sbl-neighbours"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir + "/dec_bad/restored.npy"));
 
-  for (const char* deconv : {"none", "sbl", "rl", "tikhonov"}) {
+  for (const std::string deconv : {"none", "sbl", "rl", "tikhonov"}) {
     const auto r = run_nlos({"reconstruct", capture, "--deconv", deconv, "--irf", dir + "/t_irf.csv", "--diffuse",
-                             "--out", dir + "/rec_" + deconv, "--quiet"});
+                             "--out", dir + "/rec_" + deconv});
     ASSERT_EQ(r.exit_code, 0) << deconv << ": " << r.err;
+    // The restoration's one-line summary, with SBL's convergence counts; none without a restoration.
+    const std::string said = r.out + r.err;
+    EXPECT_EQ(said.find(deconv + ": window") != std::string::npos, deconv != "none") << said;
+    EXPECT_EQ(said.find(" converged, ") != std::string::npos, deconv == "sbl") << said;
   }
+  EXPECT_NE(dec.out.find(" pixels restored ("), std::string::npos) << "nlos deconv prints the same summary: " << dec.out;
   const std::string json = dir + "/metrics.json";
   const auto m = run_nlos({"metrics", "--truth", dir + "/t_albedo.npy", "--volume", "lct=" + dir + "/rec_none/volume.npy",
                            "--volume", "sbl=" + dir + "/rec_sbl/volume.npy", "--truth-cube", dir + "/t_impulse.npy",

@@ -202,6 +202,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
   ReconstructionOutputs out =
       backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
                           job.method == Method::Lct, lct_settings, wanted, times);
+  if (restoration) say(std::string(deconv_method_name(job.deconv.settings.method)) + ": " + restoration_summary(restoration->result));
   if (kept.count() != full.nz) {
     out.volume = crop_slices(out.volume, kept);
     if (out.projections) shift_slices(*out.projections, kept.first);

@@ -137,4 +137,19 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   return j;
 }
 
+std::string restoration_summary(const RestorationResult& r) {
+  std::ostringstream s;
+  s << (r.windows.size() > 1 ? "windows, bins" : "window, bins");
+  for (const TemporalWindow& w : r.windows) s << " " << w.start << "-" << w.start + w.length - 1;
+  s << "; " << r.pixels.size() - r.empty << " pixels restored";
+  if (r.converged + r.not_converged + r.fallback > 0) {  // an iterative method with a stopping rule (SBL)
+    s << " (" << r.converged << " converged, " << r.not_converged << " at the iteration cap, " << r.fallback << " fallbacks";
+    if (r.echo_from_neighbourhood > 0)
+      s << "; " << r.echo_from_neighbourhood << " of them too dim alone, restored on their neighbourhood's echo";
+    s << ")";
+  }
+  s << ", " << r.empty << " empty; " << r.seconds << " s";
+  return s.str();
+}
+
 }  // namespace nlos

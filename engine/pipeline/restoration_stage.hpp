@@ -35,6 +35,10 @@ PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const Deconvolu
 RestorationRequest make_restoration_request(int first_valid_bin, const PreparedIrf& irf,
                                             const DeconvolutionOptions& options, const MessageFn& progress);
 
+// One line for people: the windows, how many pixels were restored (converged, at the cap,
+// fallbacks, restored on their neighbourhood's echo), how many were empty, and the time.
+std::string restoration_summary(const RestorationResult& r);
+
 // IRF preparation and restoration on `backend`; the outcome holds the restored cube.
 RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bin, const DeconvolutionOptions& options,
                                    const MessageFn& progress, ReconstructionBackend& backend, StageTimes* times);

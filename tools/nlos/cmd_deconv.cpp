@@ -74,14 +74,7 @@ int run_deconv(const std::vector<std::string>& args) {
   job.backend = backend.get();
   const DeconvolutionJobResult r = run_deconvolution_job(job, pixels, progress);
   if (progress) {
-    const RestorationResult& res = r.outcome.result;
-    std::cout << (res.windows.size() > 1 ? "windows, bins" : "window, bins");
-    for (const TemporalWindow& w : res.windows) std::cout << " " << w.start << "-" << w.start + w.length - 1;
-    std::cout << "; " << res.pixels.size() - res.empty << " pixels restored (" << res.converged << " converged, "
-              << res.not_converged << " at the iteration cap, " << res.fallback << " fallbacks";
-    if (res.echo_from_neighbourhood > 0)
-      std::cout << "; " << res.echo_from_neighbourhood << " of them too dim alone, restored on their neighbourhood's echo";
-    std::cout << "), " << res.empty << " empty; " << res.seconds << " s\n";
+    std::cout << restoration_summary(r.outcome.result) << "\n";
     for (const auto& f : r.files) std::cout << "wrote " << f << "\n";
   }
   return 0;
