@@ -104,8 +104,9 @@ struct SceneScore {
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
   double sbl_cpu_seconds_per_pixel = 0;
-  bool image_verdict = false, transient_verdict = false;
+  bool image_verdict = false;
   bool closest = false, narrowest = false;  // the transient verdict's two halves
+  bool transient_verdict() const { return closest && narrowest; }
   std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
 };
 
@@ -163,7 +164,6 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
   out.closest = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift);
   out.narrowest = sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
-  out.transient_verdict = out.closest && out.narrowest;
   return out;
 }
 
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       const SceneScore r = evaluate(c, sbl);
       image_wins += r.image_verdict;
-      transient_wins += r.transient_verdict;
+      transient_wins += r.transient_verdict();
       closest_wins += r.closest;
       narrowest_wins += r.narrowest;
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
          << " / " << fixed_digits(tk.mean_abs_shift, 2) << " (" << fixed_digits(raw.mean_abs_shift, 2) << ") | " << fixed_digits(sbl.mean_fwhm, 2)
          << " / " << fixed_digits(rl.mean_fwhm, 2) << " / " << fixed_digits(tk.mean_fwhm, 2) << " (" << fixed_digits(raw.mean_fwhm, 2) << ", "
-         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict ? "yes" : "**no**") << " |\n";
+         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict() ? "yes" : "**no**") << " |\n";
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
@@ -272,7 +272,7 @@ int main(int argc, char** argv) {
       j["sbl_lct_beats_lct"] = r.image_verdict;
       j["sbl_closest"] = r.closest;
       j["sbl_narrowest"] = r.narrowest;
-      j["sbl_closest_and_narrowest"] = r.transient_verdict;
+      j["sbl_closest_and_narrowest"] = r.transient_verdict();
       results.push_back(j);
       const char* labels[] = {"truth", "LCT", "SBL-LCT"};
       for (int k = 0; k < 3; ++k) {
