@@ -249,6 +249,14 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_NE(json.find(narrowest ? "\"sbl_narrowest\": true" : "\"sbl_narrowest\": false"), std::string::npos) << json;
   const std::string split = "(closest on " + std::to_string(closest ? 1 : 0) + ", narrowest on " + std::to_string(narrowest ? 1 : 0) + ")";
   EXPECT_NE(table.find(split), std::string::npos) << table;
+  // So are the two views beside the verdict: widths nearest the truth's, shapes most like it.
+  for (const auto& [key, phrase] : {std::pair{"sbl_width_nearest_truth", "(mean |FWHM - the truth's| per pixel) on "},
+                                    std::pair{"sbl_shape_nearest_truth", "(mean 1-D SSIM) on "}}) {
+    const bool won = json.find("\"" + std::string(key) + "\": true") != std::string::npos;
+    EXPECT_NE(json.find("\"" + std::string(key) + (won ? "\": true" : "\": false")), std::string::npos) << key;
+    EXPECT_NE(table.find(phrase + std::to_string(won ? 1 : 0)), std::string::npos) << table;
+  }
+  EXPECT_NE(json.find("\"mean_abs_fwhm_error_bins\""), std::string::npos);
   // The transient cells carry the raw capture's figures, and the FWHM cell the truth's, in brackets.
   EXPECT_NE(table.find("(raw, truth)"), std::string::npos) << table;
 }

@@ -92,5 +92,20 @@ TEST(Metrics, MeanOverTheBrightestPixelsByHand) {
   EXPECT_EQ(brightest_pixels(truth, nt, 10).size(), 4u) << "k beyond the pixel count keeps every pixel";
 }
 
+TEST(Metrics, WidthErrorCountsNarrowerAndWiderThanTheTruthAlike) {
+  // Pixel 0: the truth is a 5-bin run (FWHM 5), the trace one spike (FWHM 1): 4 bins too
+  // narrow. Pixel 1: the truth one spike, the trace a 3-bin run: 2 bins too wide. The mean
+  // error is 3 bins, while the mean FWHMs (2 against the truth's 3) differ by only 1.
+  const std::size_t nt = 12;
+  std::vector<double> truth(2 * nt, 0.0), cube(2 * nt, 0.0);
+  for (std::size_t t = 4; t < 9; ++t) truth[0 * nt + t] = 1;
+  cube[0 * nt + 6] = 1;
+  truth[1 * nt + 6] = 1;
+  for (std::size_t t = 5; t < 8; ++t) cube[1 * nt + t] = 1;
+  const TransientSummary s = summarise_transients(cube, truth, nt, std::vector<std::size_t>{0, 1}, 0, static_cast<int>(nt));
+  EXPECT_NEAR(s.mean_fwhm, 2.0, 1e-12);
+  EXPECT_NEAR(s.mean_abs_fwhm_error, 3.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace nlos

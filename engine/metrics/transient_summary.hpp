@@ -33,6 +33,10 @@ struct TransientSummary {
   std::size_t pixels = 0;
   double mean_abs_shift = 0;  // bins
   double mean_fwhm = 0;       // bins
+  // |FWHM - the truth's FWHM| per pixel, averaged (bins). A return from an extended surface
+  // is a run of bins, so a restoration can be narrower than the truth: this counts that as
+  // an error where mean_fwhm counts it as a gain.
+  double mean_abs_fwhm_error = 0;
   double mean_ssim = 0;
 };
 
@@ -49,6 +53,7 @@ TransientSummary summarise_transients(const std::vector<T>& cube, const std::vec
     const TransientMetrics m = transient_metrics(trace, &gt);
     s.mean_abs_shift += std::abs(*m.shift);
     s.mean_fwhm += m.fwhm;
+    s.mean_abs_fwhm_error += std::abs(m.fwhm - transient_metrics(gt, nullptr).fwhm);
     s.mean_ssim += *m.ssim;
     ++s.pixels;
   }
@@ -56,6 +61,7 @@ TransientSummary summarise_transients(const std::vector<T>& cube, const std::vec
     const double k = static_cast<double>(s.pixels);
     s.mean_abs_shift /= k;
     s.mean_fwhm /= k;
+    s.mean_abs_fwhm_error /= k;
     s.mean_ssim /= k;
   }
   return s;

@@ -107,6 +107,10 @@ struct SceneScore {
   bool image_verdict = false;
   bool closest = false, narrowest = false;  // the transient verdict's two halves
   bool transient_verdict() const { return closest && narrowest; }
+  // Two views of the transients beside the verdict: SBL's widths nearest the truth's (per
+  // pixel, where "narrowest" rewards a restoration sharper than the truth), and SBL's shapes
+  // most like the truth's (1-D SSIM).
+  bool width_nearest_truth = false, shape_nearest_truth = false;
   std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
 };
 
@@ -164,6 +168,9 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
   out.closest = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift);
   out.narrowest = sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
+  out.width_nearest_truth = sbl.transients.mean_abs_fwhm_error <
+                            std::min(rl.transients.mean_abs_fwhm_error, tk.transients.mean_abs_fwhm_error);
+  out.shape_nearest_truth = sbl.transients.mean_ssim > std::max(rl.transients.mean_ssim, tk.transients.mean_ssim);
   return out;
 }
 
@@ -221,11 +228,12 @@ int main(int argc, char** argv) {
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
     md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
-          "mean FWHM SBL / RL / TK (raw, truth) | SBL closest and narrowest |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "mean FWHM SBL / RL / TK (raw, truth) | SBL closest and narrowest | FWHM error SBL / RL / TK | transient SSIM SBL / RL / TK (raw) |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
-    int image_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0;
+    int image_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
@@ -235,6 +243,8 @@ int main(int argc, char** argv) {
       transient_wins += r.transient_verdict();
       closest_wins += r.closest;
       narrowest_wins += r.narrowest;
+      width_wins += r.width_nearest_truth;
+      shape_wins += r.shape_nearest_truth;
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       for (const MethodScore& m : r.methods) md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
@@ -243,7 +253,10 @@ int main(int argc, char** argv) {
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
          << " / " << fixed_digits(tk.mean_abs_shift, 2) << " (" << fixed_digits(raw.mean_abs_shift, 2) << ") | " << fixed_digits(sbl.mean_fwhm, 2)
          << " / " << fixed_digits(rl.mean_fwhm, 2) << " / " << fixed_digits(tk.mean_fwhm, 2) << " (" << fixed_digits(raw.mean_fwhm, 2) << ", "
-         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict() ? "yes" : "**no**") << " |\n";
+         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict() ? "yes" : "**no**") << " | "
+         << fixed_digits(sbl.mean_abs_fwhm_error, 2) << " / " << fixed_digits(rl.mean_abs_fwhm_error, 2) << " / "
+         << fixed_digits(tk.mean_abs_fwhm_error, 2) << " | " << fixed_digits(sbl.mean_ssim, 3) << " / " << fixed_digits(rl.mean_ssim, 3)
+         << " / " << fixed_digits(tk.mean_ssim, 3) << " (" << fixed_digits(raw.mean_ssim, 3) << ") |\n";
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
@@ -260,6 +273,7 @@ int main(int argc, char** argv) {
         jm["psnr_db"] = m.psnr_db;
         jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
         jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
+        jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
         jm["mean_transient_ssim"] = m.transients.mean_ssim;
         j[m.name] = jm;
       }
@@ -273,6 +287,8 @@ int main(int argc, char** argv) {
       j["sbl_closest"] = r.closest;
       j["sbl_narrowest"] = r.narrowest;
       j["sbl_closest_and_narrowest"] = r.transient_verdict();
+      j["sbl_width_nearest_truth"] = r.width_nearest_truth;
+      j["sbl_shape_nearest_truth"] = r.shape_nearest_truth;
       results.push_back(j);
       const char* labels[] = {"truth", "LCT", "SBL-LCT"};
       for (int k = 0; k < 3; ++k) {
@@ -282,7 +298,9 @@ int main(int argc, char** argv) {
     }
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
        << " scenes; SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
-       << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins << "). ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
+       << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins
+       << "); SBL's widths nearest the truth's (mean |FWHM - the truth's| per pixel) on " << width_wins
+       << ", its shapes most like the truth's (mean 1-D SSIM) on " << shape_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     {
