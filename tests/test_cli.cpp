@@ -214,6 +214,8 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(m.out.find("mean over the 8 brightest truth pixels"), std::string::npos) << m.out;
   EXPECT_NE(metrics.find("\"brightest_mean\""), std::string::npos);
   EXPECT_NE(metrics.find("\"mean_abs_shift_bins\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"mean_abs_fwhm_error_bins\""), std::string::npos);
+  EXPECT_NE(m.out.find("|FWHM err|"), std::string::npos) << m.out;
 }
 
 // The scene evaluation (tools/paper/evaluate_scenes.cpp) on a scene file of one broad-IRF

@@ -198,19 +198,22 @@ int run_metrics(const std::vector<std::string>& args) {
       if (brightest) {
         const TransientSummary m = summarise_transients(cube.values, truth->values, nt, brightest_truth_pixels, t0, len);
         char line[160];
-        std::snprintf(line, sizeof line, "%-16s %7zu %10.2f %8.2f %7.4f", name.c_str(), m.pixels, m.mean_abs_shift, m.mean_fwhm, m.mean_ssim);
+        std::snprintf(line, sizeof line, "%-16s %7zu %10.2f %8.2f %11.2f %7.4f", name.c_str(), m.pixels, m.mean_abs_shift, m.mean_fwhm,
+                      m.mean_abs_fwhm_error, m.mean_ssim);
         mean_lines.push_back(line);
         Json j = Json::object();
         j["pixels"] = static_cast<long>(m.pixels);
         j["mean_abs_shift_bins"] = m.mean_abs_shift;
         j["mean_fwhm_bins"] = m.mean_fwhm;
+        j["mean_abs_fwhm_error_bins"] = m.mean_abs_fwhm_error;
         j["mean_ssim"] = m.mean_ssim;
         means[name] = j;
       }
     }
     report["transients"] = transients;
     if (brightest) {
-      std::printf("\nmean over the %d brightest truth pixels:\n%-16s %7s %10s %8s %7s\n", *brightest, "cube", "pixels", "|shift|", "FWHM", "SSIM");
+      std::printf("\nmean over the %d brightest truth pixels:\n%-16s %7s %10s %8s %11s %7s\n", *brightest, "cube", "pixels", "|shift|", "FWHM",
+                  "|FWHM err|", "SSIM");
       for (const std::string& l : mean_lines) std::printf("%s\n", l.c_str());
       report["brightest_mean"] = means;
     }
