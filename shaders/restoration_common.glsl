@@ -12,3 +12,26 @@ const uint kEmpty = 0u, kConverged = 1u, kNotConverged = 2u, kFallback = 3u, kRe
 const uint kStatusWords = 8u;
 
 uint status_index(uint pixel) { return pc.status_offset + pixel * kStatusWords; }
+
+// SBL's shared-profile neighbourhood of a pixel, in the order of engine/deconv/restoration.cpp's
+// for_each_neighbour: the scan points within pc.neighbourhood grid steps (|dx| + |dy| <= r),
+// the pixel itself left out. One step of the walk: from q = ivec2(-1) to the first neighbour,
+// from a neighbour to the next, and to ivec2(-1) after the last. Its loop visits each point of
+// the (2r + 1)^2 box once over the whole walk, which lavapipe's loop budget counts.
+ivec2 next_profile_neighbour(uint pixel, ivec2 q) {
+  const int r = int(pc.neighbourhood);
+  if (r <= 0) return ivec2(-1);
+  const ivec2 p = ivec2(int(pixel / pc.grid_ny), int(pixel % pc.grid_ny));
+  const ivec2 lo = max(ivec2(0), p - r), hi = min(ivec2(int(pc.grid_nx), int(pc.grid_ny)) - 1, p + r);
+  if (q.x < 0) q = ivec2(lo.x, lo.y - 1);
+  for (;;) {
+    if (++q.y > hi.y) {
+      q.y = lo.y;
+      if (++q.x > hi.x) return ivec2(-1);
+    }
+    const int steps = abs(q.x - p.x) + abs(q.y - p.y);
+    if (steps != 0 && steps <= r) return q;
+  }
+}
+
+uint grid_pixel(ivec2 q) { return uint(q.x) * pc.grid_ny + uint(q.y); }

@@ -33,17 +33,13 @@ bool holds_echo(float counts, float expected) {
 }
 
 // The window's counts and expected background summed over the pixel's profile neighbours
-// (|dx| + |dy| <= pc.neighbourhood, as in sbl_init), added to the pixel's own.
+// (next_profile_neighbour), added to the pixel's own.
 bool neighbourhood_holds_echo(uint pixel, float counts, float expected) {
-  const int r = int(pc.neighbourhood), px = int(pixel / pc.grid_ny), py = int(pixel % pc.grid_ny);
-  for (int qx = max(0, px - r); qx <= min(int(pc.grid_nx) - 1, px + r); ++qx)
-    for (int qy = max(0, py - r); qy <= min(int(pc.grid_ny) - 1, py + r); ++qy) {
-      const int steps = abs(qx - px) + abs(qy - py);
-      if (steps == 0 || steps > r) continue;
-      const uint base = uint(qx * int(pc.grid_ny) + qy) * pc.nt;
-      expected += background_of(base) * float(pc.window_bins);
-      for (uint t = 0u; t < pc.window_bins; ++t) counts += cube[base + pc.window_start + t];
-    }
+  for (ivec2 q = next_profile_neighbour(pixel, ivec2(-1)); q.x >= 0; q = next_profile_neighbour(pixel, q)) {
+    const uint base = grid_pixel(q) * pc.nt;
+    expected += background_of(base) * float(pc.window_bins);
+    for (uint t = 0u; t < pc.window_bins; ++t) counts += cube[base + pc.window_start + t];
+  }
   return holds_echo(counts, expected);
 }
 

@@ -54,24 +54,20 @@ void main() {
     for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * TAU(uint(i + k - o));
     KT(ui) = acc;
   }
-  // The scan points within pc.neighbourhood grid steps (|dx| + |dy|), in the order of
-  // restore_cube: their K^T tau, scaled like this pixel's.
-  const int r = int(pc.neighbourhood), px = int(pixel / pc.grid_ny), py = int(pixel % pc.grid_ny);
+  // The profile neighbours (next_profile_neighbour, in restore_cube's order): their K^T tau,
+  // scaled like this pixel's.
   uint neighbours = 0u;
-  for (int qx = max(0, px - r); qx <= min(int(pc.grid_nx) - 1, px + r); ++qx)
-    for (int qy = max(0, py - r); qy <= min(int(pc.grid_ny) - 1, py + r); ++qy) {
-      const int steps = abs(qx - px) + abs(qy - py);
-      if (steps == 0 || steps > r) continue;
-      const uint q = uint(qx) * pc.grid_ny + uint(qy);
-      for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
-        const int i = int(ui);
-        float acc = 0.0;
-        const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
-        for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * tau_in[q * T + uint(i + k - o)];
-        NB_KT(neighbours, ui) = acc / scale;
-      }
-      ++neighbours;
+  for (ivec2 q = next_profile_neighbour(pixel, ivec2(-1)); q.x >= 0; q = next_profile_neighbour(pixel, q)) {
+    const uint nb = grid_pixel(q) * T;
+    for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
+      const int i = int(ui);
+      float acc = 0.0;
+      const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
+      for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * tau_in[nb + uint(i + k - o)];
+      NB_KT(neighbours, ui) = acc / scale;
     }
+    ++neighbours;
+  }
   if (tid == 0u) SCALAR(kNeighbours) = float(neighbours);
   sync();
   // Matched-filter start on the shared profile: bins whose weighted mean K^T tau is positive,
