@@ -12,6 +12,7 @@ set(NLOS_SHADERS
   fk_stolt
   fk_unpad
   restore_facts
+  restore_neighbourhood
   sbl_init
   sbl_posterior
   sbl_shared

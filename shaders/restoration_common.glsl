@@ -13,6 +13,12 @@ const uint kStatusWords = 8u;
 
 uint status_index(uint pixel) { return pc.status_offset + pixel * kStatusWords; }
 
+// The empty test (engine/deconv/restoration.cpp's holds_echo): a window's counts above its
+// expected background by more than pc.empty_sigma Poisson standard deviations.
+bool holds_echo(float counts, float expected) {
+  return counts - expected > pc.empty_sigma * sqrt(expected + 1.0);
+}
+
 // SBL's shared-profile neighbourhood of a pixel, in the order of engine/deconv/restoration.cpp's
 // for_each_neighbour: the scan points within pc.neighbourhood grid steps (|dx| + |dy| <= r),
 // the pixel itself left out. One step of the walk: from q = ivec2(-1) to the first neighbour,

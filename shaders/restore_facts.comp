@@ -5,10 +5,8 @@
 // background by empty_sigma Poisson standard deviations), SBL's noise variance (the expected
 // count where the photons are: photon_noise_variance in engine/deconv/restoration),
 // tau = counts - background into the tau buffer, and for an empty window its gated,
-// background-free counts straight into the restored cube. Under SBL's shared profile
-// (pc.neighbourhood > 0) a window empty alone is tested again with its profile neighbours'
-// counts and backgrounds summed in (holds_echo and restore_cube's neighbourhood test);
-// status word 7 marks a window restored on that neighbourhood echo.
+// background-free counts straight into the restored cube (SBL's sbl_finish overwrites them
+// if restore_neighbourhood.comp then finds an echo in the window's neighbourhood).
 #include "common.glsl"
 
 layout(std430, binding = 0) readonly buffer Cube { float cube[]; };
@@ -26,21 +24,6 @@ float background_of(uint base) {
     bg /= float(pc.bg_end - pc.bg_begin);
   }
   return bg;
-}
-
-bool holds_echo(float counts, float expected) {
-  return counts - expected > pc.empty_sigma * sqrt(expected + 1.0);
-}
-
-// The window's counts and expected background summed over the pixel's profile neighbours
-// (next_profile_neighbour), added to the pixel's own.
-bool neighbourhood_holds_echo(uint pixel, float counts, float expected) {
-  for (ivec2 q = next_profile_neighbour(pixel, ivec2(-1)); q.x >= 0; q = next_profile_neighbour(pixel, q)) {
-    const uint base = grid_pixel(q) * pc.nt;
-    expected += background_of(base) * float(pc.window_bins);
-    for (uint t = 0u; t < pc.window_bins; ++t) counts += cube[base + pc.window_start + t];
-  }
-  return holds_echo(counts, expected);
 }
 
 void main() {
@@ -62,12 +45,7 @@ void main() {
     if (c != 0.0) weighted += c * running / float(hi - lo + 1);
   }
   const float expected = bg * float(pc.window_bins);
-  bool empty = !holds_echo(counts, expected);
-  bool from_neighbourhood = false;
-  if (empty && pc.neighbourhood > 0u && neighbourhood_holds_echo(pixel, counts, expected)) {
-    empty = false;
-    from_neighbourhood = true;
-  }
+  const bool empty = !holds_echo(counts, expected);
   if (empty)
     for (uint t = 0u; t < pc.window_bins; ++t) restored[w0 + t] = max(0.0, cube[w0 + t] - bg);
   const uint s = status_index(pixel);
@@ -78,5 +56,5 @@ void main() {
   status[s + 4u] = floatBitsToUint(bg);
   status[s + 5u] = floatBitsToUint(counts);
   status[s + 6u] = floatBitsToUint(positive);
-  status[s + 7u] = from_neighbourhood ? 1u : 0u;
+  status[s + 7u] = 0u;  // restore_neighbourhood may set it
 }

@@ -9,6 +9,7 @@
 #include "lct_wiener_spv.h"
 #include "rl_deconvolve_spv.h"
 #include "restore_facts_spv.h"
+#include "restore_neighbourhood_spv.h"
 #include "sbl_finish_spv.h"
 #include "sbl_init_spv.h"
 #include "sbl_posterior_spv.h"
@@ -29,6 +30,7 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::FkStolt: return fk_stolt_spv;
     case Shader::FkUnpad: return fk_unpad_spv;
     case Shader::RestoreFacts: return restore_facts_spv;
+    case Shader::RestoreNeighbourhood: return restore_neighbourhood_spv;
     case Shader::SblInit: return sbl_init_spv;
     case Shader::SblPosterior: return sbl_posterior_spv;
     case Shader::SblShared: return sbl_shared_spv;
@@ -51,6 +53,7 @@ const char* name(Shader s) {
     case Shader::FkStolt: return "fk_stolt";
     case Shader::FkUnpad: return "fk_unpad";
     case Shader::RestoreFacts: return "restore_facts";
+    case Shader::RestoreNeighbourhood: return "restore_neighbourhood";
     case Shader::SblInit: return "sbl_init";
     case Shader::SblPosterior: return "sbl_posterior";
     case Shader::SblShared: return "sbl_shared";

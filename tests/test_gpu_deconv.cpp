@@ -246,34 +246,63 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
   }
 }
 
-// restore_facts walks the neighbourhood of a window empty alone, reading each neighbour's
-// background range and window. lavapipe ends a shader invocation silently after 65535 loop
-// iterations, so there a neighbourhood and background range too large for that are refused
-// before anything runs and the restoration runs on the CPU, saying why; a device without the
-// limit runs it and must match the CPU.
-TEST_F(GpuRestore, AnEmptyTestTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
+// A window empty alone is tested again on its neighbourhood (restore_neighbourhood.comp) from
+// the counts and backgrounds restore_facts measured, so a wide neighbourhood over a long
+// background range runs on every device, lavapipe included (whose invocations end silently
+// after 65535 loop iterations: 60 neighbours' background ranges and windows read again would
+// be 61 x 1200 of them), and matches the CPU.
+TEST_F(GpuRestore, AWideNeighbourhoodOverALongBackgroundRangeMatchesTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
   sim_settings.scan.n = 6;
   sim_settings.scan.nt = 2048;
-  sim_settings.photons = 2e4;
+  sim_settings.photons = 5e2;  // dim enough that windows are empty alone
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:L,depth=2.5,size=0.5"), sim_settings);
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
-  s.sbl.neighbourhood = 5;  // 60 neighbours: (1 + 60) x (background + window) > 65535
+  s.sbl.neighbourhood = 5;  // 60 neighbours
   s.sbl.max_iterations = 20;
+  s.empty_sigma = 10;  // a strict empty test: most windows are empty alone
   const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
   ASSERT_GT(cpu.windows[0].start, 900) << "a long background range before the echo";
+  ASSERT_GT(cpu.echo_from_neighbourhood, 0) << "windows empty alone, restored on their neighbourhood's echo";
   const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << gpu().report().dump();
+  EXPECT_EQ(g.echo_from_neighbourhood, cpu.echo_from_neighbourhood);
+  for (std::size_t p = 0; p < cpu.pixels.size(); ++p)
+    EXPECT_EQ(g.pixels[p].echo_from_neighbourhood, cpu.pixels[p].echo_from_neighbourhood) << "pixel " << p;
+  const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+  EXPECT_EQ(c.same_state, c.pixels);
+  EXPECT_EQ(c.close_amplitude, c.pixels);
+}
+
+// restore_facts reads each pixel's whole background range. Beyond lavapipe's 65535 loop
+// iterations per invocation (here an echo after 64 000 empty bins) the restoration is refused
+// before anything runs and runs on the CPU, saying why; a device without the limit runs it
+// and must match the CPU.
+TEST_F(GpuRestore, ABackgroundRangeTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.scan.n = 6;
+  sim_settings.scan.nt = 2048;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:L,depth=0.6,size=0.5"), sim_settings);
+  constexpr int kLead = 64000;
+  TransientCube late(sim.noisy.nx, sim.noisy.ny, kLead + sim.noisy.nt, sim.noisy.bin_width_s, sim.noisy.wall_half_width_m);
+  late.confocal = sim.noisy.confocal;
+  for (std::size_t p = 0; p < sim.noisy.pixel_count(); ++p)
+    std::copy_n(sim.noisy.counts.data() + p * sim.noisy.nt, sim.noisy.nt, late.counts.data() + p * late.nt + kLead);
+  RestorationSettings s;
+  s.method = DeconvMethod::Tikhonov;
+  const RestorationResult cpu = restore_cube(late, 0, sim.irf, s);
+  ASSERT_GT(cpu.windows[0].start, kLead) << "the echo after the long empty lead";
+  const RestorationResult g = on_gpu(late, sim.irf, s);
   const std::string report = gpu().report().dump();
   if (gpu().context().info().name.find("llvmpipe") != std::string::npos) {
-    EXPECT_NE(report.find("empty test over 60 neighbours"), std::string::npos) << report;
+    EXPECT_NE(report.find("-bin background range exceeds lavapipe's 65535 loop iterations"), std::string::npos) << report;
     EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
   } else {
     EXPECT_EQ(report.find("deconvolution_on_cpu"), std::string::npos) << report;
-    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
-    EXPECT_EQ(c.same_state, c.pixels);
-    EXPECT_EQ(c.close_amplitude, c.pixels);
+    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
+    EXPECT_LE(relative_l2(g.cube.counts, ref), 1e-4);
   }
 }
 

@@ -75,10 +75,13 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::s
   return std::max({init, posterior, shared, update, finish});
 }
 // restore_facts's loop iterations for a window of t bins with a background range of
-// `background` bins: the pixel's background, window and running sums, and the background and
-// window of each of SBL's `neighbours` when it tests the neighbourhood of a window empty alone.
-std::size_t facts_loop_budget(std::size_t t, std::size_t background, std::size_t neighbours) {
-  return (1 + neighbours) * (background + t) + 3 * t;
+// `background` bins: the pixel's background, its window and the running sums.
+std::size_t facts_loop_budget(std::size_t t, std::size_t background) { return background + 4 * t; }
+// restore_neighbourhood's: the walk over the (2r + 1)^2 box around the pixel and a read per
+// neighbour.
+std::size_t neighbourhood_loop_budget(int r) {
+  const std::size_t side = 2 * static_cast<std::size_t>(r) + 1;
+  return side * side + profile_neighbours(r);
 }
 constexpr std::size_t kLavapipeLoopLimit = 65535;
 bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::string::npos; }
@@ -138,6 +141,7 @@ GpuRestoration::SblKernels& GpuRestoration::sbl_kernels(std::uint32_t wg) {
 GpuRestoration::GpuRestoration(VulkanContext& ctx)
     : ctx_(ctx),
       facts_(make_kernel(ctx, Shader::RestoreFacts, 4, sizeof(shaders::RestorationPush))),
+      neighbourhood_(make_kernel(ctx, Shader::RestoreNeighbourhood, 1, sizeof(shaders::RestorationPush))),
 
       rl_(make_kernel(ctx, Shader::RlDeconvolve, 5, sizeof(shaders::RestorationPush))),
       tikhonov_(make_kernel(ctx, Shader::TikhonovDeconvolve, 4, sizeof(shaders::RestorationPush))) {}
@@ -163,21 +167,28 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   grid_ny_ = cube.ny;
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   const std::size_t half_width = finish_half_widths(s, irf);
-  if (s.method == DeconvMethod::Sbl && is_lavapipe(ctx_.info()))
+  if (is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
+      const std::size_t background = background_.valid ? background_.end - background_.begin : 0;
+      if (facts_loop_budget(w.length, background) > kLavapipeLoopLimit) {
+        if (why_not)
+          *why_not = "the empty test of a " + std::to_string(w.length) + "-bin window with a " +
+                     std::to_string(background) + "-bin background range exceeds lavapipe's 65535 loop iterations per invocation";
+        return false;
+      }
+      if (s.method != DeconvMethod::Sbl) continue;
+      if (neighbourhood_loop_budget(s.sbl.neighbourhood) > kLavapipeLoopLimit) {
+        if (why_not)
+          *why_not = "SBL's empty test over " + std::to_string(neighbours) +
+                     " neighbours exceeds lavapipe's 65535 loop iterations per invocation";
+        return false;
+      }
       const int p = std::min(irf.length() - 1, w.length - 1);
       const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width);
-      const std::size_t background = background_.valid ? background_.end - background_.begin : 0;
       if (sbl_loop_budget(w.length, p, wg, neighbours, half_width) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
-        return false;
-      }
-      if (facts_loop_budget(w.length, background, neighbours) > kLavapipeLoopLimit) {
-        if (why_not)
-          *why_not = "SBL's empty test over " + std::to_string(neighbours) + " neighbours with a " +
-                     std::to_string(background) + "-bin background range exceeds lavapipe's 65535 loop iterations per invocation";
         return false;
       }
     }
@@ -241,7 +252,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.param = static_cast<float>(t.filter_length);
     p.noise_half_width = static_cast<std::uint32_t>(smoothing_half_width(irf_));
     p.band_in_shared = shared_band_ ? 1 : 0;
-    // restore_facts tests a window empty alone again on SBL's profile neighbourhood.
+    // restore_neighbourhood tests a window empty alone again on SBL's profile neighbourhood.
     p.grid_nx = static_cast<std::uint32_t>(grid_nx_);
     p.grid_ny = static_cast<std::uint32_t>(grid_ny_);
     p.neighbourhood =
@@ -250,6 +261,12 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
         ctx_, facts_, std::vector<BufferRange>{{&cube}, {&restored}, {&t.tau}, {&status_}}));
     rec.dispatch_items(facts_, facts, p, pixels_);
     rec.barrier();
+    if (p.neighbourhood > 0) {  // every pixel's counts and background are measured: test the empty windows again
+      const KernelBindings& b =
+          rec.hold(std::make_unique<KernelBindings>(ctx_, neighbourhood_, std::vector<BufferRange>{{&status_}}));
+      rec.dispatch_items(neighbourhood_, b, p, pixels_);
+      rec.barrier();
+    }
     const std::size_t bins = pixels_ * static_cast<std::size_t>(w.length);
     if (settings_.method == DeconvMethod::Sbl) {
       SblKernels& kernels = sbl_kernels(t.workgroup);

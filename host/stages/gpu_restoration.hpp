@@ -2,7 +2,9 @@
 // Windows, the background range and the per-window tables (the K^T K band for SBL, the
 // Wiener filter's impulse response for Tikhonov) are prepared on the host from the IRF and the
 // cube's temporal profile; then restore_facts.comp (one invocation per pixel) gates, removes
-// the background and tests for an empty window, and the method's kernels deconvolve straight
+// the background and tests for an empty window (under SBL's shared profile
+// restore_neighbourhood.comp tests a window empty alone again on its neighbours' counts), and
+// the method's kernels deconvolve straight
 // into a device cube that the reconstruction reads next, in the same submission:
 //   SBL: one work group per pixel (sbl_init, then per iteration sbl_posterior, sbl_shared
 //        once per neighbour of the shared profile, sbl_update; then sbl_finish), pixels in
@@ -29,8 +31,9 @@ class GpuRestoration {
   ~GpuRestoration();
 
   // Everything that depends on the cube's shape, its echoes and the settings, not its values.
-  // False (with the reason) when this device cannot run it: SBL on lavapipe whose window and
-  // IRF band would exceed the 65535 loop iterations an invocation may run there.
+  // False (with the reason) when this device cannot run it: on lavapipe, a window and
+  // background range, or SBL's window and IRF band or neighbourhood, that would exceed the
+  // 65535 loop iterations an invocation may run there.
   bool prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf, const RestorationSettings& s,
                std::string* why_not = nullptr);
   // cube, restored: n*n*nt floats (TransientCube::counts layout); restored is zeroed first.
@@ -49,7 +52,7 @@ class GpuRestoration {
   struct SblKernels;
   // SBL's kernels for a work-group size (the band's rows are spread over the threads).
   SblKernels& sbl_kernels(std::uint32_t workgroup_size);
-  ComputeKernel facts_, rl_, tikhonov_;
+  ComputeKernel facts_, neighbourhood_, rl_, tikhonov_;
   std::vector<std::unique_ptr<SblKernels>> sbl_;
   RestorationSettings settings_;
   PreparedIrf irf_;
