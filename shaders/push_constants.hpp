@@ -65,7 +65,8 @@ struct RestorationPush {
   // rendered with, 0 = none (SblSettings::restoring_beam_bins, as applied).
   // 128 bytes: every device's push-constant minimum.
   float residual_sigma, beam_sigma;
-  std::uint32_t pad0, pad1;
+  std::uint32_t coupling_range;  // sbl_update: bins on each side that share prior variance (SblSettings::coupling_range)
+  std::uint32_t pad0;
 };
 static_assert(sizeof(RestorationPush) == 128);
 

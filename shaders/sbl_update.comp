@@ -81,9 +81,14 @@ void main() {
     sync();
     float gmax = 0.0;
     const float beta = pc.coupling;
+    const int R = int(pc.coupling_range), n = int(T);
     for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
-      const float l = i > 0u ? MU_PREV(i - 1u) : 0.0, r = i + 1u < T ? MU_PREV(i + 1u) : 0.0;
-      const float g = (MU_PREV(i) + beta * (l + r)) / (1.0 + 2.0 * beta);
+      float side = 0.0;
+      for (int d = 1; d <= R; ++d) {
+        if (int(i) - d >= 0) side += MU_PREV(i - uint(d));
+        if (int(i) + d < n) side += MU_PREV(i + uint(d));
+      }
+      const float g = (MU_PREV(i) + beta * side) / (1.0 + 2.0 * float(R) * beta);
       GAMMA(i) = g;
       gmax = max(gmax, g);
     }

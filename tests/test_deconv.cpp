@@ -245,6 +245,55 @@ TEST(Sbl, NeighboursPlaceADimReturnBehindABroadIrf) {
                                              << ", shared " << error_shared / trials;
 }
 
+// A far or tilted surface returns a weak, long run of light. Behind a broad IRF the sparse
+// prior, coupled over +-1 bin, gathers such a run into a few tall spikes about an IRF width
+// apart; coupled over +-2 (the default) it keeps more of the run as a run. Measured on the
+// posterior mean alone (no residual, no beam): the run's restored light lies closer to the
+// truth (relative L2 after smoothing both over 4 bins, the scale LCT resolves), averaged
+// over Poisson draws.
+TEST(Sbl, WiderCouplingKeepsAWeakLongRunAsARun) {
+  std::vector<double> h(81);
+  for (int i = 0; i < 81; ++i) h[i] = std::exp(-0.5 * std::pow((i - 40) / 13.2, 2));  // 500 ps FWHM at 16 ps
+  const PreparedIrf irf = make_irf(h, 40);
+  const int t = 256;
+  const ConvolutionModel model(irf, t);
+  std::vector<double> y(t, 0.0), clean(t);
+  for (int i = 90; i < 190; ++i) y[i] = 0.4;  // 40 photons over 100 bins
+  model.forward(y.data(), clean.data());
+  auto smoothed = [&](const std::vector<double>& v) {
+    std::vector<double> out(t, 0.0);
+    for (int i = 0; i < t; ++i)
+      for (int d = -4; d <= 4; ++d)
+        if (i + d >= 0 && i + d < t) out[i] += v[i + d] * std::exp(-0.5 * d * d / 16.0);
+    return out;
+  };
+  const std::vector<double> truth = smoothed(y);
+  auto error_at = [&](int range) {
+    SblSettings s;
+    s.coupling_range = range;
+    s.keep_residual = false;
+    s.restoring_beam_bins = 0;
+    const SblDeconvolver sbl(model, s);
+    std::mt19937_64 rng(5);
+    double error = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> tau(t), out(t);
+      for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i])(rng));
+      sbl.run(tau.data(), photon_noise_variance(tau.data(), t, smoothing_half_width(irf), 0.0), out.data());
+      const std::vector<double> got = smoothed(out);
+      double num = 0, den = 0;
+      for (int i = 0; i < t; ++i) {
+        num += (got[i] - truth[i]) * (got[i] - truth[i]);
+        den += truth[i] * truth[i];
+      }
+      error += std::sqrt(num / den) / 20;
+    }
+    return error;
+  };
+  const double one = error_at(1), two = error_at(2);
+  EXPECT_LT(two, 0.9 * one) << "relative L2 over the run: +-1 " << one << ", +-2 " << two;
+}
+
 TEST(ResidualSmoothing, LeavesAnExplainedWindowAloneAndSmoothsWhatIsNot) {
   const PreparedIrf irf = make_irf({1, 4, 6, 4, 1}, 2);
   const int t = 40;

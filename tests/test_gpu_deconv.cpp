@@ -1,14 +1,16 @@
 // GPU restoration (SBL, Richardson-Lucy, Tikhonov) against the CPU path, and restoration +
 // LCT through both backends. Tolerances (float32 on the device, double on the host;
 // algorithms.md §5):
-//   SBL per pixel: the same state (empty / converged / at the cap / fallback), the same peak
-//   bin, the peak amplitude within 1e-2 relative (5e-2 for pixels at the iteration cap);
+//   SBL per pixel: the same state (empty / converged / at the cap / fallback; a pixel that
+//   converges in the last 3 iterations before the cap on one backend may reach it on the
+//   other, at most 1 in 50), the same peak bin, the peak amplitude within 1e-2 relative (or
+//   both under 1e-3 counts: nothing restored);
 //   RL and Tikhonov: restored cubes within relative L2 1e-4, the same state and background;
 //   restored-LCT front views of the two backends: SSIM >= 0.999.
 //   SBL with its residual added back (the default) and without it: the whole restored cube
 //   within relative L2 1e-4 as well.
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
-// (the default) and 2.
+// (the default) and 2, and its prior coupled over 1, 2 (the default) and 3 bins.
 #include <algorithm>
 #include <utility>
 
@@ -29,20 +31,28 @@ struct Compared {
   int split_at_cap = 0;  // counted in same_state, see below
 };
 
-// Peak amplitudes within 1e-2 relative on every pixel, those at the iteration cap included.
+// Peak amplitudes within 1e-2 relative on every pixel, those at the iteration cap included,
+// unless both are below kNothingRestored counts: a window whose posterior mean has all but
+// vanished (photon-starved, at the cap), where float32 and double leave different traces of
+// a thousandth of a photon.
 constexpr double kAmplitudeTolerance = 1e-2;
+constexpr double kNothingRestored = 1e-3;
 // The whole restored cube, relative L2, where SBL renders its windows (measured on the starved
 // M: 3e-6 - 6e-6).
 constexpr double kRenderedCubeTolerance = 1e-4;
 
 // Per-pixel comparison of two restorations of one cube, over their windows.
-// States must agree, with one exception: both runs reached the iteration cap and the last
-// convergence test (relative change below the tolerance) fell on opposite sides of it, a
-// float32-versus-double difference in the last digit of that change. Such pixels are counted
-// in split_at_cap and may be at most 1 in 50.
+// States must agree, with one exception: a pixel that converges within the last
+// kLateIterations before the iteration cap on one backend and reaches the cap on the other
+// (or reaches it on both, the last convergence test falling on opposite sides of the
+// tolerance): a float32-versus-double difference in the last digits of the relative change
+// that test compares, on a pixel converging slowly. Such pixels are counted in split_at_cap
+// and may be at most 1 in 50.
+constexpr int kLateIterations = 3;
 bool split_at_cap(const PixelRestoration& a, const PixelRestoration& b, int cap) {
   const auto ends = [](PixelState s) { return s == PixelState::Converged || s == PixelState::NotConverged; };
-  return a.iterations == cap && b.iterations == cap && ends(a.state) && ends(b.state);
+  const auto late = [&](const PixelRestoration& p) { return p.iterations >= cap - kLateIterations; };
+  return late(a) && late(b) && (a.iterations == cap || b.iterations == cap) && ends(a.state) && ends(b.state);
 }
 
 Compared compare_restorations(const RestorationResult& cpu, const RestorationResult& gpu, int cap) {
@@ -66,7 +76,7 @@ Compared compare_restorations(const RestorationResult& cpu, const RestorationRes
       c.same_peak += pa == pb;
       const double amp = std::max<double>(ta[pa], 1e-12);
       c.close_amplitude += std::abs(tb[pb] - ta[pa]) <= kAmplitudeTolerance * amp ||
-                           (ta[pa] == 0 && tb[pb] == 0);
+                           (ta[pa] < kNothingRestored && tb[pb] < kNothingRestored);
     }
   }
   return c;
@@ -111,6 +121,7 @@ class GpuRestore : public test::GpuTest {
     RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
     RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
     const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+    EXPECT_LE(c.split_at_cap * 50, c.pixels) << label;
     EXPECT_EQ(c.same_state, c.pixels) << label;
     EXPECT_EQ(c.close_amplitude, c.pixels) << label;
     const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
@@ -158,19 +169,22 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
   gpu().sbl_shared_band(std::nullopt);
 }
 
-// The default shares each pixel's sparsity profile with its 4 grid neighbours (the tests
-// above); the paper's lone pixels and a wider profile (12 neighbours) must match as well.
+// The default shares each pixel's sparsity profile with its 4 grid neighbours and couples
+// each bin's prior with 2 bins on each side (the tests above); the paper's lone pixels with a
+// +-1 coupling, and a wider profile (12 neighbours) with a +-3 coupling, must match as well.
 TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
   sim_settings.scan.n = 10;
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:T,depth=0.6,size=0.5"), sim_settings);
-  for (int radius : {0, 2}) {
+  for (auto [radius, range] : {std::pair{0, 1}, std::pair{2, 3}}) {
     RestorationSettings s;
     s.method = DeconvMethod::Sbl;
     s.sbl.neighbourhood = radius;
+    s.sbl.coupling_range = range;
     s.sbl.max_iterations = 40;
-    const RestorationResult cpu = expect_sbl_matches_cpu(sim, s, "radius " + std::to_string(radius));
+    const RestorationResult cpu =
+        expect_sbl_matches_cpu(sim, s, "radius " + std::to_string(radius) + ", coupling range " + std::to_string(range));
     EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
         << "the scene must give SBL work to do";
   }

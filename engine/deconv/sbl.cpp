@@ -215,15 +215,17 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     std::vector<int> kept;
     const double beta = s_.coupling;
     if (beta > 0) {
-      // Neighbouring bins share prior variance, so a surface that returns light over a run of
-      // bins is kept as a run instead of being thinned into isolated spikes; bins next to the
-      // active set may rejoin it.
+      // Bins within coupling_range of each other share prior variance, so a surface that
+      // returns light over a run of bins is kept as a run instead of being thinned into
+      // isolated spikes; bins that near the active set may rejoin it.
       std::vector<double> fresh(t, 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
       gmax = 0;
+      const int range = s_.coupling_range;
       for (int i = 0; i < t; ++i) {
-        const double l = i > 0 ? fresh[i - 1] : 0, r = i + 1 < t ? fresh[i + 1] : 0;
-        gamma_all[i] = (fresh[i] + beta * (l + r)) / (1 + 2 * beta);
+        double side = 0;
+        for (int d = 1; d <= range; ++d) side += (i - d >= 0 ? fresh[i - d] : 0) + (i + d < t ? fresh[i + d] : 0);
+        gamma_all[i] = (fresh[i] + beta * side) / (1 + 2 * range * beta);
         gmax = std::max(gmax, gamma_all[i]);
       }
       for (int i = 0; i < t; ++i) {

@@ -50,6 +50,12 @@ struct SblSettings {
   // pattern-coupled prior for returns that span runs of bins; 0 gives independent bins, the
   // paper's model. The default was chosen on simulated letters (see README).
   double coupling = 8.0;
+  // How many bins on each side share a bin's prior variance (each with weight `coupling`).
+  // Over +-1 the sparse prior still gathers a long, weak run (a far or tilted surface) into a
+  // few spikes a few IRF widths apart, at the same bins in neighbouring pixels, and LCT
+  // focuses those into a bright spot where there is no object (README: the third hold-out's
+  // 3 and 8). The default was chosen there and checked on every scene set (README).
+  int coupling_range = 2;
   // Each pixel's prior variances are learned together with the transients of the scan points
   // within this many grid steps, |dx| + |dy| <= r (restore_cube passes them as a
   // SharedProfile): one sparsity profile for the neighbourhood (at r = 1 the pixel and its 4

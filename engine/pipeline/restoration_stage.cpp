@@ -103,6 +103,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["update"] = sbl_update_name(s.sbl.update);
     settings["noise"] = noise_model_name(s.sbl.noise);
     settings["coupling"] = s.sbl.coupling;
+    settings["coupling_range"] = s.sbl.coupling_range;
     settings["neighbourhood"] = s.sbl.neighbourhood;
     settings["keep_residual"] = s.sbl.keep_residual;
     // The beam asked for, and the one applied (at most the IRF's standard deviation).

@@ -57,18 +57,20 @@ std::size_t finish_half_widths(const RestorationSettings& s, const PreparedIrf& 
 }
 
 // Upper bounds of the loop iterations one thread runs in sbl_init (with `neighbours` shared-
-// profile transients), sbl_posterior, sbl_shared, sbl_update and sbl_finish (its residual
-// Gaussian and restoring beam `half_widths` taps each side together) for a window of t bins,
+// profile transients), sbl_posterior, sbl_shared, sbl_update (its prior coupled over
+// `coupling_range` bins each side) and sbl_finish (its residual Gaussian and restoring beam
+// `half_widths` taps each side together) for a window of t bins,
 // band p and work groups of wg threads (every loop counted, as lavapipe's limiter counts them).
 std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::size_t neighbours,
-                            std::size_t half_widths) {
+                            std::size_t half_widths, std::size_t coupling_range) {
   const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
   const std::size_t row_pairs = ((p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
   const std::size_t triangle = row_pairs * (p + 3);
   const std::size_t copy = (shaders::kSblSharedBandFloats + wg - 1) / wg;  // a band into or out of shared memory
   const std::size_t posterior =
       per * (p + 1) + t * (triangle + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg + copy;
-  const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1) + copy;
+  const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1) + copy +
+                             per * coupling_range;
   const std::size_t init = (1 + neighbours) * per * (p + 2) + 2 * per * (neighbours + 2) + t + 8 * log_wg + neighbours;
   const std::size_t shared = 2 * t * (band + 2) + 2 * per;
   const std::size_t finish = per * (p + 2) + per * (2 * half_widths + 4) + 2 * log_wg;
@@ -93,11 +95,11 @@ bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::s
 // and a barrier switches between all of them, so one fibre (8 lanes on AVX2) is fastest
 // (1.7x against 32 on the 16 x 16 benchmark); it grows only where the loop budget needs it.
 std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band, std::size_t neighbours,
-                            std::size_t half_widths) {
+                            std::size_t half_widths, std::size_t coupling_range) {
   if (d.type == "cpu") {
     std::uint32_t wg = std::max<std::uint32_t>(d.subgroup_size, 4);
     while (wg < 128 && is_lavapipe(d) &&
-           sbl_loop_budget(window, band, wg, neighbours, half_widths) > kLavapipeLoopLimit)
+           sbl_loop_budget(window, band, wg, neighbours, half_widths, coupling_range) > kLavapipeLoopLimit)
       wg *= 2;
     return std::min(wg, d.max_workgroup_invocations);
   }
@@ -167,6 +169,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   grid_ny_ = cube.ny;
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   const std::size_t half_width = finish_half_widths(s, irf);
+  const std::size_t coupling_range = s.sbl.coupling > 0 ? static_cast<std::size_t>(s.sbl.coupling_range) : 0;
   if (is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
       const std::size_t background = background_.valid ? background_.end - background_.begin : 0;
@@ -184,8 +187,8 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
         return false;
       }
       const int p = std::min(irf.length() - 1, w.length - 1);
-      const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width);
-      if (sbl_loop_budget(w.length, p, wg, neighbours, half_width) > kLavapipeLoopLimit) {
+      const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width, coupling_range);
+      if (sbl_loop_budget(w.length, p, wg, neighbours, half_width, coupling_range) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
@@ -210,7 +213,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (s.method == DeconvMethod::Sbl) {
       const ConvolutionModel model(irf, w.length);
       t->band = std::min(irf.length() - 1, w.length - 1);
-      t->workgroup = sbl_workgroup(ctx_.info(), w.length, t->band, neighbours, half_width);
+      t->workgroup = sbl_workgroup(ctx_.info(), w.length, t->band, neighbours, half_width, coupling_range);
       sbl_kernels(t->workgroup);  // built here, not while recording
       filter.assign(static_cast<std::size_t>(w.length) * (t->band + 1), 0.0f);
       for (int i = 0; i < w.length; ++i)
@@ -281,6 +284,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.tolerance = static_cast<float>(settings_.sbl.tolerance);
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
+      p.coupling_range = static_cast<std::uint32_t>(settings_.sbl.coupling_range);
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor);
       p.residual_sigma = sbl_residual_sigma(settings_, irf_);
       p.beam_sigma = sbl_beam_sigma(settings_, irf_);

@@ -41,6 +41,7 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
       {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
       {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
+      {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default 1; 0 = as it is, the paper's output with --sbl-residual off)"},
@@ -110,6 +111,7 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   if (auto u = a.text("sbl-update")) s.sbl.update = parse_sbl_update(*u);
   if (auto n = a.text("sbl-noise")) s.sbl.noise = parse_noise_model(*n);
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.sbl.coupling = *c;
+  if (auto r = a.integer_at_least("sbl-coupling-range", 1)) s.sbl.coupling_range = *r;
   if (auto r = a.integer_at_least("sbl-neighbours", 0)) s.sbl.neighbourhood = *r;
   if (auto r = a.text("sbl-residual")) s.sbl.keep_residual = parse_residual_switch(*r);
   if (auto b = a.number_at_least("sbl-beam", 0)) s.sbl.restoring_beam_bins = *b;

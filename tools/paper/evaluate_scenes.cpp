@@ -6,7 +6,7 @@
 // Each row ends with the two verdicts: SBL-LCT above LCT in both SSIM and PSNR, and SBL's
 // transients closer and narrower than both RL's and Tikhonov's.
 //
-//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-neighbours R]
+//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-coupling-range R] [--sbl-neighbours R]
 //                        [--sbl-residual on|off] [--sbl-prune P] [--sbl-beam BINS] [--sbl-update U]
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
@@ -195,6 +195,7 @@ int main(int argc, char** argv) {
         {"out", "DIR", "output folder (default out/scenes)"},
         {"first", "N", "only the first N scenes"},
         {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8)"},
+        {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
         {"sbl-neighbours", "R", "SBL shared-profile radius in grid steps (default 1)"},
         {"sbl-residual", "on|off", "add back the smoothed residual (default on)"},
         {"sbl-prune", "P", "SBL prune threshold, 0 < P < 1 (default 1e-4)"},
@@ -212,6 +213,7 @@ int main(int argc, char** argv) {
       first = static_cast<std::size_t>(*n);
     }
     if (auto c = a.number_at_least("sbl-coupling", 0)) sbl.coupling = *c;
+    if (auto r = a.integer_at_least("sbl-coupling-range", 1)) sbl.coupling_range = *r;
     if (auto r = a.integer("sbl-neighbours")) {
       if (*r < 0) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + *a.text("sbl-neighbours") + "'");
       sbl.neighbourhood = *r;
@@ -306,7 +308,7 @@ int main(int argc, char** argv) {
     {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
-        << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling
+        << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << " over +-" << sbl.coupling_range << " bins"
         << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ".\n\n"
         << md.str();
     }
