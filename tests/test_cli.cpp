@@ -144,6 +144,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
                           "\"cpu_seconds_per_pixel\"", "\"coupling\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
+  EXPECT_NE(report.find("\"coupling_range\": 2"), std::string::npos) << "the default coupling range is reported";
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
   EXPECT_NE(report.find("\"prune_threshold\": 0.0001"), std::string::npos) << report;
   EXPECT_NE(report.find("\"restoring_beam_bins\": 1,"), std::string::npos) << report;
@@ -166,11 +167,13 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_EQ(std::count(bad_beam.err.begin(), bad_beam.err.end(), '\n'), 1) << bad_beam.err;
   }
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
-                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--out", dir + "/dec_alone", "--quiet"});
+                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--sbl-coupling-range", "3",
+                               "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
   const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
+  EXPECT_NE(report_alone.find("\"coupling_range\": 3"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
   EXPECT_NE(report_alone.find("\"prune_threshold\": 1e-06"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report_alone;
@@ -180,6 +183,12 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_EQ(bad_prune.exit_code, 2) << prune;
     EXPECT_NE(bad_prune.err.find("sbl-prune"), std::string::npos) << bad_prune.err;
     EXPECT_EQ(std::count(bad_prune.err.begin(), bad_prune.err.end(), '\n'), 1) << bad_prune.err;
+  }
+  for (const char* range : {"0", "two"}) {
+    const auto bad_range = run_nlos({"deconv", capture, "--sbl-coupling-range", range, "--out", dir + "/dec_bad"});
+    EXPECT_EQ(bad_range.exit_code, 2) << range;
+    EXPECT_NE(bad_range.err.find("--sbl-coupling-range"), std::string::npos) << bad_range.err;
+    EXPECT_EQ(std::count(bad_range.err.begin(), bad_range.err.end(), '\n'), 1) << bad_range.err;
   }
   const auto bad_residual = run_nlos({"deconv", capture, "--sbl-residual", "maybe", "--out", dir + "/dec_bad"});
   EXPECT_EQ(bad_residual.exit_code, 2);
