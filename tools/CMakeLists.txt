@@ -1,6 +1,6 @@
 # The flag parser of the command-line program, shared by the benchmark and paper tools so that
 # every program checks its numbers and flags the same way.
-add_library(nlos_arguments STATIC nlos/arguments.cpp)
+add_library(nlos_arguments STATIC nlos/arguments.cpp nlos/sbl_flags.cpp)
 target_include_directories(nlos_arguments PUBLIC nlos)
 target_link_libraries(nlos_arguments PUBLIC nlos_engine)
 

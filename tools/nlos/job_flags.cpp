@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "sbl_flags.hpp"
 #include "stages/gpu_backend.hpp"
 #include "vk_error.hpp"
 
@@ -33,26 +34,19 @@ std::vector<FlagSpec> capture_flag_specs() {
 }
 
 std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
-  return {
+  const std::vector<FlagSpec> restoration = {
       {"deconv", "none|sbl|rl|tikhonov",
        deconv_required ? "transient restoration (default sbl)" : "transient restoration before reconstruction (default none)"},
       {"irf", "SPEC", "FILE (.mat t_1/counts_1, CSV, .npy), gauss:FWHM_PS or emg:FWHM_PS,TAIL_PS (default: bundled measured SPAD IRF)"},
       {"window", "START:LEN[,...]", "deconvolve bins START..START+LEN-1 of the binned cube; several windows comma-separated (default: one window of >= 256 bins around the echoes, or one per echo group when they span more and quiet gaps separate them)"},
-      {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
-      {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
-      {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
-      {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
-      {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
-      {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
-      {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default 1; 0 = as it is, the paper's output with --sbl-residual off)"},
-      {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
-      {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
-      {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
+  };
+  const std::vector<FlagSpec> baselines = {
       {"rl-iterations", "N", "Richardson-Lucy iterations (default 50)"},
       {"tikhonov-lambda", "L", "Tikhonov/Wiener regularisation, relative to |H(0)|^2 = 1 (default 0.01)"},
       {"empty-sigma", "K", "pixels whose window counts exceed background by less than K sigma are left alone (default 3; under SBL unless their neighbourhood's do)"},
       {"allow-negative", "", "keep negative values of SBL and Tikhonov (default: clip at 0)"},
   };
+  return join(restoration, sbl_flag_specs(), baselines);
 }
 
 std::vector<FlagSpec> run_flag_specs() {
@@ -108,19 +102,7 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   if (auto d = a.text("deconv")) s.method = parse_deconv_method(*d);
   o.irf = a.text("irf").value_or("");
   if (auto w = a.text("window")) s.windows = parse_windows(*w);
-  if (auto u = a.text("sbl-update")) s.sbl.update = parse_sbl_update(*u);
-  if (auto n = a.text("sbl-noise")) s.sbl.noise = parse_noise_model(*n);
-  if (auto c = a.number_at_least("sbl-coupling", 0)) s.sbl.coupling = *c;
-  if (auto r = a.integer_at_least("sbl-coupling-range", 1)) s.sbl.coupling_range = *r;
-  if (auto r = a.integer_at_least("sbl-neighbours", 0)) s.sbl.neighbourhood = *r;
-  if (auto r = a.text("sbl-residual")) s.sbl.keep_residual = parse_residual_switch(*r);
-  if (auto b = a.number_at_least("sbl-beam", 0)) s.sbl.restoring_beam_bins = *b;
-  if (auto i = a.integer_at_least("sbl-iterations", 1)) s.sbl.max_iterations = *i;
-  if (auto t = a.number_above("sbl-tolerance", 0)) s.sbl.tolerance = *t;
-  if (auto p = a.number_above("sbl-prune", 0)) {
-    if (*p >= 1) throw InputError("--sbl-prune expects a fraction of the largest prior variance below 1, got " + *a.text("sbl-prune"));
-    s.sbl.prune_threshold = *p;
-  }
+  apply_sbl_flags(a, s.sbl);
   if (auto i = a.integer_at_least("rl-iterations", 1)) s.rl.iterations = *i;
   if (auto l = a.number_above("tikhonov-lambda", 0)) s.tikhonov.lambda = *l;
   if (auto k = a.number_at_least("empty-sigma", 0)) s.empty_sigma = *k;

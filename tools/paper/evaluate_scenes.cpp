@@ -6,8 +6,7 @@
 // Each row ends with the two verdicts: SBL-LCT above LCT in both SSIM and PSNR, and SBL's
 // transients closer and narrower than both RL's and Tikhonov's.
 //
-//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--sbl-coupling B] [--sbl-coupling-range R] [--sbl-neighbours R]
-//                        [--sbl-residual on|off] [--sbl-prune P] [--sbl-beam BINS] [--sbl-update U]
+//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [the --sbl-* flags of nlos deconv]
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "arguments.hpp"
+#include "sbl_flags.hpp"
 #include "core/errors.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
@@ -190,18 +190,13 @@ int main(int argc, char** argv) {
   std::size_t first = 0;  // 0 = all scenes
   SblSettings sbl;
   try {
-    const std::vector<cli::FlagSpec> specs = {
+    std::vector<cli::FlagSpec> specs = {
         {"scenes", "FILE", "scene file, one scene per line (default assets/scenes/evaluation_scenes.txt)"},
         {"out", "DIR", "output folder (default out/scenes)"},
         {"first", "N", "only the first N scenes"},
-        {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8)"},
-        {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
-        {"sbl-neighbours", "R", "SBL shared-profile radius in grid steps (default 1)"},
-        {"sbl-residual", "on|off", "add back the smoothed residual (default on)"},
-        {"sbl-prune", "P", "SBL prune threshold, 0 < P < 1 (default 1e-4)"},
-        {"sbl-beam", "BINS", "SBL restoring beam in bins, at most the IRF's sigma (default 1; 0 = none)"},
-        {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm)"},
     };
+    const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
+    specs.insert(specs.end(), sbl_specs.begin(), sbl_specs.end());
     const auto parsed = cli::Arguments::for_program(
         "Usage: nlos_evaluate_scenes [flags]\n\nScores SBL-LCT, RL-LCT and TK-LCT against LCT on simulated scenes.", specs, argc, argv);
     if (!parsed) return 0;
@@ -212,19 +207,7 @@ int main(int argc, char** argv) {
       if (*n < 1) throw InputError("--first expects a positive number of scenes, got '" + *a.text("first") + "'");
       first = static_cast<std::size_t>(*n);
     }
-    if (auto c = a.number_at_least("sbl-coupling", 0)) sbl.coupling = *c;
-    if (auto r = a.integer_at_least("sbl-coupling-range", 1)) sbl.coupling_range = *r;
-    if (auto r = a.integer("sbl-neighbours")) {
-      if (*r < 0) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + *a.text("sbl-neighbours") + "'");
-      sbl.neighbourhood = *r;
-    }
-    if (auto r = a.text("sbl-residual")) sbl.keep_residual = parse_residual_switch(*r);
-    if (auto p = a.number("sbl-prune")) {
-      if (!(*p > 0 && *p < 1)) throw InputError("--sbl-prune expects a fraction between 0 and 1, got '" + *a.text("sbl-prune") + "'");
-      sbl.prune_threshold = *p;
-    }
-    if (auto b = a.number_at_least("sbl-beam", 0)) sbl.restoring_beam_bins = *b;
-    if (auto u = a.text("sbl-update")) sbl.update = parse_sbl_update(*u);
+    cli::apply_sbl_flags(a, sbl);
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
@@ -309,7 +292,7 @@ int main(int argc, char** argv) {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << " over +-" << sbl.coupling_range << " bins"
-        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ".\n\n"
+        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);

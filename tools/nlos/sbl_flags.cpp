@@ -1,0 +1,42 @@
+#include "sbl_flags.hpp"
+
+#include "core/errors.hpp"
+
+namespace nlos::cli {
+
+std::vector<FlagSpec> sbl_flag_specs() {
+  return {
+      {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
+      {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
+      {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
+      {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
+      {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
+      {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
+      {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default 1; 0 = as it is, the paper's output with --sbl-residual off)"},
+      {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
+      {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
+      {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
+  };
+}
+
+void apply_sbl_flags(const Arguments& a, SblSettings& s) {
+  if (auto u = a.text("sbl-update")) s.update = parse_sbl_update(*u);
+  if (auto n = a.text("sbl-noise")) s.noise = parse_noise_model(*n);
+  if (auto c = a.number_at_least("sbl-coupling", 0)) s.coupling = *c;
+  if (auto r = a.integer_at_least("sbl-coupling-range", 1)) s.coupling_range = *r;
+  if (auto r = a.integer("sbl-neighbours")) {
+    if (*r < 0) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + *a.text("sbl-neighbours") + "'");
+    s.neighbourhood = *r;
+  }
+  if (auto r = a.text("sbl-residual")) s.keep_residual = parse_residual_switch(*r);
+  if (auto b = a.number_at_least("sbl-beam", 0)) s.restoring_beam_bins = *b;
+  if (auto i = a.integer_at_least("sbl-iterations", 1)) s.max_iterations = *i;
+  if (auto t = a.number_above("sbl-tolerance", 0)) s.tolerance = *t;
+  if (auto p = a.number("sbl-prune")) {
+    if (!(*p > 0 && *p < 1))
+      throw InputError("--sbl-prune expects a fraction of the largest prior variance between 0 and 1, got '" + *a.text("sbl-prune") + "'");
+    s.prune_threshold = *p;
+  }
+}
+
+}  // namespace nlos::cli

@@ -1,0 +1,16 @@
+// The SBL settings as flags, in one place for `nlos deconv` / `nlos reconstruct` and the scene
+// evaluation, so that every program names, describes and checks them alike.
+#pragma once
+
+#include <vector>
+
+#include "arguments.hpp"
+#include "deconv/sbl.hpp"
+
+namespace nlos::cli {
+
+std::vector<FlagSpec> sbl_flag_specs();
+// Applies the --sbl-* flags given to `s`; throws InputError (one line) on a bad value.
+void apply_sbl_flags(const Arguments& a, SblSettings& s);
+
+}  // namespace nlos::cli
