@@ -5,6 +5,7 @@ add_library(nlos_engine STATIC
   deconv/baselines.cpp
   deconv/convolution_model.cpp
   deconv/irf_model.cpp
+  deconv/photon_noise.cpp
   deconv/restoration.cpp
   deconv/temporal_gating.cpp
   deconv/banded_posterior.cpp

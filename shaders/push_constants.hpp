@@ -66,7 +66,9 @@ struct RestorationPush {
   // 128 bytes: every device's push-constant minimum.
   float residual_sigma, beam_sigma;
   std::uint32_t coupling_range;  // sbl_update: bins on each side that share prior variance (SblSettings::coupling_range)
-  std::uint32_t pad0;
+  // SBL's NoiseModel::Poisson: the floor of a bin's variance as a fraction of the window's
+  // (SblSettings::bin_variance_floor); 0 = one variance for the window.
+  float bin_variance_floor;
 };
 static_assert(sizeof(RestorationPush) == 128);
 

@@ -39,6 +39,18 @@ uint T, P, base, tid, pixel, local_pixel;
 #define MU2(a) scratch[base + kScalars + 7u * T + 2u * T * (P + 1u) + (a)]
 #define NB_X(a) scratch[base + kScalars + 8u * T + 2u * T * (P + 1u) + (a)]
 #define NB_KT(l, i) scratch[base + kScalars + 9u * T + 2u * T * (P + 1u) + (l) * T + (i)]
+// NoiseModel::Poisson (pc.bin_variance_floor > 0): the data weights w = sigma^2 / variance of
+// every bin (photon_bin_variance), and K^T W K's band (row i: (i, i + d), d = 0..p), which
+// then stands for the gram of the IRF (gram()). After the neighbours' K^T tau, whose count the
+// host and the shaders both take from pc.neighbourhood.
+uint profile_neighbour_slots() { return 2u * pc.neighbourhood * (pc.neighbourhood + 1u); }
+bool per_bin_noise() { return pc.bin_variance_floor > 0.0; }
+#define BIN_WEIGHT(i) scratch[base + kScalars + (9u + profile_neighbour_slots()) * T + 2u * T * (P + 1u) + (i)]
+#define WEIGHTED_GRAM(i, d) \
+  scratch[base + kScalars + (10u + profile_neighbour_slots()) * T + 2u * T * (P + 1u) + (i) * (P + 1u) + (d)]
+// photon_noise.hpp's kMinVarianceHalfWidth: the per-bin variance averages at least this many
+// bins each side.
+const uint kMinVarianceHalfWidth = 4u;
 // The weight of each transient in MU2: the pixel and its neighbours count alike.
 float profile_weight() { return 1.0 / (1.0 + SCALAR(kNeighbours)); }
 // The Cholesky band LB and the band ZB of B^-1 live in shared memory while they fit one of
@@ -81,8 +93,8 @@ float reduce_max(float v) {
   return r;
 }
 
-float gram(uint i, uint j) {  // i <= j, j - i <= p
-  return gram_band[i * (pc.band + 1u) + (j - i)];
+float gram(uint i, uint j) {  // i <= j, j - i <= p: K^T K, or K^T W K with per-bin noise
+  return per_bin_noise() ? WEIGHTED_GRAM(i, j - i) : gram_band[i * (pc.band + 1u) + (j - i)];
 }
 
 // Sets the globals for this work group; false when its pixel is outside the batch.

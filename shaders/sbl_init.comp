@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// SBL step 1 (once per pixel and window): scale to the window's largest count, K^T tau, the
-// noise variance and its floor, and the matched-filter start (bins that correlate
+// SBL step 1 (once per pixel and window): scale to the window's largest count, the per-bin
+// noise weights and K^T W K (NoiseModel::Poisson), K^T tau (K^T W tau), the noise variance and
+// its floor, and the matched-filter start (bins that correlate
 // positively with the IRF, with the squared amplitude of a lone return as prior variance).
 #include "sbl_common.glsl"
 
@@ -46,12 +47,39 @@ void main() {
   for (uint i = tid; i < T; i += gl_WorkGroupSize.x) dev += (TAU(i) - mean) * (TAU(i) - mean);
   const float var_tau = max(reduce_sum(dev) / float(T), 1e-30);
   const float floor_value = pc.noise_floor * max(var_tau, 1.0);
-  const int L = int(pc.irf_length), o = int(pc.irf_origin);
+  const int L = int(pc.irf_length), o = int(pc.irf_origin), n = int(T);
+  if (per_bin_noise()) {
+    // photon_bin_variance: the mean count of tau + background over bins i - h .. i + h,
+    // floored, as the weight w = sigma^2 / variance; then K^T W K's band,
+    // (i, i + d) = sum_t h[t - i + o] h[t - i - d + o] w[t] over the window.
+    const float bg = uintBitsToFloat(status[s + 4u]);
+    const float floor_variance = max(max(bg, pc.bin_variance_floor * noise_variance), 1e-12);
+    const int h = int(max(pc.noise_half_width, kMinVarianceHalfWidth));
+    for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
+      const int i = int(ui), lo = max(0, i - h), hi = min(n - 1, i + h);
+      float sum = 0.0;
+      for (int u = lo; u <= hi; ++u) sum += tau_in[pixel * T + uint(u)];
+      BIN_WEIGHT(ui) = noise_variance / max(sum / float(hi - lo + 1) + bg, floor_variance);
+    }
+    sync();
+    for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
+      const int i = int(ui);
+      for (uint d = 0u; d <= P; ++d) {
+        const int j = i + int(d);
+        float acc = 0.0;
+        const int t_lo = max(0, j - o), t_hi = j < n ? min(n, i - o + L) : 0;
+        for (int t = t_lo; t < t_hi; ++t) acc += irf[t - i + o] * irf[t - j + o] * BIN_WEIGHT(uint(t));
+        WEIGHTED_GRAM(ui, d) = acc;
+      }
+    }
+  }
+  // The data's weight at bin t: 1, or the per-bin noise's.
+  #define DATA_WEIGHT(t) (per_bin_noise() ? BIN_WEIGHT(t) : 1.0)
   for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
     const int i = int(ui);
     float acc = 0.0;
-    const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
-    for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * TAU(uint(i + k - o));
+    const int k_lo = max(0, o - i), k_hi = min(L, n - i + o);
+    for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * TAU(uint(i + k - o)) * DATA_WEIGHT(uint(i + k - o));
     KT(ui) = acc;
   }
   // The profile neighbours (next_profile_neighbour, in restore_cube's order): their K^T tau,
@@ -62,8 +90,8 @@ void main() {
     for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
       const int i = int(ui);
       float acc = 0.0;
-      const int k_lo = max(0, o - i), k_hi = min(L, int(T) - i + o);
-      for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * tau_in[nb + uint(i + k - o)];
+      const int k_lo = max(0, o - i), k_hi = min(L, n - i + o);
+      for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * tau_in[nb + uint(i + k - o)] * DATA_WEIGHT(uint(i + k - o));
       NB_KT(neighbours, ui) = acc / scale;
     }
     ++neighbours;

@@ -145,6 +145,8 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_NE(report.find(key), std::string::npos) << key;
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"coupling_range\": 2"), std::string::npos) << "the default coupling range is reported";
+  EXPECT_NE(report.find("\"noise\": \"poisson\""), std::string::npos) << "per-bin noise by default";
+  EXPECT_NE(report.find("\"bin_variance_floor\": 0.3"), std::string::npos) << report;
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
   EXPECT_NE(report.find("\"prune_threshold\": 0.0001"), std::string::npos) << report;
   EXPECT_NE(report.find("\"restoring_beam_bins\": 1,"), std::string::npos) << report;
@@ -166,14 +168,23 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_NE(bad_beam.err.find("sbl-beam"), std::string::npos) << bad_beam.err;
     EXPECT_EQ(std::count(bad_beam.err.begin(), bad_beam.err.end(), '\n'), 1) << bad_beam.err;
   }
+  for (const char* floor : {"0", "-0.3"}) {
+    const auto bad_floor = run_nlos({"deconv", capture, "--sbl-bin-variance-floor", floor, "--out", dir + "/dec_bad"});
+    EXPECT_EQ(bad_floor.exit_code, 2) << floor;
+    EXPECT_NE(bad_floor.err.find("sbl-bin-variance-floor"), std::string::npos) << bad_floor.err;
+    EXPECT_EQ(std::count(bad_floor.err.begin(), bad_floor.err.end(), '\n'), 1) << bad_floor.err;
+  }
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
                                "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--sbl-coupling-range", "3",
+                               "--sbl-noise", "fixed",
                                "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
   const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
   EXPECT_NE(report_alone.find("\"coupling_range\": 3"), std::string::npos) << report_alone;
+  EXPECT_NE(report_alone.find("\"noise\": \"fixed\""), std::string::npos) << report_alone;
+  EXPECT_EQ(report_alone.find("bin_variance_floor"), std::string::npos) << "one variance per window: no floor";
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
   EXPECT_NE(report_alone.find("\"prune_threshold\": 1e-06"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report_alone;

@@ -234,7 +234,7 @@ TEST(Sbl, NeighboursPlaceADimReturnBehindABroadIrf) {
       profile.transients.push_back(o.data());
       profile.weights.push_back(1.0);
     }
-    const double variance = photon_noise_variance(own.data(), t, smoothing_half_width(irf), bg);
+    const double variance = photon_noise_variance(own.data(), t, smoothing_half_width(irf.fwhm_bins), bg);
     std::vector<double> alone(t), shared(t);
     sbl.run(own.data(), variance, alone.data());
     sbl.run(own.data(), variance, shared.data(), profile);
@@ -270,6 +270,10 @@ TEST(Sbl, WiderCouplingKeepsAWeakLongRunAsARun) {
   const std::vector<double> truth = smoothed(y);
   auto error_at = [&](int range) {
     SblSettings s;
+    // One noise variance for the window, to isolate the coupling: per-bin (Poisson) noise,
+    // the default, already keeps more of the run at +-1 (0.89 of the error of one variance,
+    // measured), and there +-2 gains less (0.86).
+    s.noise = NoiseModel::Fixed;
     s.coupling_range = range;
     s.keep_residual = false;
     s.restoring_beam_bins = 0;
@@ -279,7 +283,7 @@ TEST(Sbl, WiderCouplingKeepsAWeakLongRunAsARun) {
     for (int trial = 0; trial < 20; ++trial) {
       std::vector<double> tau(t), out(t);
       for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i])(rng));
-      sbl.run(tau.data(), photon_noise_variance(tau.data(), t, smoothing_half_width(irf), 0.0), out.data());
+      sbl.run(tau.data(), photon_noise_variance(tau.data(), t, smoothing_half_width(irf.fwhm_bins), 0.0), out.data());
       const std::vector<double> got = smoothed(out);
       double num = 0, den = 0;
       for (int i = 0; i < t; ++i) {
@@ -404,12 +408,13 @@ TEST(Sbl, ResidualAddedBackKeepsTheLightOfADenseTail) {
   for (int trial = 0; trial < trials; ++trial) {
     std::vector<double> tau(t), a(t), b(t);
     for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + bg)(rng)) - bg;
-    const double variance = photon_noise_variance(tau.data(), t, smoothing_half_width(irf), bg);
-    sbl_with.run(tau.data(), variance, a.data());
-    sbl_without.run(tau.data(), variance, b.data());
+    const double variance = photon_noise_variance(tau.data(), t, smoothing_half_width(irf.fwhm_bins), bg);
+    sbl_with.run(tau.data(), variance, a.data(), {}, bg);
+    sbl_without.run(tau.data(), variance, b.data(), {}, bg);
     const auto peak_with = std::max_element(a.begin(), a.end()) - a.begin();
     const auto peak_without = std::max_element(b.begin(), b.end()) - b.begin();
-    EXPECT_LE(std::abs(peak_with - peak_without), 1) << "trial " << trial << ": the residual moved the return";
+    EXPECT_LE(std::abs(peak_with - peak_without), 1) << "trial " << trial << ": the residual moved the return from "
+                                                     << peak_without << " to " << peak_with << " (" << b[peak_without] << ", " << a[peak_with] << ")";
     for (int i = at + 10; i < at + 124; ++i) {
       tail_with += a[i];
       tail_without += b[i];

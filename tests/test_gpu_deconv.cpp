@@ -3,14 +3,16 @@
 // algorithms.md §5):
 //   SBL per pixel: the same state (empty / converged / at the cap / fallback; a pixel that
 //   converges in the last 3 iterations before the cap on one backend may reach it on the
-//   other, at most 1 in 50), the same peak bin, the peak amplitude within 1e-2 relative (or
+//   other, at most 1 in 50), the same peak bin (or, on a flat top, two bins within 1e-3 of
+//   each other on both backends), the peak amplitude within 1e-2 relative (or
 //   both under 1e-3 counts: nothing restored);
 //   RL and Tikhonov: restored cubes within relative L2 1e-4, the same state and background;
 //   restored-LCT front views of the two backends: SSIM >= 0.999.
 //   SBL with its residual added back (the default) and without it: the whole restored cube
 //   within relative L2 1e-4 as well.
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
-// (the default) and 2, and its prior coupled over 1, 2 (the default) and 3 bins.
+// (the default) and 2, its prior coupled over 1, 2 (the default) and 3 bins, and with a noise
+// variance per bin (the default) and one per window.
 #include <algorithm>
 #include <utility>
 
@@ -36,6 +38,10 @@ struct Compared {
 // vanished (photon-starved, at the cap), where float32 and double leave different traces of
 // a thousandth of a photon.
 constexpr double kAmplitudeTolerance = 1e-2;
+// The peak bins may differ where the top is flat: both backends' values at the two bins
+// within this relative tolerance of each other (float32 rounding picks the other; found
+// behind gauss:300, two bins 2e-5 apart).
+constexpr double kFlatTopTolerance = 1e-3;
 constexpr double kNothingRestored = 1e-3;
 // The whole restored cube, relative L2, where SBL renders its windows (measured on the starved
 // M: 3e-6 - 6e-6).
@@ -73,7 +79,12 @@ Compared compare_restorations(const RestorationResult& cpu, const RestorationRes
       const float* tb = b.counts.data() + p * b.nt + w.start;
       const int pa = static_cast<int>(std::max_element(ta, ta + w.length) - ta);
       const int pb = static_cast<int>(std::max_element(tb, tb + w.length) - tb);
-      c.same_peak += pa == pb;
+      const bool flat_top = std::abs(ta[pa] - ta[pb]) <= kFlatTopTolerance * ta[pa] &&
+                            std::abs(tb[pa] - tb[pb]) <= kFlatTopTolerance * tb[pb];
+      c.same_peak += pa == pb || flat_top;
+      if (pa != pb && !flat_top)
+        ADD_FAILURE() << "pixel " << p << ": cpu peak " << ta[pa] << " at " << pa << " (gpu there " << tb[pa] << "), gpu peak "
+                      << tb[pb] << " at " << pb << " (cpu there " << ta[pb] << ")";
       const double amp = std::max<double>(ta[pa], 1e-12);
       c.close_amplitude += std::abs(tb[pb] - ta[pa]) <= kAmplitudeTolerance * amp ||
                            (ta[pa] < kNothingRestored && tb[pb] < kNothingRestored);
@@ -130,22 +141,28 @@ class GpuRestore : public test::GpuTest {
   }
 };
 
+// Both noise models: a variance per bin (the default, with K^T W K built per pixel on the
+// device) and one per window.
 TEST_F(GpuRestore, SblMatchesTheCpuPixelByPixelBehindABroadIrf) {  // 300 ps: a 19-bin FWHM
   const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
-  RestorationSettings s;
-  s.method = DeconvMethod::Sbl;
-  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
-  const RestorationResult gpu_result = on_gpu(sim.noisy, sim.irf, s);
-  ASSERT_EQ(gpu_result.windows.size(), cpu.windows.size());
-  const Compared c = compare_restorations(cpu, gpu_result, s.sbl.max_iterations);
-  EXPECT_LE(c.split_at_cap * 50, c.pixels);
-  EXPECT_EQ(c.same_state, c.pixels);
-  EXPECT_EQ(c.same_peak, c.pixels);
-  EXPECT_EQ(c.close_amplitude, c.pixels);
-  EXPECT_EQ(gpu_result.empty, cpu.empty);
-  EXPECT_EQ(gpu_result.converged, cpu.converged);
-  EXPECT_GT(cpu.converged + cpu.not_converged, c.pixels / 4) << "the scene must give SBL work to do";
-  EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+  for (NoiseModel noise : {NoiseModel::Poisson, NoiseModel::Fixed}) {
+    const std::string label = noise_model_name(noise);
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.noise = noise;
+    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const RestorationResult gpu_result = on_gpu(sim.noisy, sim.irf, s);
+    ASSERT_EQ(gpu_result.windows.size(), cpu.windows.size());
+    const Compared c = compare_restorations(cpu, gpu_result, s.sbl.max_iterations);
+    EXPECT_LE(c.split_at_cap * 50, c.pixels) << label;
+    EXPECT_EQ(c.same_state, c.pixels) << label;
+    EXPECT_EQ(c.same_peak, c.pixels) << label;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    EXPECT_EQ(gpu_result.empty, cpu.empty) << label;
+    EXPECT_EQ(gpu_result.converged, cpu.converged) << label;
+    EXPECT_GT(cpu.converged + cpu.not_converged, c.pixels / 4) << "the scene must give SBL work to do";
+    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+  }
 }
 
 TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {

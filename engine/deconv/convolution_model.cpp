@@ -25,6 +25,20 @@ ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
   adjoint(ones.data(), kt_ones_.data());
 }
 
+Eigen::MatrixXd ConvolutionModel::weighted_gram(const double* w) const {
+  const int l = static_cast<int>(h_.size());
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(t_, t_);
+  for (int i = 0; i < t_; ++i)
+    for (int j = i; j < std::min(t_, i + l); ++j) {
+      double acc = 0;
+      const int t_lo = std::max({0, i - origin_, j - origin_});
+      const int t_hi = std::min({t_, i - origin_ + l, j - origin_ + l});
+      for (int t = t_lo; t < t_hi; ++t) acc += h_[t - i + origin_] * h_[t - j + origin_] * w[t];
+      g(i, j) = g(j, i) = acc;
+    }
+  return g;
+}
+
 void ConvolutionModel::forward(const double* y, double* tau) const { convolve_with_kernel(h_, origin_, y, t_, tau); }
 
 void ConvolutionModel::adjoint(const double* tau, double* out) const {

@@ -2,7 +2,8 @@
 //   tau[t] = sum_i y[i] h[t - i + origin],   t, i in [0, T),
 // so a return at bin i of y lands where the IRF's time zero puts it. K (T x T) is never
 // formed: forward() and adjoint() apply it, gram() is K^T K built once per window from the
-// IRF (exact at the window's edges, banded with half-bandwidth L - 1 inside).
+// IRF (exact at the window's edges, banded with half-bandwidth L - 1 inside), and
+// weighted_gram(w) is K^T diag(w) K for data weighed bin by bin (SBL's Poisson noise).
 #pragma once
 
 #include <Eigen/Dense>
@@ -40,6 +41,7 @@ class ConvolutionModel {
   void forward(const double* y, double* tau) const;   // tau = K y
   void adjoint(const double* tau, double* out) const;  // out = K^T tau
   const Eigen::MatrixXd& gram() const { return gram_; }  // K^T K
+  Eigen::MatrixXd weighted_gram(const double* w) const;   // K^T diag(w) K (w: T weights), its band
   const Eigen::VectorXd& adjoint_of_ones() const { return kt_ones_; }  // K^T 1 (Richardson-Lucy)
 
  private:

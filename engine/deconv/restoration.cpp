@@ -130,21 +130,6 @@ void summarise_restoration(RestorationResult& r, double seconds, double workers)
   r.seconds_per_pixel = deconvolved ? r.seconds * workers / deconvolved : 0;
 }
 
-int smoothing_half_width(const PreparedIrf& irf) { return std::max(0, static_cast<int>(irf.fwhm_bins / 2)); }
-
-double photon_noise_variance(const double* c, int length, int half_width, double background) {
-  double counts = 0, weighted = 0, running = 0;
-  int lo = 0, hi = -1;  // the bins [lo, hi] summed in `running`
-  for (int t = 0; t < length; ++t) {
-    counts += c[t];
-    while (hi < std::min(length - 1, t + half_width)) running += c[++hi];
-    while (lo < t - half_width) running -= c[lo++];
-    if (c[t] != 0) weighted += c[t] * running / (hi - lo + 1);
-  }
-  if (!(counts > 0)) return 1.0;
-  return std::max({weighted / counts, background, 1e-12});
-}
-
 RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                                const RestorationSettings& s, const PixelProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -241,9 +226,9 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         float sigma2 = 0;
         switch (s.method) {
           case DeconvMethod::Sbl: {
-            const double variance = photon_noise_variance(raw.data(), w.length, smoothing_half_width(irf), bg);
+            const double variance = photon_noise_variance(raw.data(), w.length, smoothing_half_width(irf.fwhm_bins), bg);
             const SharedProfile shared = neighbour_windows(p, w, neighbour_taus);
-            const SblStatus status = deconvolvers[k].run(tau.data(), variance, y.data(), shared);
+            const SblStatus status = deconvolvers[k].run(tau.data(), variance, y.data(), shared, bg);
             iterations = status.iterations;
             active_bins = status.active_bins;
             sigma2 = static_cast<float>(status.sigma2);

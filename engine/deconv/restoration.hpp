@@ -21,6 +21,7 @@
 #include "core/transient_cube.hpp"
 #include "deconv/baselines.hpp"
 #include "deconv/irf_model.hpp"
+#include "deconv/photon_noise.hpp"
 #include "deconv/sbl.hpp"
 #include "deconv/temporal_gating.hpp"
 
@@ -87,16 +88,5 @@ bool holds_echo(double counts, double expected, double sigmas);
 // The rule that folds one window's outcome into its pixel's status (see PixelRestoration).
 void add_window_status(PixelRestoration& pixel, PixelState window_state, int iterations, int active_bins, float sigma2,
                        double window_counts, double& strongest_counts);
-
-// SBL's noise variance for one window of raw counts (background included). Photon counts are
-// Poisson: a bin's variance is its expected count. One sigma^2 for the window is the expected
-// count where the photons are, sum_t c(t) lambda(t) / sum_t c(t), with lambda(t) the mean count
-// over bins t - h .. t + h (h = smoothing_half_width(irf): the IRF's resolution, below which
-// the data hold no structure). Using c(t) itself for lambda(t) (sum c^2 / sum c) adds each
-// photon's own count, +1: harmless for bright returns, but five times the real variance for a
-// photon-starved capture, where SBL then prunes away most of the signal. Never below the
-// background's own variance (`background`, counts per bin); 1 for a window without counts.
-double photon_noise_variance(const double* counts, int length, int half_width, double background);
-int smoothing_half_width(const PreparedIrf& irf);
 
 }  // namespace nlos

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "deconv/banded_posterior.hpp"
+#include "deconv/photon_noise.hpp"
 #include "deconv/residual_smoothing.hpp"
 #include "deconv/triangular_inverse.hpp"
 
@@ -19,14 +20,17 @@ SblUpdate parse_sbl_update(const std::string& n) {
 
 NoiseModel parse_noise_model(const std::string& n) {
   if (n == "fixed") return NoiseModel::Fixed;
+  if (n == "poisson") return NoiseModel::Poisson;
   if (n == "learned") return NoiseModel::Learned;
-  throw InputError("unknown --sbl-noise '" + n + "' (expected fixed or learned)");
+  throw InputError("unknown --sbl-noise '" + n + "' (expected fixed, poisson or learned)");
 }
 
 const char* sbl_update_name(SblUpdate u) {
   return u == SblUpdate::Em ? "em" : u == SblUpdate::MacKay ? "mackay" : "mm";
 }
-const char* noise_model_name(NoiseModel n) { return n == NoiseModel::Fixed ? "fixed" : "learned"; }
+const char* noise_model_name(NoiseModel n) {
+  return n == NoiseModel::Fixed ? "fixed" : n == NoiseModel::Poisson ? "poisson" : "learned";
+}
 
 namespace {
 
@@ -72,8 +76,15 @@ SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings&
 }
 
 SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* y,
-                              const SharedProfile& neighbours) const {
-  const SblStatus st = posterior_mean(tau, noise_variance, y, neighbours);
+                              const SharedProfile& neighbours, double background) const {
+  std::vector<double> bin_variance;
+  if (s_.noise == NoiseModel::Poisson) {
+    bin_variance.resize(model_.bins());
+    photon_bin_variance(tau, model_.bins(), variance_half_width(model_.irf_fwhm_bins()), background, noise_variance,
+                        s_.bin_variance_floor, bin_variance.data());
+  }
+  const SblStatus st =
+      posterior_mean(tau, noise_variance, y, neighbours, bin_variance.empty() ? nullptr : bin_variance.data());
   if (!st.fallback && !(beam_taps_.empty() && residual_taps_.empty()))
     render_restored_window(model_, tau, beam_taps_, residual_taps_, s_.nonnegative, y);
   return st;
@@ -90,7 +101,7 @@ void SblDeconvolver::restore_empty(const double* tau, double* y) const {
 }
 
 SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_variance, double* y,
-                                         const SharedProfile& neighbours) const {
+                                         const SharedProfile& neighbours, const double* bin_variance) const {
   const int t = model_.bins();
   SblStatus st;
   std::fill(y, y + t, 0.0);
@@ -110,11 +121,27 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   const int shared = static_cast<int>(neighbours.transients.size());
   Eigen::MatrixXd kt_all(t, 1 + shared);
   Eigen::VectorXd weight = Eigen::VectorXd::Ones(1 + shared);
-  model_.adjoint(tau.data(), kt_all.col(0).data());
+  // Per-bin variances enter as weights w = sigma^2 / variance on the data: K^T W K in place of
+  // K^T K and K^T W tau in place of K^T tau, sigma^2 staying the scale (w = 1: one variance).
+  // The neighbours sharing the profile are weighed by this pixel's counts: they see the same
+  // surfaces, and one K^T W K keeps one factorisation for all of them.
+  Eigen::VectorXd bin_weight;
+  Eigen::MatrixXd weighted_gram;
+  if (bin_variance) {
+    bin_weight.resize(t);
+    for (int i = 0; i < t; ++i) bin_weight[i] = noise_variance / bin_variance[i];
+    weighted_gram = model_.weighted_gram(bin_weight.data());
+  }
+  const Eigen::MatrixXd& gram = bin_variance ? weighted_gram : model_.gram();
+  auto adjoint = [&](Eigen::VectorXd v, double* out) {
+    if (bin_variance) v.array() *= bin_weight.array();
+    model_.adjoint(v.data(), out);
+  };
+  adjoint(tau, kt_all.col(0).data());
   for (int l = 0; l < shared; ++l) {
     Eigen::VectorXd other(t);
     for (int i = 0; i < t; ++i) other[i] = neighbours.transients[l][i] / scale;
-    model_.adjoint(other.data(), kt_all.col(1 + l).data());
+    adjoint(other, kt_all.col(1 + l).data());
     weight[1 + l] = neighbours.weights[l];
   }
   weight /= weight.sum();
@@ -127,7 +154,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   // Start from the matched filter: bins that correlate positively with the IRF (on the
   // profile's weighted mean), with the weighted mean squared least-squares amplitude of a lone
   // return there as their prior variance.
-  const Eigen::VectorXd& diag = model_.gram().diagonal();
+  const Eigen::VectorXd diag = gram.diagonal();
   std::vector<int> active;
   std::vector<double> gamma_all(t, 0.0);
   for (int i = 0; i < t; ++i)
@@ -161,9 +188,9 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     if (!banded) {
       gram_a.resize(m, m);
       for (int a = 0; a < m; ++a)
-        for (int b = 0; b < m; ++b) gram_a(a, b) = model_.gram()(active[a], active[b]);
+        for (int b = 0; b < m; ++b) gram_a(a, b) = gram(active[a], active[b]);
     }
-    const bool ok = banded ? banded_posterior(model_.gram(), band, active, q, kt_a, gamma_a, sigma2, mu_all, sdiag)
+    const bool ok = banded ? banded_posterior(gram, band, active, q, kt_a, gamma_a, sigma2, mu_all, sdiag)
                            : posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu_all, sdiag);
     if (!ok) {
       st.fallback = true;
@@ -207,7 +234,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     }
     if (s_.noise == NoiseModel::Learned) {
       // |tau - K mu|^2 = |tau|^2 - 2 mu^T K^T tau + mu^T K^T K mu
-      const double quad = banded ? banded_quadratic(model_.gram(), band, active, mu) : mu.dot(gram_a * mu);
+      const double quad = banded ? banded_quadratic(gram, band, active, mu) : mu.dot(gram_a * mu);
       const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a.col(0)) + quad);
       sigma2 = std::max(resid / std::max(1.0, t - sum_g), floor);
     }

@@ -30,8 +30,9 @@ enum class SblUpdate {
 };
 
 enum class NoiseModel {
-  Fixed,    // sigma^2 given by the caller from the counts (photon_noise_variance)
-  Learned,  // sigma^2 <- |tau - K mu|^2 / (T - sum(1 - Sigma_ii/gamma_i)), floored
+  Fixed,    // one sigma^2 for the window, given by the caller from the counts (photon_noise_variance)
+  Poisson,  // a sigma^2 per bin from the counts around it (photon_bin_variance): weighted least squares
+  Learned,  // one sigma^2 <- |tau - K mu|^2 / (T - sum(1 - Sigma_ii/gamma_i)), floored
 };
 
 SblUpdate parse_sbl_update(const std::string& name);
@@ -43,7 +44,13 @@ bool parse_residual_switch(const std::string& text);
 
 struct SblSettings {
   SblUpdate update = SblUpdate::Mm;
-  NoiseModel noise = NoiseModel::Fixed;
+  // Poisson weighs every bin by its own counts, so the photons of a faint far object beside a
+  // bright near one are not taken for the near one's noise (README: the near and far letters).
+  NoiseModel noise = NoiseModel::Poisson;
+  // NoiseModel::Poisson's floor on a bin's variance, as a fraction of the window's one
+  // variance (photon_bin_variance). Chosen on the first evaluation set (README): 1 changed
+  // little, 0.3 and 0.1 alike, with 0.1 slower and lower on the small Y.
+  double bin_variance_floor = 0.3;
   int max_iterations = 100;
   double tolerance = 1e-3;          // stop when max |d mu| / max |mu| < tolerance
   // Prior variances are averaged with their two neighbours' (weight `coupling` each), a
@@ -116,9 +123,12 @@ class SblDeconvolver {
  public:
   SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings);
 
-  // tau: background-subtracted window; noise_variance: sigma^2 for NoiseModel::Fixed (and
-  // the starting value otherwise). Writes the restored window into y.
-  SblStatus run(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours = {}) const;
+  // tau: background-subtracted window; noise_variance: the window's sigma^2
+  // (photon_noise_variance; for NoiseModel::Poisson the scale of the per-bin variances, and the
+  // starting value for Learned); background: the counts per bin taken off tau (Poisson's
+  // per-bin variance counts them). Writes the restored window into y.
+  SblStatus run(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours = {},
+                double background = 0) const;
 
   // The restoration of a window without a detectable echo (restore_cube's empty test): its
   // posterior mean is zero, so with the residual kept it is the smoothed tau (clipped at zero
@@ -128,7 +138,9 @@ class SblDeconvolver {
  private:
   // run() before the rendering (beam and residual): y = the (clipped) posterior mean, or tau
   // on a fallback.
-  SblStatus posterior_mean(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours) const;
+  // bin_variance: a variance per bin (NoiseModel::Poisson), or null for noise_variance on all.
+  SblStatus posterior_mean(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours,
+                           const double* bin_variance) const;
 
   const ConvolutionModel& model_;
   SblSettings s_;

@@ -102,6 +102,10 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   if (s.method == DeconvMethod::Sbl) {
     settings["update"] = sbl_update_name(s.sbl.update);
     settings["noise"] = noise_model_name(s.sbl.noise);
+    if (s.sbl.noise == NoiseModel::Poisson) {
+      settings["bin_variance_floor"] = s.sbl.bin_variance_floor;
+      settings["variance_half_width_bins"] = variance_half_width(irf.fwhm_bins);
+    }
     settings["coupling"] = s.sbl.coupling;
     settings["coupling_range"] = s.sbl.coupling_range;
     settings["neighbourhood"] = s.sbl.neighbourhood;

@@ -61,8 +61,9 @@ std::size_t finish_half_widths(const RestorationSettings& s, const PreparedIrf& 
 // `coupling_range` bins each side) and sbl_finish (its residual Gaussian and restoring beam
 // `half_widths` taps each side together) for a window of t bins,
 // band p and work groups of wg threads (every loop counted, as lavapipe's limiter counts them).
+// `variance_half_width` > 0: per-bin (Poisson) noise, whose averages and K^T W K sbl_init adds.
 std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::size_t neighbours,
-                            std::size_t half_widths, std::size_t coupling_range) {
+                            std::size_t half_widths, std::size_t coupling_range, std::size_t variance_half_width) {
   const std::size_t per = (t + wg - 1) / wg, log_wg = 8;
   const std::size_t row_pairs = ((p + 1) / 2 + wg - 1) / wg, band = (p + wg - 1) / wg;
   const std::size_t triangle = row_pairs * (p + 3);
@@ -71,7 +72,9 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::s
       per * (p + 1) + t * (triangle + band + 4) + 2 * t * (band + 2) + 4 * per + 4 * log_wg + copy;
   const std::size_t update = t * (band * p + band + log_wg + 3) + 8 * per + t + 6 * log_wg + per * (2 * p + 1) + copy +
                              per * coupling_range;
-  const std::size_t init = (1 + neighbours) * per * (p + 2) + 2 * per * (neighbours + 2) + t + 8 * log_wg + neighbours;
+  const std::size_t weights = variance_half_width > 0 ? per * (2 * variance_half_width + 2) + per * (p + 1) * (p + 2) : 0;
+  const std::size_t init =
+      (1 + neighbours) * per * (p + 2) + 2 * per * (neighbours + 2) + t + 8 * log_wg + neighbours + weights;
   const std::size_t shared = 2 * t * (band + 2) + 2 * per;
   const std::size_t finish = per * (p + 2) + per * (2 * half_widths + 4) + 2 * log_wg;
   return std::max({init, posterior, shared, update, finish});
@@ -95,11 +98,12 @@ bool is_lavapipe(const DeviceInfo& d) { return d.name.find("llvmpipe") != std::s
 // and a barrier switches between all of them, so one fibre (8 lanes on AVX2) is fastest
 // (1.7x against 32 on the 16 x 16 benchmark); it grows only where the loop budget needs it.
 std::uint32_t sbl_workgroup(const DeviceInfo& d, int window, int band, std::size_t neighbours,
-                            std::size_t half_widths, std::size_t coupling_range) {
+                            std::size_t half_widths, std::size_t coupling_range, std::size_t variance_half_width) {
   if (d.type == "cpu") {
     std::uint32_t wg = std::max<std::uint32_t>(d.subgroup_size, 4);
     while (wg < 128 && is_lavapipe(d) &&
-           sbl_loop_budget(window, band, wg, neighbours, half_widths, coupling_range) > kLavapipeLoopLimit)
+           sbl_loop_budget(window, band, wg, neighbours, half_widths, coupling_range, variance_half_width) >
+               kLavapipeLoopLimit)
       wg *= 2;
     return std::min(wg, d.max_workgroup_invocations);
   }
@@ -170,6 +174,8 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   const std::size_t half_width = finish_half_widths(s, irf);
   const std::size_t coupling_range = s.sbl.coupling > 0 ? static_cast<std::size_t>(s.sbl.coupling_range) : 0;
+  const bool per_bin_noise = s.sbl.noise == NoiseModel::Poisson;
+  const std::size_t variance_half = per_bin_noise ? static_cast<std::size_t>(variance_half_width(irf.fwhm_bins)) : 0;
   if (is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
       const std::size_t background = background_.valid ? background_.end - background_.begin : 0;
@@ -187,8 +193,8 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
         return false;
       }
       const int p = std::min(irf.length() - 1, w.length - 1);
-      const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width, coupling_range);
-      if (sbl_loop_budget(w.length, p, wg, neighbours, half_width, coupling_range) > kLavapipeLoopLimit) {
+      const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width, coupling_range, variance_half);
+      if (sbl_loop_budget(w.length, p, wg, neighbours, half_width, coupling_range, variance_half) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
@@ -213,15 +219,17 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (s.method == DeconvMethod::Sbl) {
       const ConvolutionModel model(irf, w.length);
       t->band = std::min(irf.length() - 1, w.length - 1);
-      t->workgroup = sbl_workgroup(ctx_.info(), w.length, t->band, neighbours, half_width, coupling_range);
+      t->workgroup =
+          sbl_workgroup(ctx_.info(), w.length, t->band, neighbours, half_width, coupling_range, variance_half);
       sbl_kernels(t->workgroup);  // built here, not while recording
       filter.assign(static_cast<std::size_t>(w.length) * (t->band + 1), 0.0f);
       for (int i = 0; i < w.length; ++i)
         for (int d = 0; d <= t->band && i + d < w.length; ++d)
           filter[static_cast<std::size_t>(i) * (t->band + 1) + d] = static_cast<float>(model.gram()(i, i + d));
-      // sbl_common.glsl's layout: the arrays, the two bands, MU2, NB_X and the neighbours' K^T tau.
-      t->sbl_stride = kSblScalars + (9 + neighbours) * static_cast<std::size_t>(w.length) +
-                      2 * static_cast<std::size_t>(w.length) * (t->band + 1);
+      // sbl_common.glsl's layout: the arrays, the two bands, MU2, NB_X and the neighbours' K^T tau,
+      // then with per-bin noise the weights and K^T W K's band.
+      const std::size_t bins = static_cast<std::size_t>(w.length), band_floats = bins * (t->band + 1);
+      t->sbl_stride = kSblScalars + (9 + neighbours) * bins + 2 * band_floats + (per_bin_noise ? bins + band_floats : 0);
       t->sbl_batch = std::min(pixels_, std::max<std::size_t>(1, ctx_.binding_limit() / (t->sbl_stride * 4)));
       t->work = DeviceBuffer(ctx_, t->sbl_batch * t->sbl_stride * 4, "the SBL scratch");
     }
@@ -253,7 +261,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.status_offset = static_cast<std::uint32_t>(k * pixels_ * shaders::kRestorationStatusWords);
     p.empty_sigma = static_cast<float>(settings_.empty_sigma);
     p.param = static_cast<float>(t.filter_length);
-    p.noise_half_width = static_cast<std::uint32_t>(smoothing_half_width(irf_));
+    p.noise_half_width = static_cast<std::uint32_t>(smoothing_half_width(irf_.fwhm_bins));
     p.band_in_shared = shared_band_ ? 1 : 0;
     // restore_neighbourhood tests a window empty alone again on SBL's profile neighbourhood.
     p.grid_nx = static_cast<std::uint32_t>(grid_nx_);
@@ -285,6 +293,8 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
       p.coupling_range = static_cast<std::uint32_t>(settings_.sbl.coupling_range);
+      p.bin_variance_floor =
+          settings_.sbl.noise == NoiseModel::Poisson ? static_cast<float>(settings_.sbl.bin_variance_floor) : 0.0f;
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor);
       p.residual_sigma = sbl_residual_sigma(settings_, irf_);
       p.beam_sigma = sbl_beam_sigma(settings_, irf_);

@@ -7,7 +7,8 @@ namespace nlos::cli {
 std::vector<FlagSpec> sbl_flag_specs() {
   return {
       {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
-      {"sbl-noise", "fixed|learned", "SBL noise variance: from the counts (default) or learned with a floor"},
+      {"sbl-noise", "poisson|fixed|learned", "SBL noise variance: per bin from the counts around it (default), one per window from the counts, or one learned with a floor"},
+      {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance (default 0.3)"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
       {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
@@ -22,6 +23,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
 void apply_sbl_flags(const Arguments& a, SblSettings& s) {
   if (auto u = a.text("sbl-update")) s.update = parse_sbl_update(*u);
   if (auto n = a.text("sbl-noise")) s.noise = parse_noise_model(*n);
+  if (auto f = a.number_above("sbl-bin-variance-floor", 0)) s.bin_variance_floor = *f;
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.coupling = *c;
   if (auto r = a.integer_at_least("sbl-coupling-range", 1)) s.coupling_range = *r;
   if (auto r = a.integer("sbl-neighbours")) {
