@@ -26,16 +26,23 @@ ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
 }
 
 Eigen::MatrixXd ConvolutionModel::weighted_gram(const double* w) const {
+  // (K^T W K)[i, i + d] = sum_t h[t - i + o] h[t - i - d + o] w[t]; with k = t - i + o that is
+  // sum_k p_d[k] w[i + k - o], p_d[k] = h[k] h[k - d] (k = d .. L - 1): for each d a
+  // correlation of w with one product kernel, half the terms of the direct sum and no
+  // product inside the loop.
   const int l = static_cast<int>(h_.size());
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(t_, t_);
-  for (int i = 0; i < t_; ++i)
-    for (int j = i; j < std::min(t_, i + l); ++j) {
+  std::vector<double> p(l);
+  for (int d = 0; d < std::min(l, t_); ++d) {
+    for (int k = d; k < l; ++k) p[k] = h_[k] * h_[k - d];
+    for (int i = 0; i + d < t_; ++i) {
+      // t = i + k - o must lie in [0, T), and k in [d, L).
+      const int k_lo = std::max(d, origin_ - i), k_hi = std::min(l, t_ - i + origin_);
       double acc = 0;
-      const int t_lo = std::max({0, i - origin_, j - origin_});
-      const int t_hi = std::min({t_, i - origin_ + l, j - origin_ + l});
-      for (int t = t_lo; t < t_hi; ++t) acc += h_[t - i + origin_] * h_[t - j + origin_] * w[t];
-      g(i, j) = g(j, i) = acc;
+      for (int k = k_lo; k < k_hi; ++k) acc += p[k] * w[i + k - origin_];
+      g(i, i + d) = g(i + d, i) = acc;
     }
+  }
   return g;
 }
 

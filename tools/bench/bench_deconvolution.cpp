@@ -1,9 +1,10 @@
 // Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
-// measured data_s_u capture with the measured IRF. SBL runs three times: with its defaults,
-// with every pixel alone, and with the earlier prune threshold 1e-6 (its time and how far its
-// restored cube lies from the default's are the evidence for the default 1e-4).
+// measured data_s_u capture with the measured IRF. SBL runs four times: with its defaults,
+// with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
+// restored cube lies from the default's are the evidence for the default 1e-4), and with one
+// noise variance per window instead of one per bin (what the per-bin K^T W K costs).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -33,21 +34,26 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     DeconvMethod method;
     int neighbourhood;
     double prune_threshold;
+    NoiseModel noise;
   };
-  double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0;
+  double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   const SblSettings defaults;
   const int default_neighbourhood = defaults.neighbourhood;
   const double prune = defaults.prune_threshold;
-  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune},
-                         Row{"sbl-alone", DeconvMethod::Sbl, 0, prune},
-                         Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6},
-                         Row{"rl", DeconvMethod::RichardsonLucy, 0, prune}, Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune}}) {
+  const NoiseModel noise = defaults.noise;
+  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune, noise},
+                         Row{"sbl-alone", DeconvMethod::Sbl, 0, prune, noise},
+                         Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6, noise},
+                         Row{"sbl-fixed", DeconvMethod::Sbl, default_neighbourhood, prune, NoiseModel::Fixed},
+                         Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
+                         Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
     s.method = row.method;
     s.sbl.neighbourhood = row.neighbourhood;
     s.sbl.prune_threshold = row.prune_threshold;
+    s.sbl.noise = row.noise;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -57,7 +63,9 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
     if (row.method != DeconvMethod::Sbl) continue;
-    if (row.prune_threshold != prune) {
+    if (row.noise != noise) {
+      fixed_noise_seconds = r.seconds;
+    } else if (row.prune_threshold != prune) {
       fine_prune_seconds = r.seconds;
       fine_prune_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.neighbourhood) {
@@ -71,6 +79,8 @@ void bench(const char* label, const TransientCube& cube, int first_bin, const Pr
               shared_seconds / alone_seconds);
   std::printf("prune threshold %g / 1e-6: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", prune,
               shared_seconds / fine_prune_seconds, fine_prune_change);
+  std::printf("noise %s / fixed (one variance per window): %.2fx the wall time\n", noise_model_name(noise),
+              shared_seconds / fixed_noise_seconds);
 }
 
 }  // namespace
