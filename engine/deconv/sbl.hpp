@@ -1,5 +1,6 @@
 // Sparse Bayesian learning deconvolution of one transient (algorithms.md §5; the method of
-// ../shared/paper): tau = K y + n, prior y ~ N(0, diag gamma), noise variance sigma^2.
+// ../shared/paper): tau = K y + n, prior y ~ N(0, diag gamma), noise variance sigma^2 (one
+// per window, or per bin as sigma^2 / w_t: K^T K and K^T tau below become K^T W K and K^T W tau).
 // Posterior Sigma = (Gamma^-1 + K^T K / sigma^2)^-1, mu = Sigma K^T tau / sigma^2; output mu,
 // plus by default what mu leaves unexplained, smoothed (SblSettings::keep_residual), with mu
 // itself rendered at about a bin's resolution (SblSettings::restoring_beam_bins).
