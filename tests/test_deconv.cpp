@@ -12,6 +12,7 @@
 #include "deconv/residual_smoothing.hpp"
 #include "deconv/restoration.hpp"
 #include "deconv/triangular_inverse.hpp"
+#include "dense_tail_case.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -391,13 +392,12 @@ TEST(ResidualSmoothing, RestoringBeamRendersThePosteriorMeanAtItsWidth) {
 // and leaves the return within a bin of where the posterior mean put it.
 TEST(Sbl, ResidualAddedBackKeepsTheLightOfADenseTail) {
   REQUIRE_SHARED_DATA();
-  const PreparedIrf irf = prepare_irf(load_irf(test::shared_file("spad_jitter_4ps_system.mat")), 16e-12);
-  const int t = 256, at = 60;
-  const ConvolutionModel model(irf, t);
-  std::vector<double> y(t, 0.0), clean(t);
-  y[at] = 8;
-  for (int i = at + 4; i < at + 124; ++i) y[i] = 0.1;
-  model.forward(y.data(), clean.data());
+  const test::DenseTailCase c = test::dense_tail_case();
+  const int t = c.bins, at = c.at;
+  const PreparedIrf& irf = c.irf;
+  const ConvolutionModel& model = c.model;
+  const std::vector<double>& y = c.truth;
+  const std::vector<double>& clean = c.clean;
   const double bg = 0.01;
   std::mt19937_64 rng(5);
   SblSettings with, without;

@@ -11,6 +11,7 @@
 #include "deconv/irf_model.hpp"
 #include "deconv/photon_noise.hpp"
 #include "deconv/sbl.hpp"
+#include "dense_tail_case.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -161,13 +162,11 @@ TEST(PhotonNoise, RestoresAFaintFarReturnBesideABrightNearOne) {
 // model's 6.3; over kMinVarianceHalfWidth (4) bins, 6.6.
 TEST(PhotonNoise, KeepsAPhotonStarvedReturnBehindTheMeasuredIrf) {
   REQUIRE_SHARED_DATA();
-  const PreparedIrf irf = prepare_irf(load_irf(test::shared_file("spad_jitter_4ps_system.mat")), 16e-12);
-  const int t = 256, at = 60;
-  const ConvolutionModel model(irf, t);
-  std::vector<double> y(t, 0.0), clean(t);
-  y[at] = 8;
-  for (int i = at + 4; i < at + 124; ++i) y[i] = 0.1;  // a dense tail, as in Sbl.ResidualAddedBack...
-  model.forward(y.data(), clean.data());
+  const test::DenseTailCase c = test::dense_tail_case();
+  const int t = c.bins, at = c.at;
+  const PreparedIrf& irf = c.irf;
+  const ConvolutionModel& model = c.model;
+  const std::vector<double>& clean = c.clean;
   const double bg = 0.01;
   auto light_at_return = [&](NoiseModel noise, int& lost) {
     SblSettings s;
