@@ -53,8 +53,9 @@ void main() {
     // floored, as the weight w = sigma^2 / variance; then K^T W K's band,
     // (i, i + d) = sum_t h[t - i + o] h[t - i - d + o] w[t] over the window.
     const float bg = uintBitsToFloat(status[s + 4u]);
-    const float floor_variance = max(max(bg, pc.bin_variance_floor * noise_variance), 1e-12);
     const int h = int(max(pc.noise_half_width, kMinVarianceHalfWidth));
+    // One photon in the 2h + 1 bins averaged, the background, or a fraction of the window's.
+    const float floor_variance = max(max(bg, pc.bin_variance_floor * noise_variance), 1.0 / float(2 * h + 1));
     for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
       const int i = int(ui), lo = max(0, i - h), hi = min(n - 1, i + h);
       float sum = 0.0;

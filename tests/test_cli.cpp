@@ -146,7 +146,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"coupling_range\": 2"), std::string::npos) << "the default coupling range is reported";
   EXPECT_NE(report.find("\"noise\": \"poisson\""), std::string::npos) << "per-bin noise by default";
-  EXPECT_NE(report.find("\"bin_variance_floor\": 0.3"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"bin_variance_floor\": 0.03"), std::string::npos) << report;
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
   EXPECT_NE(report.find("\"prune_threshold\": 0.0001"), std::string::npos) << report;
   EXPECT_NE(report.find("\"restoring_beam_bins\": 1,"), std::string::npos) << report;

@@ -54,6 +54,9 @@ TEST(PhotonNoise, BinVarianceIsTheLocalMeanCountFloored) {
   EXPECT_NEAR(v[4], 0.6, 1e-12) << "no counts around it: the floor, 0.3 of the window's variance";
   photon_bin_variance(tau, 5, 1, 0.5, 2.0, 0.1, v);
   EXPECT_NEAR(v[4], 0.5, 1e-12) << "never below the background's own variance";
+  const double quiet[5] = {0, 0, 0, 0, 0};
+  photon_bin_variance(quiet, 5, 1, 0.0, 1.0, 0.03, v);
+  EXPECT_NEAR(v[2], 1.0 / 3, 1e-12) << "never below one photon in the 3 bins averaged";
   // The average spans at least kMinVarianceHalfWidth bins each side, behind a narrow IRF too.
   EXPECT_EQ(variance_half_width(2.5), kMinVarianceHalfWidth);
   EXPECT_EQ(variance_half_width(31.0), 15);
@@ -114,9 +117,9 @@ TEST(PhotonNoise, EveryBinAtItsFloorIsTheFixedModelAtThatVariance) {
 
 // A bright near return (360 photons) and a far surface's faint run (30 photons over 60 bins)
 // in one window behind the broad IRF. One variance, set by the near return, counts the far
-// photons as noise and the sparse posterior mean keeps about a quarter of them (7.6 of 30,
-// measured over 40 trials); per-bin variances keep about two thirds (19.5), the near return
-// unchanged (both within 2 % of its 360).
+// photons as noise and the sparse posterior mean keeps about a quarter of them (mean error
+// of the far light 22.4 photons of 30 over 40 trials); per-bin variances err by 5.6, the near
+// return unchanged (both within 2 % of its 360).
 TEST(PhotonNoise, RestoresAFaintFarReturnBesideABrightNearOne) {
   const PreparedIrf irf = broad_irf();
   const int t = 256;

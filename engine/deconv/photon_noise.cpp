@@ -24,7 +24,9 @@ double photon_noise_variance(const double* c, int length, int half_width, double
 
 void photon_bin_variance(const double* tau, int length, int half_width, double background, double window_variance,
                          double floor_ratio, double* variance) {
-  const double floor = std::max({background, floor_ratio * window_variance, 1e-12});
+  // One photon in the 2h + 1 bins averaged: below that the counts do not know the mean.
+  const double one_photon = 1.0 / (2 * half_width + 1);
+  const double floor = std::max({background, floor_ratio * window_variance, one_photon});
   for (int t = 0; t < length; ++t) {
     // Summed afresh per bin (2h + 1 terms), as the device does, so both round alike.
     const int lo = std::max(0, t - half_width), hi = std::min(length - 1, t + half_width);

@@ -27,11 +27,13 @@ double photon_noise_variance(const double* counts, int length, int half_width, d
 
 // A noise variance per bin (SBL's NoiseModel::Poisson): the mean count over bins t - h .. t + h
 // (h = variance_half_width) of tau + background (tau: the window less its background), never below
-// the background, nor below floor_ratio times the window's one variance (`window_variance`,
-// photon_noise_variance). With one variance for the window, the bright returns set it and the
-// photons of a faint one (a far object beside a near one) weigh as noise; per bin each return
-// is weighed by its own counts. The floor keeps a few bins of near-zero counts from weighing
-// as if they were exact (a bin with 0 counts has an expected count above 0).
+// the background, nor below one photon in the bins averaged (1 / (2h + 1) counts a bin), nor
+// below floor_ratio times the window's one variance (`window_variance`, photon_noise_variance).
+// With one variance for the window, the bright returns set it and the photons of a faint one
+// (a far object beside a near one) weigh as noise; per bin each return is weighed by its own
+// counts. The floors keep bins of near-zero counts from weighing as if they were exact (a bin
+// with 0 counts has an expected count above 0): without the one-photon floor a ratio of 0.03
+// let the photon-starved letters' empty bins dominate the fit (README).
 void photon_bin_variance(const double* tau, int length, int half_width, double background, double window_variance,
                          double floor_ratio, double* variance);
 

@@ -49,9 +49,10 @@ struct SblSettings {
   // bright near one are not taken for the near one's noise (README: the near and far letters).
   NoiseModel noise = NoiseModel::Poisson;
   // NoiseModel::Poisson's floor on a bin's variance, as a fraction of the window's one
-  // variance (photon_bin_variance). Chosen on the first evaluation set (README): 1 changed
-  // little, 0.3 and 0.1 alike, with 0.1 slower and lower on the small Y.
-  double bin_variance_floor = 0.3;
+  // variance (photon_bin_variance, which also floors it at one photon in the bins averaged).
+  // Chosen on objects at several depths (README): 0.3 left them below RL-LCT, 0.03 lifts them
+  // by about 0.02 SSIM; without the one-photon floor 0.03 collapsed the photon-starved letters.
+  double bin_variance_floor = 0.03;
   int max_iterations = 100;
   double tolerance = 1e-3;          // stop when max |d mu| / max |mu| < tolerance
   // Prior variances are averaged with their two neighbours' (weight `coupling` each), a

@@ -8,7 +8,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
   return {
       {"sbl-update", "mm|mackay|em", "SBL hyperparameter update (default mm; em is the paper's)"},
       {"sbl-noise", "poisson|fixed|learned", "SBL noise variance: per bin from the counts around it (default), one per window from the counts, or one learned with a floor"},
-      {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance (default 0.3)"},
+      {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance, nor below one photon in the bins it averages (default 0.03)"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
       {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
