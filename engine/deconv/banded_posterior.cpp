@@ -29,63 +29,70 @@ bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>
                       const Eigen::MatrixXd& kt_a, const Eigen::VectorXd& gamma_a, double sigma2, Eigen::MatrixXd& mu,
                       Eigen::VectorXd& sigma_diag) {
   const int m = static_cast<int>(active.size());
+  const int w = q + 1;  // stored entries per row
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
-  // L(r, d) holds row r, column r - d of B, then of its Cholesky factor (d = 0..q).
-  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(q + 1, m);  // column-major: one column per row r
-  auto at = [&](int r, int c) -> double& { return l(r - c, r); };
-  for (int r = 0; r < m; ++r)
+  // Row r of B, then of its Cholesky factor L, holds columns r - q .. r at offsets 0 .. q
+  // (the diagonal last), so every inner product below runs over contiguous memory in one
+  // direction and vectorises (Eigen's dot; a plain loop would not, a sum being ordered).
+  std::vector<double> band(static_cast<std::size_t>(w) * m, 0.0);
+  auto row = [&](int r) { return band.data() + static_cast<std::size_t>(r) * w; };
+  auto at = [&](int r, int c) -> double& { return row(r)[c - r + q]; };
+  auto dot = [](const double* a, const double* b, int n) {
+    return n > 0 ? Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n)) : 0.0;
+  };
+  for (int r = 0; r < m; ++r) {
     for (int c = std::max(0, r - q); c <= r; ++c) {
       const int br = active[r], bc = active[c];
       if (br - bc <= p) at(r, c) = g[r] * g[c] * gram(bc, br) / sigma2;
     }
-  for (int r = 0; r < m; ++r) at(r, r) += 1.0;
-  // Left-looking banded Cholesky: B = L L^T.
-  for (int j = 0; j < m; ++j) {
-    const int k0 = std::max(0, j - q);
-    double d = at(j, j);
-    for (int k = k0; k < j; ++k) d -= at(j, k) * at(j, k);
-    if (!(d > 0) || !std::isfinite(d)) return false;
-    const double ljj = std::sqrt(d);
-    at(j, j) = ljj;
-    for (int i = j + 1; i <= std::min(m - 1, j + q); ++i) {
-      double v = at(i, j);
-      for (int k = std::max(0, i - q); k < j; ++k) v -= at(i, k) * at(j, k);
-      at(i, j) = v / ljj;
-    }
+    at(r, r) += 1.0;
   }
-  // mu: L w = G kt / sigma^2, L^T x = w, mu = G x; per column.
+  // Row-wise (up-looking) banded Cholesky, B = L L^T: L(i, j) for j < i from rows i and j
+  // over their common columns k0 .. j - 1.
+  for (int i = 0; i < m; ++i) {
+    const int k0 = std::max(0, i - q);
+    for (int j = k0; j < i; ++j) {
+      const int kj = std::max(k0, j - q);
+      at(i, j) = (at(i, j) - dot(&at(i, kj), &at(j, kj), j - kj)) / at(j, j);
+    }
+    const double d = at(i, i) - dot(&at(i, k0), &at(i, k0), i - k0);
+    if (!(d > 0) || !std::isfinite(d)) return false;
+    at(i, i) = std::sqrt(d);
+  }
+  // mu: L v = G kt / sigma^2 (row dots), L^T x = v (row updates), mu = G x; per column.
   mu.resize(m, kt_a.cols());
-  for (Eigen::Index c = 0; c < kt_a.cols(); ++c) {
-    Eigen::VectorXd x = g.cwiseProduct(kt_a.col(c)) / sigma2;
+  Eigen::VectorXd x(m);
+  for (Eigen::Index col = 0; col < kt_a.cols(); ++col) {
+    x = g.cwiseProduct(kt_a.col(col)) / sigma2;
     for (int i = 0; i < m; ++i) {
-      for (int k = std::max(0, i - q); k < i; ++k) x[i] -= at(i, k) * x[k];
-      x[i] /= at(i, i);
+      const int k0 = std::max(0, i - q);
+      x[i] = (x[i] - dot(&at(i, k0), &x[k0], i - k0)) / at(i, i);
     }
     for (int i = m - 1; i >= 0; --i) {
-      for (int k = i + 1; k <= std::min(m - 1, i + q); ++k) x[i] -= at(k, i) * x[k];
       x[i] /= at(i, i);
+      const int k0 = std::max(0, i - q);
+      Eigen::Map<Eigen::VectorXd>(&x[k0], i - k0) -= x[i] * Eigen::Map<const Eigen::VectorXd>(&at(i, k0), i - k0);
     }
-    mu.col(c) = g.cwiseProduct(x);
+    mu.col(col) = g.cwiseProduct(x);
   }
   // Takahashi: the band of Z = B^-1 from the last column back,
   //   Z(i, j) = -(1 / L_jj) sum_{k > j} L(k, j) Z(i, k)   (i > j, within the band)
   //   Z(j, j) = 1 / L_jj^2 - (1 / L_jj) sum_{k > j} L(k, j) Z(k, j).
-  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(q + 1, m);
-  auto zat = [&](int i, int k) -> double& { return i >= k ? z(i - k, i) : z(k - i, k); };
+  // Row i of Z is stored at columns i - q .. i + q (both halves), so each sum is one dot of
+  // column j of L (gathered once) with a contiguous stretch of a row of Z.
+  const int zw = 2 * q + 1;
+  std::vector<double> z(static_cast<std::size_t>(zw) * m, 0.0);
+  auto zat = [&](int i, int k) -> double& { return z[static_cast<std::size_t>(i) * zw + (k - i + q)]; };
+  std::vector<double> lcol(w);  // L(j + 1 .. hi, j)
   for (int j = m - 1; j >= 0; --j) {
-    const int hi = std::min(m - 1, j + q);
+    const int hi = std::min(m - 1, j + q), n = hi - j;
+    for (int k = j + 1; k <= hi; ++k) lcol[k - j - 1] = at(k, j);
     const double ljj = at(j, j);
-    for (int i = hi; i > j; --i) {
-      double s = 0;
-      for (int k = j + 1; k <= hi; ++k) s += at(k, j) * zat(i, k);
-      zat(i, j) = -s / ljj;
-    }
-    double s = 0;
-    for (int k = j + 1; k <= hi; ++k) s += at(k, j) * zat(k, j);
-    zat(j, j) = 1.0 / (ljj * ljj) - s / ljj;
+    for (int i = hi; i > j; --i) zat(i, j) = zat(j, i) = -dot(lcol.data(), &zat(i, j + 1), n) / ljj;
+    zat(j, j) = 1.0 / (ljj * ljj) - dot(lcol.data(), &zat(j, j + 1), n) / ljj;
   }
   sigma_diag.resize(m);
-  for (int a = 0; a < m; ++a) sigma_diag[a] = gamma_a[a] * z(0, a);
+  for (int a = 0; a < m; ++a) sigma_diag[a] = gamma_a[a] * zat(a, a);
   return mu.allFinite() && sigma_diag.allFinite();
 }
 
