@@ -3,8 +3,10 @@
 // banded, B(r, c) = 0 once a_r - a_c exceeds the IRF's half-bandwidth p, with at most q
 // neighbours per row in active-index space. Its Cholesky (m q^2), the two substitutions
 // (m q) and the band of B^-1 by Takahashi's recursion (m q^2), which is all Sigma_ii needs,
-// replace the dense m^3 work. The same algorithm as the device's sbl_posterior / sbl_update
-// kernels, here in double. Exact: it agrees with the dense path to rounding.
+// replace the dense m^3 work. The same factorisation and recursion as the device's
+// sbl_posterior / sbl_update kernels (there right-looking, ordered for a SIMD fibre per
+// pixel; here row by row, ordered for contiguous dot products), in double. Exact: it agrees
+// with the dense path to rounding.
 #pragma once
 
 #include <Eigen/Dense>
