@@ -24,12 +24,20 @@ endif()
 # where it has them) the SBL deconvolution runs about 1.5x faster. Binaries built this way
 # may not start on an older CPU: configure with -DNLOS_NATIVE_ARCH=OFF for those.
 option(NLOS_NATIVE_ARCH "Tune the CPU code for this machine (-march=native)" ON)
+include(CheckCXXCompilerFlag)
 if(NLOS_NATIVE_ARCH)
-  include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native NLOS_COMPILER_HAS_MARCH_NATIVE)
   if(NLOS_COMPILER_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
   endif()
+endif()
+# Complex products by the textbook formula, without C99's recovery of infinities from NaN
+# results: with FMA, GCC otherwise sends every product of the FFTs through libgcc's __muldc3
+# (measured: the LCT's FFT pair 1.4x slower than without -march=native). Inputs are checked
+# for NaN and infinity before they reach an FFT.
+check_cxx_compiler_flag(-fcx-fortran-rules NLOS_COMPILER_HAS_CX_FORTRAN_RULES)
+if(NLOS_COMPILER_HAS_CX_FORTRAN_RULES)
+  add_compile_options(-fcx-fortran-rules)
 endif()
 
 find_package(Threads REQUIRED)
