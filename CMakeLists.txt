@@ -29,6 +29,12 @@ if(NLOS_NATIVE_ARCH)
   check_cxx_compiler_flag(-march=native NLOS_COMPILER_HAS_MARCH_NATIVE)
   if(NLOS_COMPILER_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
+    # GCC 12's own AVX-512 headers initialise their "undefined" vectors from themselves
+    # (`__m512 __Y = __Y;`), which its -Wmaybe-uninitialized reports at every inlined use in
+    # Eigen's packet code: hundreds of false warnings that would bury real ones.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      add_compile_options(-Wno-maybe-uninitialized)
+    endif()
   endif()
 endif()
 # Complex products by the textbook formula, without C99's recovery of infinities from NaN

@@ -48,16 +48,19 @@ bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>
     at(r, r) += 1.0;
   }
   // Row-wise (up-looking) banded Cholesky, B = L L^T: L(i, j) for j < i from rows i and j
-  // over their common columns k0 .. j - 1.
+  // over their common columns k0 .. j - 1. Each L(i, j) waits on the one before it, so the
+  // divisions by the diagonal, on that chain, are multiplications by its stored reciprocal.
+  std::vector<double> inverse_diagonal(m);
   for (int i = 0; i < m; ++i) {
     const int k0 = std::max(0, i - q);
     for (int j = k0; j < i; ++j) {
       const int kj = std::max(k0, j - q);
-      at(i, j) = (at(i, j) - dot(&at(i, kj), &at(j, kj), j - kj)) / at(j, j);
+      at(i, j) = (at(i, j) - dot(&at(i, kj), &at(j, kj), j - kj)) * inverse_diagonal[j];
     }
     const double d = at(i, i) - dot(&at(i, k0), &at(i, k0), i - k0);
     if (!(d > 0) || !std::isfinite(d)) return false;
     at(i, i) = std::sqrt(d);
+    inverse_diagonal[i] = 1.0 / at(i, i);
   }
   // mu: L v = G kt / sigma^2 (row dots), L^T x = v (row updates), mu = G x; per column.
   mu.resize(m, kt_a.cols());
@@ -66,10 +69,10 @@ bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>
     x = g.cwiseProduct(kt_a.col(col)) / sigma2;
     for (int i = 0; i < m; ++i) {
       const int k0 = std::max(0, i - q);
-      x[i] = (x[i] - dot(&at(i, k0), &x[k0], i - k0)) / at(i, i);
+      x[i] = (x[i] - dot(&at(i, k0), &x[k0], i - k0)) * inverse_diagonal[i];
     }
     for (int i = m - 1; i >= 0; --i) {
-      x[i] /= at(i, i);
+      x[i] *= inverse_diagonal[i];
       const int k0 = std::max(0, i - q);
       Eigen::Map<Eigen::VectorXd>(&x[k0], i - k0) -= x[i] * Eigen::Map<const Eigen::VectorXd>(&at(i, k0), i - k0);
     }
@@ -87,9 +90,9 @@ bool banded_posterior(const Eigen::MatrixXd& gram, int p, const std::vector<int>
   for (int j = m - 1; j >= 0; --j) {
     const int hi = std::min(m - 1, j + q), n = hi - j;
     for (int k = j + 1; k <= hi; ++k) lcol[k - j - 1] = at(k, j);
-    const double ljj = at(j, j);
-    for (int i = hi; i > j; --i) zat(i, j) = zat(j, i) = -dot(lcol.data(), &zat(i, j + 1), n) / ljj;
-    zat(j, j) = 1.0 / (ljj * ljj) - dot(lcol.data(), &zat(j, j + 1), n) / ljj;
+    const double inv = inverse_diagonal[j];
+    for (int i = hi; i > j; --i) zat(i, j) = zat(j, i) = -dot(lcol.data(), &zat(i, j + 1), n) * inv;
+    zat(j, j) = inv * inv - dot(lcol.data(), &zat(j, j + 1), n) * inv;
   }
   sigma_diag.resize(m);
   for (int a = 0; a < m; ++a) sigma_diag[a] = gamma_a[a] * zat(a, a);
