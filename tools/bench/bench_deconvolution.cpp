@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "arguments.hpp"
+#include "bench_timing.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
@@ -24,7 +25,7 @@ namespace {
 using namespace nlos;
 constexpr double kPaperSblSecondsPerPixel = 0.016231;
 
-void bench(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
+void bench_capture(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
   std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
   std::printf("%-10s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
   // SBL with its default shared profile, then each pixel alone (the paper's model and the
@@ -92,11 +93,12 @@ int main(int argc, char** argv) {
     if (!parsed) return 0;
     const cli::Arguments& a = *parsed;
     if (auto t = a.integer_at_least("threads", 1)) set_worker_threads(*t);
+    nlos::bench::print_cpu_build();
     std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
                 worker_threads());
     const SimulationSettings s = paper_letter_settings();
     const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
-    bench("simulated E, gauss:500", sim.noisy, 0, sim.irf);
+    bench_capture("simulated E, gauss:500", sim.noisy, 0, sim.irf);
 
     const std::string su = std::string(NLOS_SOURCE_DIR) + "/assets/data_s_u.mat";
     const std::string irf_path = std::string(NLOS_SOURCE_DIR) + "/assets/spad_jitter_4ps_system.mat";
@@ -104,7 +106,7 @@ int main(int argc, char** argv) {
       ReconstructionJob job;
       job.input = su;
       const PreparedCapture p = read_and_preprocess(job, nullptr, nullptr);
-      bench("data_s_u (measured), measured SPAD IRF", p.cube, p.report.trimmed_bins,
+      bench_capture("data_s_u (measured), measured SPAD IRF", p.cube, p.report.trimmed_bins,
             prepare_irf(load_irf(irf_path), p.cube.bin_width_s));
     }
   } catch (const InputError& e) {

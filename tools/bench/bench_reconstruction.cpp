@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
         nlos::preprocess(cap.cube, cap.tof_grid_ps, nlos::resolve_preprocess(job, cap));
     const auto g = nlos::ConfocalGeometry::of(cube, "benchmark");
     const std::string stem = std::filesystem::path(capture).stem().string();
+    nlos::bench::print_cpu_build();
     std::printf("capture %s: %d x %d x %d after preprocessing, %d worker threads, median of %d runs\n",
                 capture.c_str(), g.n, g.n, g.nt, nlos::worker_threads(), repeats);
 

@@ -1,8 +1,10 @@
 // Timing helpers shared by the benchmark programs.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <vector>
 
 namespace nlos::bench {
@@ -24,6 +26,12 @@ double median_time(int repeats, F&& f) {
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+// One line naming the vector instructions the CPU code was built for (NLOS_NATIVE_ARCH): the
+// figures of a run belong to a machine and a build, and both change the CPU timings.
+inline void print_cpu_build() {
+  std::printf("CPU code built for: %s\n", Eigen::SimdInstructionSetsInUse());
 }
 
 }  // namespace nlos::bench
