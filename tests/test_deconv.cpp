@@ -120,14 +120,16 @@ TEST(Sbl, PosteriorMatchesTheClosedFormOnAWideWindow) {
 }
 
 // The banded path (Cholesky, substitutions and Takahashi's band of B^-1 on the active set)
-// against the dense one on the same active sets: runs and gaps, a narrow and a wide IRF.
+// against the dense one on the same active sets: runs and gaps, a narrow and a wide IRF, and
+// a 41-bin one whose band rows are long enough for the vectorised dots' full packets and
+// remainders alike.
 TEST(Sbl, BandedPosteriorAgreesWithTheDenseOne) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.05, 3.0);
-  for (int irf_bins : {4, 15}) {
+  for (int irf_bins : {4, 15, 41}) {
     std::vector<double> h(irf_bins);
     for (int i = 0; i < irf_bins; ++i) h[i] = std::exp(-0.5 * std::pow((i - irf_bins / 3.0) / (irf_bins / 5.0 + 0.5), 2));
-    const int t = 120, p = irf_bins - 1;
+    const int t = irf_bins > 20 ? 400 : 120, p = irf_bins - 1;
     const ConvolutionModel model(make_irf(h, irf_bins / 3), t);
     std::vector<int> active;
     for (int i = 0; i < t; ++i)
@@ -148,6 +150,23 @@ TEST(Sbl, BandedPosteriorAgreesWithTheDenseOne) {
     EXPECT_LT((mu - dense.mu).cwiseAbs().maxCoeff(), 1e-10 * dense.mu.cwiseAbs().maxCoeff()) << irf_bins;
     EXPECT_LT((sdiag - dense.sigma_diag).cwiseAbs().maxCoeff(), 1e-10 * dense.sigma_diag.cwiseAbs().maxCoeff()) << irf_bins;
     EXPECT_NEAR(banded_quadratic(model.gram(), p, active, mu), mu.dot(gram_a * mu), 1e-10 * mu.squaredNorm());
+    // Any stored band at least q wide gives the same posterior: the whole matrix as one band
+    // (q = m - 1) runs every row through the dots at every length from 0 to m - 1.
+    Eigen::VectorXd mu_full, sdiag_full;
+    ASSERT_TRUE(banded_posterior(model.gram(), p, active, m - 1, kt, gamma, 0.3, mu_full, sdiag_full));
+    EXPECT_LT((mu_full - dense.mu).cwiseAbs().maxCoeff(), 1e-10 * dense.mu.cwiseAbs().maxCoeff()) << irf_bins;
+    EXPECT_LT((sdiag_full - dense.sigma_diag).cwiseAbs().maxCoeff(), 1e-10 * dense.sigma_diag.cwiseAbs().maxCoeff())
+        << irf_bins;
+  }
+  // One active bin: B is 1 x 1, 1 + gamma K^T K / sigma^2.
+  {
+    const ConvolutionModel model(make_irf({1, 2, 1}, 1), 10);
+    Eigen::VectorXd mu, sdiag;
+    const Eigen::VectorXd kt = Eigen::VectorXd::Constant(1, 0.8), gamma = Eigen::VectorXd::Constant(1, 2.0);
+    ASSERT_TRUE(banded_posterior(model.gram(), 2, {4}, 0, kt, gamma, 0.5, mu, sdiag));
+    const double b = 1 + 2.0 * model.gram()(4, 4) / 0.5;
+    EXPECT_NEAR(mu[0], 2.0 * 0.8 / 0.5 / b, 1e-14);
+    EXPECT_NEAR(sdiag[0], 2.0 / b, 1e-14);
   }
   EXPECT_EQ(active_bandwidth({0, 1, 2, 10, 11, 30}, 2), 2);
   EXPECT_EQ(active_bandwidth({0, 5, 10}, 4), 0);
