@@ -254,15 +254,23 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   ASSERT_NE(at, std::string::npos) << table;
   // The ideal-LCT column (LCT of the transients before the IRF and the noise) is the ceiling
   // of any restoration: behind a 500 ps IRF it must lie well above LCT of the capture.
-  double ideal_ssim = 0, ideal_psnr = 0, lct_ssim = 0, lct_psnr = 0;
-  ASSERT_EQ(std::sscanf(table.c_str() + at + row.size(), "%lf / %lf | %lf / %lf", &ideal_ssim, &ideal_psnr, &lct_ssim, &lct_psnr), 4)
+  double ideal_ssim = 0, ideal_psnr = 0, lct_ssim = 0, lct_psnr = 0, gated_ssim = 0, gated_psnr = 0, sbl_ssim = 0, sbl_psnr = 0;
+  ASSERT_EQ(std::sscanf(table.c_str() + at + row.size(), "%lf / %lf | %lf / %lf | %lf / %lf | %lf / %lf", &ideal_ssim, &ideal_psnr,
+                        &lct_ssim, &lct_psnr, &gated_ssim, &gated_psnr, &sbl_ssim, &sbl_psnr),
+            8)
       << table;
   EXPECT_GT(ideal_ssim, lct_ssim + 0.05) << table;
   EXPECT_GT(ideal_psnr, lct_psnr + 1.0) << table;
   EXPECT_NE(table.find("SBL-LCT above LCT in SSIM and PSNR on 1 of 1 scenes"), std::string::npos) << table;
+  // gated-LCT (the capture gated, its background removed: the restorations' common input)
+  // separates what the restoration adds from what the gating does. Behind a 500 ps IRF the
+  // gain must come from undoing the blur, not from the gating.
+  EXPECT_GT(sbl_ssim, gated_ssim + 0.03) << table;
+  EXPECT_GT(sbl_psnr, gated_psnr + 0.5) << table;
+  EXPECT_NE(table.find("(above gated-LCT on 1)"), std::string::npos) << table;
   std::ifstream js(dir + "/out/scenes.json");
   const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"truth_mean_fwhm_bins\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
+  for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"gated-LCT\"", "\"truth_mean_fwhm_bins\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   // The verdict's two halves are counted in the summary as the JSON states them.
   const bool closest = json.find("\"sbl_closest\": true") != std::string::npos;

@@ -4,7 +4,9 @@
 // SBL-LCT against plain LCT (and RL-LCT, TK-LCT), and the transients' peak shift and FWHM
 // averaged over the 64 brightest pixels (one pixel's peak is at the mercy of its noise).
 // Each row ends with the two verdicts: SBL-LCT above LCT in both SSIM and PSNR, and SBL's
-// transients closer and narrower than both RL's and Tikhonov's.
+// transients closer and narrower than both RL's and Tikhonov's. Two references bracket the
+// restorations: ideal-LCT (LCT of the noise-free transients before the IRF) above, and
+// gated-LCT (the capture gated and background-subtracted, their common input) beside them.
 //
 //   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [the --sbl-* flags of nlos deconv]
 //                        (--help lists them)
@@ -100,6 +102,10 @@ struct SceneScore {
   // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
   // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
   double ideal_ssim = 0, ideal_psnr_db = 0;
+  // LCT of the capture gated and with its background removed (nlos deconv's `none`): the
+  // input every restoration starts from, so SBL-LCT minus gated-LCT is what the restoration
+  // itself adds, and gated-LCT minus LCT what the gating and the background removal cost.
+  double gated_ssim = 0, gated_psnr_db = 0;
   // The truth's own mean FWHM over the same pixels and window: an extended surface returns
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
@@ -163,6 +169,11 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
       summarise_transients(sim.impulse.counts, sim.impulse.counts, noisy.nt, bright, window.start, window.length).mean_fwhm;
   out.ideal_ssim = *ideal.ssim;
   out.ideal_psnr_db = *ideal.psnr_db;
+  RestorationSettings gating_only;
+  gating_only.method = DeconvMethod::None;
+  const ImageMetrics gated = image_metrics(max_over_depth(lct.run(restore_cube(noisy, 0, sim.irf, gating_only).cube)), &truth, n, n);
+  out.gated_ssim = *gated.ssim;
+  out.gated_psnr_db = *gated.psnr_db;
 
   const MethodScore &lct_score = out.methods[0], &sbl = out.methods[1], &rl = out.methods[2], &tk = out.methods[3];
   out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
@@ -212,19 +223,20 @@ int main(int argc, char** argv) {
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
-    md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
+    md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | gated-LCT | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
           "mean FWHM SBL / RL / TK (raw, truth) | SBL closest and narrowest | FWHM error SBL / RL / TK | transient SSIM SBL / RL / TK (raw) |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
-    int image_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
+    int image_wins = 0, over_gated_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
       const SceneScore r = evaluate(c, sbl);
       image_wins += r.image_verdict;
+      over_gated_wins += r.methods[1].ssim > r.gated_ssim && r.methods[1].psnr_db > r.gated_psnr_db;
       transient_wins += r.transient_verdict();
       closest_wins += r.closest;
       narrowest_wins += r.narrowest;
@@ -232,7 +244,11 @@ int main(int argc, char** argv) {
       shape_wins += r.shape_nearest_truth;
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
-      for (const MethodScore& m : r.methods) md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
+      for (std::size_t k = 0; k < r.methods.size(); ++k) {
+        const MethodScore& m = r.methods[k];
+        md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
+        if (k == 0) md << " | " << fixed_digits(r.gated_ssim, 3) << " / " << fixed_digits(r.gated_psnr_db, 1);
+      }
       const TransientSummary &raw = r.methods[0].transients, &sbl = r.methods[1].transients, &rl = r.methods[2].transients,
                              &tk = r.methods[3].transients;
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
@@ -266,6 +282,10 @@ int main(int argc, char** argv) {
       ideal["ssim"] = r.ideal_ssim;
       ideal["psnr_db"] = r.ideal_psnr_db;
       j["ideal-LCT"] = ideal;
+      Json gated = Json::object();
+      gated["ssim"] = r.gated_ssim;
+      gated["psnr_db"] = r.gated_psnr_db;
+      j["gated-LCT"] = gated;
       j["truth_mean_fwhm_bins"] = r.truth_fwhm;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
       j["sbl_lct_beats_lct"] = r.image_verdict;
@@ -282,11 +302,11 @@ int main(int argc, char** argv) {
       }
     }
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
-       << " scenes; SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
+       << " scenes (above gated-LCT on " << over_gated_wins << "); SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
        << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins
        << "); SBL's widths nearest the truth's (mean |FWHM - the truth's| per pixel) on " << width_wins
        << ", its shapes most like the truth's (mean 1-D SSIM) on " << shape_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
-          "restoration would score. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
+          "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     {
       std::ofstream f(out.stage("scenes.md"));
