@@ -33,20 +33,15 @@ void main() {
     return;
   }
   sync();
-  float sum = 0.0, sum2 = 0.0;
+  float sum2 = 0.0;
   for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
     const float v = TAU(i) / scale;
     TAU(i) = v;
-    sum += v;
     sum2 += v * v;
   }
   const float tau_norm2 = reduce_sum(sum2);
-  const float mean = reduce_sum(sum) / float(T);
-  sync();
-  float dev = 0.0;
-  for (uint i = tid; i < T; i += gl_WorkGroupSize.x) dev += (TAU(i) - mean) * (TAU(i) - mean);
-  const float var_tau = max(reduce_sum(dev) / float(T), 1e-30);
-  const float floor_value = pc.noise_floor * max(var_tau, 1.0);
+  // The model-error floor (SblSettings::noise_floor), in the units of tau: its largest count is 1.
+  const float floor_value = pc.noise_floor;
   const int L = int(pc.irf_length), o = int(pc.irf_origin), n = int(T);
   if (per_bin_noise()) {
     // photon_bin_variance: the mean count of tau + background over bins i - h .. i + h,

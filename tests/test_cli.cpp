@@ -149,6 +149,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report.find("\"bin_variance_floor\": 0.03"), std::string::npos) << report;
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
   EXPECT_NE(report.find("\"prune_threshold\": 0.0001"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"model_error\": 0.05"), std::string::npos) << report;
   EXPECT_NE(report.find("\"restoring_beam_bins\": 1,"), std::string::npos) << report;
   EXPECT_NE(report.find("\"restoring_beam_applied_bins\": 1,"), std::string::npos) << "a 1-bin beam behind a broad IRF";
   // A beam wider than the IRF is applied at the IRF's standard deviation; 0 turns it off.
@@ -176,7 +177,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   }
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
                                "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--sbl-coupling-range", "3",
-                               "--sbl-noise", "fixed",
+                               "--sbl-noise", "fixed", "--sbl-model-error", "0.02",
                                "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
@@ -187,6 +188,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_EQ(report_alone.find("bin_variance_floor"), std::string::npos) << "one variance per window: no floor";
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
   EXPECT_NE(report_alone.find("\"prune_threshold\": 1e-06"), std::string::npos) << report_alone;
+  EXPECT_NE(report_alone.find("\"model_error\": 0.02"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"echo_from_neighbourhood\": 0,"), std::string::npos) << "no neighbourhood alone";
   for (const char* prune : {"1", "0", "-1e-4", "often"}) {
@@ -327,6 +329,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const auto beam = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-beam", "-0.5", "--out", dir + "/out"});
   EXPECT_EQ(beam.exit_code, 2);
   EXPECT_NE(beam.err.find("--sbl-beam"), std::string::npos) << beam.err;
+  const auto model_error = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-model-error", "1", "--out", dir + "/out"});
+  EXPECT_EQ(model_error.exit_code, 2);
+  EXPECT_NE(model_error.err.find("--sbl-model-error expects a fraction"), std::string::npos) << model_error.err;
   const auto residual = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-residual", "yes", "--out", dir + "/out"});
   EXPECT_EQ(residual.exit_code, 2);
   EXPECT_NE(residual.err.find("--sbl-residual expects on or off"), std::string::npos) << residual.err;

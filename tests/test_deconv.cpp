@@ -6,13 +6,17 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "deconv/banded_posterior.hpp"
 #include "deconv/residual_smoothing.hpp"
 #include "deconv/restoration.hpp"
 #include "deconv/triangular_inverse.hpp"
+#include "metrics/metrics.hpp"
 #include "dense_tail_case.hpp"
+#include "dynamic_range_case.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -519,6 +523,64 @@ INSTANTIATE_TEST_SUITE_P(MeasuredIrf, SblSpikes,
                          ::testing::Values(SpikeCase{{80}, 8.0}, SpikeCase{{80}, 0.0}, SpikeCase{{60, 160}, 8.0},
                                            SpikeCase{{100, 136}, 8.0}, SpikeCase{{100, 136}, 0.0},
                                            SpikeCase{{100, 118}, 0.0}));
+
+// Numerical stress: SBL over the whole range of counts a capture can hold, returns of 3 to
+// 1e9 counts (a fraction of a photon per bin behind the broad IRF, and far beyond what a
+// TCSPC bin holds), with every update and noise model, behind the measured IRF and a 500 ps
+// one, over a background of a thousandth of a return per bin. Noise-free, both returns come
+// back at their bins with their light: every pixel finite, non-negative, none falling back,
+// the restored flux within 0.95-1.10 of the truth's (measured: 1.000-1.085). Under Poisson
+// noise from 1e5 counts up (where a return's position is not at the mercy of its photons)
+// the same, within a bin, and the flux within 0.95-1.20 (measured: 1.000-1.168).
+TEST(Sbl, StaysFiniteAndPlacesReturnsAcrossNineDecadesOfCounts) {
+  const struct {
+    const char* name;
+    PreparedIrf irf;
+    int second;  // two FWHM after the first return
+  } irfs[] = {{"measured", prepare_irf(load_irf(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat"), 16e-12), 236},
+              {"gauss:500", prepare_irf(load_irf("gauss:500"), 16e-12), 262}};
+  constexpr int kCentre = 4;  // the middle pixel of the 3 x 3 scan: all four neighbours present
+  for (const auto& ic : irfs)
+    for (SblUpdate update : {SblUpdate::Mm, SblUpdate::MacKay, SblUpdate::Em})
+      for (NoiseModel noise : {NoiseModel::Poisson, NoiseModel::Fixed, NoiseModel::Learned}) {
+        for (auto [amplitude, seed] : {std::pair{3.0, 0u}, {1e3, 0u}, {1e6, 0u}, {1e9, 0u}, {1e5, 7u}, {1e9, 7u}}) {
+          const std::string label = std::string(ic.name) + ", " + sbl_update_name(update) + ", " + noise_model_name(noise) +
+                                    ", " + std::to_string(amplitude) + " counts" + (seed ? ", Poisson" : "");
+          // The background scales with the returns (1e-3 of a return per bin), so the problem
+          // keeps its shape at every amplitude.
+          const test::DynamicRangeCase c = test::dynamic_range_case(ic.irf, ic.second, amplitude, 1e-3 * amplitude, seed);
+          RestorationSettings rs;
+          rs.method = DeconvMethod::Sbl;
+          rs.sbl.update = update;
+          rs.sbl.noise = noise;
+          // One window at every amplitude: this tests SBL, not the gating (which weighs the
+          // echo against the Poisson noise of its counts).
+          rs.windows = {{136, 256}};
+          const RestorationResult r = restore_cube(c.cube, 0, ic.irf, rs);
+          EXPECT_EQ(r.fallback, 0) << label;
+          EXPECT_EQ(r.empty, 0) << label;
+          const int t = test::DynamicRangeCase::kBins, first = test::DynamicRangeCase::kFirst;
+          const float* out = r.cube.counts.data() + kCentre * t;
+          double flux = 0;
+          bool finite = true, non_negative = true;
+          for (int i = 0; i < t; ++i) {
+            finite = finite && std::isfinite(out[i]);
+            non_negative = non_negative && out[i] >= 0;
+            flux += out[i];
+          }
+          ASSERT_TRUE(finite) << label;
+          EXPECT_TRUE(non_negative) << label;
+          const int split = (first + c.second) / 2;
+          const int peak1 = static_cast<int>(std::max_element(out, out + split) - out);
+          const int peak2 = static_cast<int>(std::max_element(out + split, out + t) - out);
+          EXPECT_LE(std::abs(peak1 - first), 1) << label;
+          EXPECT_LE(std::abs(peak2 - c.second), 1) << label;
+          const double ratio = flux / (2 * amplitude);
+          EXPECT_GE(ratio, 0.95) << label;
+          EXPECT_LE(ratio, seed ? 1.20 : 1.10) << label;
+        }
+      }
+}
 
 TEST(RichardsonLucy, SharpensABlurredSpikeAndKeepsTheFlux) {
   const PreparedIrf irf = prepare_irf(load_irf("gauss:80"), 16e-12);  // 5 bins FWHM

@@ -14,9 +14,12 @@
 // (the default) and 2, its prior coupled over 1, 2 (the default) and 3 bins, and with a noise
 // variance per bin (the default) and one per window.
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <utility>
 
 #include "deconv/irf_model.hpp"
+#include "dynamic_range_case.hpp"
 #include "gpu_test_support.hpp"
 #include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
@@ -335,6 +338,41 @@ TEST_F(GpuRestore, ABackgroundRangeTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
     const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
     EXPECT_LE(relative_l2(g.cube.counts, ref), 1e-4);
   }
+}
+
+// Numerical stress in float32 (the CPU twin: Sbl.StaysFiniteAndPlacesReturnsAcrossNine-
+// DecadesOfCounts in test_deconv.cpp): two returns of 3 to 1e9 counts each, noise-free and
+// one Poisson draw at 1e5 and 1e9, behind the measured IRF and a 500 ps one, over a 400-bin
+// window, restored with the defaults on the device. Every pixel matches the CPU (see
+// compare_restorations) and the restored cube is finite. Without the model-error floor
+// (SblSettings::noise_floor) the device lost the 500 ps case from 3e4 counts a return (a
+// peak bin of ~1000 counts) on every pixel: fallbacks and pixels at the iteration cap where
+// the CPU converged in 11-16 iterations, float32 not holding B's conditioning.
+TEST_F(GpuRestore, SblMatchesTheCpuAcrossNineDecadesOfCounts) {
+  const struct {
+    const char* name;
+    PreparedIrf irf;
+    int second;
+  } irfs[] = {{"measured", prepare_irf(load_irf(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat"), 16e-12), 236},
+              {"gauss:500", prepare_irf(load_irf("gauss:500"), 16e-12), 262}};
+  for (const auto& ic : irfs)
+    for (auto [amplitude, seed] : {std::pair{3.0, 0u}, {1e3, 0u}, {3e4, 0u}, {1e6, 0u}, {1e9, 0u}, {1e5, 7u}, {1e9, 7u}}) {
+      const std::string label =
+          std::string(ic.name) + ", " + std::to_string(amplitude) + " counts" + (seed ? ", Poisson" : "");
+      const test::DynamicRangeCase c = test::dynamic_range_case(ic.irf, ic.second, amplitude, 1e-3 * amplitude, seed);
+      RestorationSettings s;
+      s.method = DeconvMethod::Sbl;
+      s.windows = {{100, 400}};
+      const RestorationResult cpu = restore_cube(c.cube, 0, ic.irf, s);
+      const RestorationResult g = on_gpu(c.cube, ic.irf, s);
+      EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << label << ": SBL ran on the device";
+      EXPECT_TRUE(std::all_of(g.cube.counts.begin(), g.cube.counts.end(), [](float v) { return std::isfinite(v); })) << label;
+      EXPECT_EQ(g.fallback, 0) << label;
+      const Compared m = compare_restorations(cpu, g, s.sbl.max_iterations);
+      EXPECT_EQ(m.same_state, m.pixels) << label;
+      EXPECT_EQ(m.same_peak, m.pixels) << label;
+      EXPECT_EQ(m.close_amplitude, m.pixels) << label;
+    }
 }
 
 TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {

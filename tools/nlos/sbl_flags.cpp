@@ -17,6 +17,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
       {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
+      {"sbl-model-error", "E", "SBL's noise standard deviation never below E times the window's largest count, 0 < E < 1: the model's own error, and what float32 on the device resolves (default 0.05)"},
   };
 }
 
@@ -38,6 +39,12 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     if (!(*p > 0 && *p < 1))
       throw InputError("--sbl-prune expects a fraction of the largest prior variance between 0 and 1, got '" + *a.text("sbl-prune") + "'");
     s.prune_threshold = *p;
+  }
+  if (auto e = a.number("sbl-model-error")) {
+    if (!(*e > 0 && *e < 1))
+      throw InputError("--sbl-model-error expects a fraction of the window's largest count between 0 and 1, got '" +
+                       *a.text("sbl-model-error") + "'");
+    s.noise_floor = *e * *e;
   }
 }
 

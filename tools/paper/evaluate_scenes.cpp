@@ -12,6 +12,7 @@
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -312,7 +313,7 @@ int main(int argc, char** argv) {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << " over +-" << sbl.coupling_range << " bins"
-        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
+        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", model error " << std::sqrt(sbl.noise_floor) << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);
