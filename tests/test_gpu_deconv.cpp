@@ -386,6 +386,20 @@ TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {
     EXPECT_LE(relative_l2(g.cube.counts, ref), 1e-4) << deconv_method_name(m);
     EXPECT_EQ(g.empty, cpu.empty) << deconv_method_name(m);
   }
+  // The numerical stress case of SBL's tests above: two returns of 3 to 1e9 counts.
+  const PreparedIrf broad = prepare_irf(load_irf("gauss:500"), 16e-12);
+  for (DeconvMethod m : {DeconvMethod::RichardsonLucy, DeconvMethod::Tikhonov})
+    for (double amplitude : {3.0, 1e3, 1e6, 1e9}) {
+      const std::string label = std::string(deconv_method_name(m)) + ", " + std::to_string(amplitude) + " counts";
+      const test::DynamicRangeCase c = test::dynamic_range_case(broad, 262, amplitude, 1e-3 * amplitude);
+      RestorationSettings s;
+      s.method = m;
+      s.windows = {{100, 400}};
+      const RestorationResult cpu = restore_cube(c.cube, 0, broad, s);
+      const RestorationResult g = on_gpu(c.cube, broad, s);
+      const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
+      EXPECT_LE(relative_l2(g.cube.counts, ref), 1e-4) << label;
+    }
 }
 
 TEST_F(GpuRestore, SeveralWindowsAndABackgroundAreHandledLikeTheCpu) {
