@@ -17,6 +17,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "deconv/irf_model.hpp"
 #include "dynamic_range_case.hpp"
@@ -343,7 +344,8 @@ TEST_F(GpuRestore, ABackgroundRangeTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
 // Numerical stress in float32 (the CPU twin: Sbl.StaysFiniteAndPlacesReturnsAcrossNine-
 // DecadesOfCounts in test_deconv.cpp): two returns of 3 to 1e9 counts each, noise-free and
 // one Poisson draw at 1e5 and 1e9, behind the measured IRF and a 500 ps one, over a 400-bin
-// window, restored with the defaults on the device. Every pixel matches the CPU (see
+// window, restored on the device with the defaults (and with MacKay's update, one variance
+// per window and a learned one at 1e6 and 1e9 counts). Every pixel matches the CPU (see
 // compare_restorations) and the restored cube is finite. Without the model-error floor
 // (SblSettings::noise_floor) the device lost the 500 ps case from 3e4 counts a return (a
 // peak bin of ~1000 counts) on every pixel: fallbacks and pixels at the iteration cap where
@@ -355,13 +357,32 @@ TEST_F(GpuRestore, SblMatchesTheCpuAcrossNineDecadesOfCounts) {
     int second;
   } irfs[] = {{"measured", prepare_irf(load_irf(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat"), 16e-12), 236},
               {"gauss:500", prepare_irf(load_irf("gauss:500"), 16e-12), 262}};
+  struct Run {
+    double amplitude;
+    unsigned seed;  // 0: noise-free
+    SblUpdate update;
+    NoiseModel noise;
+  };
+  std::vector<Run> runs;
+  for (auto [amplitude, seed] : {std::pair{3.0, 0u}, {1e3, 0u}, {3e4, 0u}, {1e6, 0u}, {1e9, 0u}, {1e5, 7u}, {1e9, 7u}})
+    runs.push_back({amplitude, seed, SblUpdate::Mm, NoiseModel::Poisson});
+  // The other updates and noise models at the two hardest amplitudes (all of them at every
+  // amplitude take minutes on lavapipe; they passed there). EM is left out: where it converges
+  // near the iteration cap on the CPU (86-93 of 100 iterations behind the 500 ps IRF) float32
+  // reaches the cap, its peak amplitudes more than 1 % from the CPU's (README, the Vulkan engine's tests).
+  for (auto [update, noise] : {std::pair{SblUpdate::MacKay, NoiseModel::Poisson}, {SblUpdate::Mm, NoiseModel::Fixed},
+                               {SblUpdate::Mm, NoiseModel::Learned}})
+    for (auto [amplitude, seed] : {std::pair{1e6, 0u}, {1e9, 7u}}) runs.push_back({amplitude, seed, update, noise});
   for (const auto& ic : irfs)
-    for (auto [amplitude, seed] : {std::pair{3.0, 0u}, {1e3, 0u}, {3e4, 0u}, {1e6, 0u}, {1e9, 0u}, {1e5, 7u}, {1e9, 7u}}) {
-      const std::string label =
-          std::string(ic.name) + ", " + std::to_string(amplitude) + " counts" + (seed ? ", Poisson" : "");
+    for (const Run& run : runs) {
+      const auto [amplitude, seed, update, noise] = run;
+      const std::string label = std::string(ic.name) + ", " + sbl_update_name(update) + ", " + noise_model_name(noise) +
+                                ", " + std::to_string(amplitude) + " counts" + (seed ? ", Poisson" : "");
       const test::DynamicRangeCase c = test::dynamic_range_case(ic.irf, ic.second, amplitude, 1e-3 * amplitude, seed);
       RestorationSettings s;
       s.method = DeconvMethod::Sbl;
+      s.sbl.update = update;
+      s.sbl.noise = noise;
       s.windows = {{100, 400}};
       const RestorationResult cpu = restore_cube(c.cube, 0, ic.irf, s);
       const RestorationResult g = on_gpu(c.cube, ic.irf, s);
