@@ -5,6 +5,7 @@
 // expected counts plus `background` per bin (or one Poisson draw of them).
 #pragma once
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
