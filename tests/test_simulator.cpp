@@ -96,6 +96,10 @@ TEST(Simulator, RejectsBadScenes) {
   EXPECT_THROW(parse_scene("letter:E,depth=-1"), InputError);
   EXPECT_THROW(parse_scene("letter:E,colour=3"), InputError);
   EXPECT_THROW(parse_scene("letter:E,depth=abc"), InputError);
+  EXPECT_THROW(parse_scene("letter:E+"), InputError) << "an empty object after the last '+'";
+  EXPECT_THROW(parse_scene("plane,tilt_x=90"), InputError) << "edge-on to the wall";
+  EXPECT_THROW(parse_scene("plane,tilt_y=-120"), InputError) << "facing away from the wall";
+  EXPECT_EQ(parse_scene("plane,tilt_y=-89").size(), 1u);
   SimulationSettings s = small_settings();
   EXPECT_THROW(simulate_capture(parse_scene("letter:E,depth=5"), s), InputError) << "beyond the histogram";
   EXPECT_EQ(parse_scene("letter:S,depth=0.5+letter:U,depth=0.9,x=0.1").size(), 2u);

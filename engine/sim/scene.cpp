@@ -62,6 +62,7 @@ struct Shape {
 
 std::vector<SceneObject> parse_scene(const std::string& spec) {
   if (spec.empty()) throw InputError("--scene is empty");
+  if (spec.back() == '+') throw InputError("--scene: empty object after the last '+' in '" + spec + "'");
   std::vector<SceneObject> objects;
   for (const std::string& part : split(spec, '+')) {
     const std::vector<std::string> fields = split(part, ',');
@@ -103,6 +104,9 @@ std::vector<SceneObject> parse_scene(const std::string& spec) {
     if (!(o.depth > 0)) throw InputError("--scene: depth must be > 0 (objects stand in front of the wall)");
     if (!(o.size > 0)) throw InputError("--scene: size must be > 0");
     if (o.albedo < 0) throw InputError("--scene: albedo must be >= 0");
+    // At 90 degrees an object is edge-on to the wall; beyond, it faces away from it.
+    if (!(std::abs(o.tilt_x_deg) < 90) || !(std::abs(o.tilt_y_deg) < 90))
+      throw InputError("--scene: tilt_x and tilt_y must lie strictly between -90 and 90 degrees (the object faces the wall)");
     objects.push_back(o);
   }
   return objects;

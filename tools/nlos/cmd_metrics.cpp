@@ -9,6 +9,7 @@
 #include "arguments.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
+#include "deconv/temporal_gating.hpp"
 #include "io/atomic_output.hpp"
 #include "io/capture_reader.hpp"
 #include "io/file_probe.hpp"
@@ -41,10 +42,22 @@ std::pair<std::string, std::string> named(const std::string& flag, const std::st
   return {v.substr(0, eq), v.substr(eq + 1)};
 }
 
-// (Nx, Ny, T) counts, from .npy or any capture file.
+// A score of an array holding NaN or Inf would be a number that means nothing (a NaN outside
+// the scored pixels would not even show), so such arrays are refused whole.
+NpyArray require_finite(NpyArray a, const std::string& path) {
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    if (!std::isfinite(a.values[i]))
+      throw InputError(path + ": non-finite value (" + (std::isnan(a.values[i]) ? "NaN" : "Inf") + ") at element " +
+                       std::to_string(i));
+  return a;
+}
+
+NpyArray read_finite_npy(const std::string& path) { return require_finite(read_npy(path), path); }
+
+// (Nx, Ny, T) counts, from .npy or any capture file (whose reader checks its counts itself).
 NpyArray load_cube(const std::string& path) {
   if (probe_file(path) == FileKind::Npy) {
-    NpyArray a = read_npy(path);
+    NpyArray a = read_finite_npy(path);
     if (a.shape.size() != 3) throw InputError(path + ": expected a cube of shape (Nx, Ny, T)");
     return a;
   }
@@ -93,14 +106,14 @@ int run_metrics(const std::vector<std::string>& args) {
     const auto truth_path = a.text("truth");
     std::optional<NpyArray> truth;
     if (truth_path) {
-      truth = read_npy(*truth_path);
+      truth = read_finite_npy(*truth_path);
       if (truth->shape.size() != 2) throw InputError(*truth_path + ": expected an image of shape (Ny, Nx)");
     }
     std::printf("%-16s %8s %9s %8s %9s\n", "volume", "SSIM", "PSNR dB", "STD", "entropy");
     Json images = Json::object();
     for (const auto& v : volumes) {
       const auto [name, path] = named("volume", v);
-      const NpyArray vol = read_npy(path);
+      const NpyArray vol = read_finite_npy(path);
       const std::vector<double> front = front_view(vol, path);
       const int ny = static_cast<int>(vol.shape[1]), nx = static_cast<int>(vol.shape[2]);
       if (truth && (truth->shape[0] != vol.shape[1] || truth->shape[1] != vol.shape[2]))
@@ -123,16 +136,8 @@ int run_metrics(const std::vector<std::string>& args) {
   if (!cubes.empty()) {
     std::optional<NpyArray> truth;
     if (auto t = a.text("truth-cube")) truth = load_cube(*t);
-    int start = 0, length = -1;
-    if (auto w = a.text("window")) {
-      const auto colon = w->find(':');
-      try {
-        start = std::stoi(w->substr(0, colon));
-        length = std::stoi(w->substr(colon + 1));
-      } catch (...) {
-        throw InputError("--window expects START:LEN, got '" + *w + "'");
-      }
-    }
+    std::optional<TemporalWindow> window;
+    if (auto w = a.text("window")) window = parse_window(*w);
     std::vector<std::pair<int, int>> pixels;
     for (const auto& p : a.all("pixel")) {
       const auto comma = p.find(',');
@@ -168,8 +173,10 @@ int run_metrics(const std::vector<std::string>& args) {
         }
         use.emplace_back(static_cast<int>(best / ny), static_cast<int>(best % ny));
       }
-      const int t0 = std::clamp(start, 0, static_cast<int>(nt) - 1);
-      const int len = length < 0 ? static_cast<int>(nt) - t0 : std::min(length, static_cast<int>(nt) - t0);
+      if (window && window->start + window->length > static_cast<int>(nt))
+        throw InputError("--window " + *a.text("window") + " ends past the " + std::to_string(nt) + " time bins of " + path);
+      const int t0 = window ? window->start : 0;
+      const int len = window ? window->length : static_cast<int>(nt);
       Json list = Json::array();
       for (const auto& [x, y] : use) {
         if (x < 0 || y < 0 || x >= static_cast<int>(nx) || y >= static_cast<int>(ny))

@@ -74,6 +74,10 @@ int run_simulate(const std::vector<std::string>& args) {
   if (scene_spec.empty()) throw InputError("--scene SPEC is required");
   const std::string out_path = a.text("out").value_or("");
   if (out_path.empty()) throw InputError("--out FILE.mat is required");
+  // The capture is a MAT file that nlos reconstruct recognises by content; a name that says
+  // otherwise would mislead every other tool.
+  if (fs::path(out_path).extension() != ".mat" || fs::path(out_path).stem().empty())
+    throw InputError("--out " + out_path + ": the capture is written as a .mat file, give DIR/NAME.mat");
   SimulationSettings s;
   s.scan.n = a.integer("grid").value_or(32);
   s.scan.nt = a.integer("bins").value_or(512);
