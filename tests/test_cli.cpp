@@ -467,6 +467,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"OutputIsAFile", rec({"{dir}/ok.npy", "--out", "{dir}/a_file"}, true), "not a folder"},
         BadCase{"OutputNotCreatable", rec({"{dir}/ok.npy", "--out", "/proc/nlos-out"}, true), "cannot create output folder"},
         BadCase{"TrimEverything", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--trim-bins", "8"}, true), "zeroes every time bin"},
+        BadCase{"TofForANonFkCapture", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--tof", "{dir}/ok.npy"}, true), "f-k layout captures only"},
+        BadCase{"NegativeDepthCrop", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--zmin", "-0.2"}, true), "--zmin must be >= 0"},
         BadCase{"BadMethod", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--method", "fbp"}, true), "unknown --method"},
         BadCase{"BadBinning", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--binning", "3"}, true), "power of two"},
         BadCase{"NoOut", rec({"{dir}/ok.npy"}, true), "--out"},

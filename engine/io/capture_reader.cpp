@@ -102,6 +102,10 @@ Capture read_capture(const std::string& path, const CaptureReadOptions& options)
   CaptureFormat format = options.format;
   if (format == CaptureFormat::Auto) format = detect_capture_format(path);
   else probe_file(path);  // missing / empty files get the same clear message either way
+  // A tofgrid only means something to the f-k layout; elsewhere it would be ignored in silence.
+  if (!options.tof_path.empty() && format != CaptureFormat::FkDataset)
+    throw InputError("--tof " + options.tof_path + ": a tofgrid applies to f-k layout captures only, and " + path +
+                     " is in the " + capture_format_name(format) + " layout");
   Capture capture;
   switch (format) {
     case CaptureFormat::Stanford: capture = read_stanford_capture(path, options); break;

@@ -77,8 +77,9 @@ int run_reconstruct(const std::vector<std::string>& args) {
     else throw InputError("--weighting must be t2 or t4, got '" + *w + "'");
   }
   job.backprojection = a.flag("backprojection");
-  job.zmin_m = a.number("zmin");
-  job.zmax_m = a.number("zmax");
+  // Depths are measured from the wall: a negative one names nothing the volume holds.
+  job.zmin_m = a.number_at_least("zmin", 0);
+  job.zmax_m = a.number_above("zmax", 0);
   if (auto g = a.number_above("gamma", 0)) job.render.gamma = *g;
   if (auto c = a.text("colormap")) job.render.colormap = parse_colormap(*c);
   if (auto d = a.number("depth-mask")) {
