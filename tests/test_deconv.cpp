@@ -529,33 +529,18 @@ INSTANTIATE_TEST_SUITE_P(MeasuredIrf, SblSpikes,
 // TCSPC bin holds), with every update and noise model, behind the measured IRF and a 500 ps
 // one, over a background of a thousandth of a return per bin. Noise-free, both returns come
 // back at their bins with their light: every pixel finite, non-negative, none falling back,
-// the restored flux within 0.95-1.10 of the truth's (measured: 1.000-1.085). Under Poisson
+// the restored flux within 0.95-1.10 of the truth's (measured: 1.000-1.044). Under Poisson
 // noise from 1e5 counts up (where a return's position is not at the mercy of its photons)
-// the same, within a bin, and the flux within 0.95-1.20 (measured: 1.000-1.168).
+// the same (measured: 1.004-1.046).
 TEST(Sbl, StaysFiniteAndPlacesReturnsAcrossNineDecadesOfCounts) {
-  const struct {
-    const char* name;
-    PreparedIrf irf;
-    int second;  // two FWHM after the first return
-  } irfs[] = {{"measured", prepare_irf(load_irf(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat"), 16e-12), 236},
-              {"gauss:500", prepare_irf(load_irf("gauss:500"), 16e-12), 262}};
   constexpr int kCentre = 4;  // the middle pixel of the 3 x 3 scan: all four neighbours present
-  for (const auto& ic : irfs)
+  for (const test::DynamicRangeIrf& ic : test::dynamic_range_irfs())
     for (SblUpdate update : {SblUpdate::Mm, SblUpdate::MacKay, SblUpdate::Em})
       for (NoiseModel noise : {NoiseModel::Poisson, NoiseModel::Fixed, NoiseModel::Learned}) {
         for (auto [amplitude, seed] : {std::pair{3.0, 0u}, {1e3, 0u}, {1e6, 0u}, {1e9, 0u}, {1e5, 7u}, {1e9, 7u}}) {
-          const std::string label = std::string(ic.name) + ", " + sbl_update_name(update) + ", " + noise_model_name(noise) +
-                                    ", " + std::to_string(amplitude) + " counts" + (seed ? ", Poisson" : "");
-          // The background scales with the returns (1e-3 of a return per bin), so the problem
-          // keeps its shape at every amplitude.
-          const test::DynamicRangeCase c = test::dynamic_range_case(ic.irf, ic.second, amplitude, 1e-3 * amplitude, seed);
-          RestorationSettings rs;
-          rs.method = DeconvMethod::Sbl;
-          rs.sbl.update = update;
-          rs.sbl.noise = noise;
-          // One window at every amplitude: this tests SBL, not the gating (which weighs the
-          // echo against the Poisson noise of its counts).
-          rs.windows = {{136, 256}};
+          const std::string label = test::dynamic_range_label(ic, update, noise, amplitude, seed);
+          const test::DynamicRangeCase c = test::dynamic_range_case(ic, amplitude, seed);
+          const RestorationSettings rs = test::dynamic_range_settings(update, noise, {136, 256});
           const RestorationResult r = restore_cube(c.cube, 0, ic.irf, rs);
           EXPECT_EQ(r.fallback, 0) << label;
           EXPECT_EQ(r.empty, 0) << label;
@@ -577,7 +562,7 @@ TEST(Sbl, StaysFiniteAndPlacesReturnsAcrossNineDecadesOfCounts) {
           EXPECT_LE(std::abs(peak2 - c.second), 1) << label;
           const double ratio = flux / (2 * amplitude);
           EXPECT_GE(ratio, 0.95) << label;
-          EXPECT_LE(ratio, seed ? 1.20 : 1.10) << label;
+          EXPECT_LE(ratio, 1.10) << label;
         }
       }
 }

@@ -351,12 +351,6 @@ TEST_F(GpuRestore, ABackgroundRangeTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
 // peak bin of ~1000 counts) on every pixel: fallbacks and pixels at the iteration cap where
 // the CPU converged in 11-16 iterations, float32 not holding B's conditioning.
 TEST_F(GpuRestore, SblMatchesTheCpuAcrossNineDecadesOfCounts) {
-  const struct {
-    const char* name;
-    PreparedIrf irf;
-    int second;
-  } irfs[] = {{"measured", prepare_irf(load_irf(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat"), 16e-12), 236},
-              {"gauss:500", prepare_irf(load_irf("gauss:500"), 16e-12), 262}};
   struct Run {
     double amplitude;
     unsigned seed;  // 0: noise-free
@@ -373,17 +367,12 @@ TEST_F(GpuRestore, SblMatchesTheCpuAcrossNineDecadesOfCounts) {
   for (auto [update, noise] : {std::pair{SblUpdate::MacKay, NoiseModel::Poisson}, {SblUpdate::Mm, NoiseModel::Fixed},
                                {SblUpdate::Mm, NoiseModel::Learned}})
     for (auto [amplitude, seed] : {std::pair{1e6, 0u}, {1e9, 7u}}) runs.push_back({amplitude, seed, update, noise});
-  for (const auto& ic : irfs)
+  for (const test::DynamicRangeIrf& ic : test::dynamic_range_irfs())
     for (const Run& run : runs) {
       const auto [amplitude, seed, update, noise] = run;
-      const std::string label = std::string(ic.name) + ", " + sbl_update_name(update) + ", " + noise_model_name(noise) +
-                                ", " + std::to_string(amplitude) + " counts" + (seed ? ", Poisson" : "");
-      const test::DynamicRangeCase c = test::dynamic_range_case(ic.irf, ic.second, amplitude, 1e-3 * amplitude, seed);
-      RestorationSettings s;
-      s.method = DeconvMethod::Sbl;
-      s.sbl.update = update;
-      s.sbl.noise = noise;
-      s.windows = {{100, 400}};
+      const std::string label = test::dynamic_range_label(ic, update, noise, amplitude, seed);
+      const test::DynamicRangeCase c = test::dynamic_range_case(ic, amplitude, seed);
+      const RestorationSettings s = test::dynamic_range_settings(update, noise, {100, 400});
       const RestorationResult cpu = restore_cube(c.cube, 0, ic.irf, s);
       const RestorationResult g = on_gpu(c.cube, ic.irf, s);
       EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << label << ": SBL ran on the device";
@@ -408,16 +397,16 @@ TEST_F(GpuRestore, RichardsonLucyAndTikhonovMatchTheCpu) {
     EXPECT_EQ(g.empty, cpu.empty) << deconv_method_name(m);
   }
   // The numerical stress case of SBL's tests above: two returns of 3 to 1e9 counts.
-  const PreparedIrf broad = prepare_irf(load_irf("gauss:500"), 16e-12);
+  const test::DynamicRangeIrf broad = test::dynamic_range_irfs()[1];
   for (DeconvMethod m : {DeconvMethod::RichardsonLucy, DeconvMethod::Tikhonov})
     for (double amplitude : {3.0, 1e3, 1e6, 1e9}) {
       const std::string label = std::string(deconv_method_name(m)) + ", " + std::to_string(amplitude) + " counts";
-      const test::DynamicRangeCase c = test::dynamic_range_case(broad, 262, amplitude, 1e-3 * amplitude);
+      const test::DynamicRangeCase c = test::dynamic_range_case(broad, amplitude);
       RestorationSettings s;
       s.method = m;
       s.windows = {{100, 400}};
-      const RestorationResult cpu = restore_cube(c.cube, 0, broad, s);
-      const RestorationResult g = on_gpu(c.cube, broad, s);
+      const RestorationResult cpu = restore_cube(c.cube, 0, broad.irf, s);
+      const RestorationResult g = on_gpu(c.cube, broad.irf, s);
       const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
       EXPECT_LE(relative_l2(g.cube.counts, ref), 1e-4) << label;
     }
