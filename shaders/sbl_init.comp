@@ -40,7 +40,7 @@ void main() {
     sum2 += v * v;
   }
   const float tau_norm2 = reduce_sum(sum2);
-  // The model-error floor (SblSettings::noise_floor), in the units of tau: its largest count is 1.
+  // The model-error floor (SblSettings::model_error, squared on the host), in the units of tau: its largest count is 1.
   const float floor_value = pc.noise_floor;
   const int L = int(pc.irf_length), o = int(pc.irf_origin), n = int(T);
   if (per_bin_noise()) {

@@ -347,7 +347,7 @@ TEST_F(GpuRestore, ABackgroundRangeTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
 // window, restored on the device with the defaults (and with MacKay's update, one variance
 // per window and a learned one at 1e6 and 1e9 counts). Every pixel matches the CPU (see
 // compare_restorations) and the restored cube is finite. Without the model-error floor
-// (SblSettings::noise_floor) the device lost the 500 ps case from 3e4 counts a return (a
+// (SblSettings::model_error) the device lost the 500 ps case from 3e4 counts a return (a
 // peak bin of ~1000 counts) on every pixel: fallbacks and pixels at the iteration cap where
 // the CPU converged in 11-16 iterations, float32 not holding B's conditioning.
 TEST_F(GpuRestore, SblMatchesTheCpuAcrossNineDecadesOfCounts) {

@@ -147,8 +147,8 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   weight /= weight.sum();
   const Eigen::VectorXd kt_shared = kt_all * weight;
   const double tau_norm2 = tau.squaredNorm();
-  // The model-error floor (SblSettings::noise_floor), in the units of tau: its largest count is 1.
-  const double floor = s_.noise_floor;
+  // The model-error floor (SblSettings::model_error), in the units of tau: its largest count is 1.
+  const double floor = s_.noise_floor();
   double sigma2 = std::max(noise_variance / (scale * scale), floor);
 
   // Start from the matched filter: bins that correlate positively with the IRF (on the

@@ -90,8 +90,8 @@ struct SblSettings {
   // than 0.0003, for 15 % more bins in every Cholesky and 1.2-1.5x the time
   // (nlos_bench_deconvolution prints both).
   double prune_threshold = 1e-4;
-  // sigma^2 >= noise_floor x (the window's largest count)^2 under every noise model: a model
-  // error of sqrt(noise_floor), 5 % of the strongest bin (--sbl-model-error). Neither the
+  // sigma >= model_error x the window's largest count under every noise model: a model
+  // error of 5 % of the strongest bin (--sbl-model-error). Neither the
   // measured IRF nor the convolution model is exact to better than that at high counts, and
   // the floor bounds the conditioning of B = I + G K^T K G / sigma^2: float32 on the device
   // lost the posterior behind a 500 ps IRF once sigma^2 fell below about 1e-3 of the largest
@@ -99,7 +99,8 @@ struct SblSettings {
   // where the CPU converged (test_gpu_deconv: SblMatchesTheCpuAcrossNineDecadesOfCounts).
   // At the photon levels of the evaluated scenes and of the Stanford captures (tens of counts
   // a bin) it binds nowhere or almost nowhere (README, item 4 of Transient restoration).
-  double noise_floor = 2.5e-3;
+  double model_error = 0.05;
+  double noise_floor() const { return model_error * model_error; }  // sigma^2's, in (largest count)^2
   bool nonnegative = true;          // clip mu >= 0 after the last iteration
 };
 

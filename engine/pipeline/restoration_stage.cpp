@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <climits>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -117,7 +116,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["max_iterations"] = s.sbl.max_iterations;
     settings["tolerance"] = s.sbl.tolerance;
     settings["prune_threshold"] = s.sbl.prune_threshold;
-    settings["model_error"] = std::sqrt(s.sbl.noise_floor);  // sigma >= this x the window's largest count
+    settings["model_error"] = s.sbl.model_error;  // sigma >= this x the window's largest count
   } else if (s.method == DeconvMethod::RichardsonLucy) {
     settings["iterations"] = s.rl.iterations;
   } else if (s.method == DeconvMethod::Tikhonov) {

@@ -295,7 +295,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.coupling_range = static_cast<std::uint32_t>(settings_.sbl.coupling_range);
       p.bin_variance_floor =
           settings_.sbl.noise == NoiseModel::Poisson ? static_cast<float>(settings_.sbl.bin_variance_floor) : 0.0f;
-      p.noise_floor = static_cast<float>(settings_.sbl.noise_floor);
+      p.noise_floor = static_cast<float>(settings_.sbl.noise_floor());
       p.residual_sigma = sbl_residual_sigma(settings_, irf_);
       p.beam_sigma = sbl_beam_sigma(settings_, irf_);
       const std::size_t neighbours = profile_neighbours(settings_.sbl.neighbourhood);

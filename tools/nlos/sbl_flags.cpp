@@ -44,7 +44,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     if (!(*e > 0 && *e < 1))
       throw InputError("--sbl-model-error expects a fraction of the window's largest count between 0 and 1, got '" +
                        *a.text("sbl-model-error") + "'");
-    s.noise_floor = *e * *e;
+    s.model_error = *e;
   }
 }
 

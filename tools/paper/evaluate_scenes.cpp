@@ -12,7 +12,6 @@
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -245,11 +244,10 @@ int main(int argc, char** argv) {
       shape_wins += r.shape_nearest_truth;
       md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
-      for (std::size_t k = 0; k < r.methods.size(); ++k) {
-        const MethodScore& m = r.methods[k];
-        md << " | " << fixed_digits(m.ssim, 3) << " / " << fixed_digits(m.psnr_db, 1);
-        if (k == 0) md << " | " << fixed_digits(r.gated_ssim, 3) << " / " << fixed_digits(r.gated_psnr_db, 1);
-      }
+      auto image_cell = [&](double ssim, double psnr_db) { md << " | " << fixed_digits(ssim, 3) << " / " << fixed_digits(psnr_db, 1); };
+      image_cell(r.methods[0].ssim, r.methods[0].psnr_db);  // LCT, then gated-LCT beside it, then the restorations
+      image_cell(r.gated_ssim, r.gated_psnr_db);
+      for (std::size_t k = 1; k < r.methods.size(); ++k) image_cell(r.methods[k].ssim, r.methods[k].psnr_db);
       const TransientSummary &raw = r.methods[0].transients, &sbl = r.methods[1].transients, &rl = r.methods[2].transients,
                              &tk = r.methods[3].transients;
       md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
@@ -313,7 +311,7 @@ int main(int argc, char** argv) {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << " over +-" << sbl.coupling_range << " bins"
-        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", model error " << std::sqrt(sbl.noise_floor) << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
+        << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", model error " << sbl.model_error << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);
