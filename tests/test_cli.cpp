@@ -298,11 +298,14 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   std::ofstream(dir + "/short.txt") << "# header\nletter L | letter:L | gauss:500\n";
   std::ofstream(dir + "/nan.txt") << "letter L | letter:L | gauss:500 | many | 0.01\n";
   std::ofstream(dir + "/typo.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01\nbad | letter:L,dpth=1 | gauss:500 | 2e5 | 0.01\n";
+  // A missing mask is found before the first scene runs, not when its own scene comes.
+  std::ofstream(dir + "/mask.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01\nring | mask:no_such_ring.png | gauss:500 | 2e5 | 0.01\n";
   const struct {
     std::string file, message;
   } cases[] = {{dir + "/short.txt", "short.txt:2: expected NAME | SCENE | IRF | PHOTONS | BACKGROUND"},
                {dir + "/nan.txt", "must be numbers"},
                {dir + "/typo.txt", "typo.txt:2: --scene: unknown key 'dpth'"},
+               {dir + "/mask.txt", "mask.txt:2: " + dir + "/no_such_ring.png: not a readable PNG"},
                {dir + "/missing.txt", "cannot open the scene file"}};
   for (const auto& c : cases) {
     const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", c.file, "--out", dir + "/out"});
@@ -336,6 +339,28 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   EXPECT_EQ(residual.exit_code, 2);
   EXPECT_NE(residual.err.find("--sbl-residual expects on or off"), std::string::npos) << residual.err;
   EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
+}
+
+// Every scene set the README reports on is valid as shipped (--check reads every line, its
+// mask files and IRFs, and runs nothing), and a mask named in a scene file is found beside
+// the file whatever the working directory.
+TEST(Cli, ShippedSceneFilesAreValid) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(NLOS_SOURCE_DIR) + "/assets/scenes")) {
+    if (entry.path().extension() != ".txt") continue;
+    ++files;
+    const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", entry.path().string(), "--check"});
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;
+    EXPECT_NE(r.out.find("every line valid"), std::string::npos) << r.out;
+  }
+  EXPECT_GE(files, 8);
+  const std::string dir = test::scratch_dir("scenes-mask");
+  std::filesystem::copy_file(std::string(NLOS_SOURCE_DIR) + "/assets/masks/ring.png", dir + "/ring.png",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "/ring.txt") << "ring | mask:ring.png,depth=0.6,size=0.5 | gauss:500 | 2e5 | 0.01\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/ring.txt", "--check"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 scenes, every line valid"), std::string::npos) << r.out;
 }
 
 // The paper reproduction's flags (its run itself is the README's, 30 s): numbers parsed whole,

@@ -89,6 +89,44 @@ TEST(Simulator, GroundTruthShowsTheLetterAtItsDepth) {
   EXPECT_NEAR(hi - lo, 0.4 * std::sin(M_PI / 6), 0.06);
 }
 
+// A PNG mask's grey level is the albedo (assets/masks/two_tone_disc.png: a disc of albedo 1,
+// radius 0.203 of the side, inside a ring of grey 102/255 = 0.4 out to radius 0.453).
+TEST(Simulator, PngMasksGiveTheirGreyLevelsAsAlbedo) {
+  SimulationSettings s = small_settings();
+  const std::string disc = std::string(NLOS_SOURCE_DIR) + "/assets/masks/two_tone_disc.png";
+  const SimulatedCapture sim = simulate_capture(parse_scene("mask:" + disc + ",depth=0.5,size=0.5"), s);
+  const int n = s.scan.n;
+  auto albedo_at_radius = [&](double lo, double hi, double* light) {
+    double sum = 0, light_sum = 0;
+    int count = 0;
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix) {
+        const double r = std::hypot(wall_coordinate(ix, n, 0.4), wall_coordinate(iy, n, 0.4));
+        if (r < lo || r > hi) continue;
+        sum += sim.truth.albedo[static_cast<std::size_t>(iy) * n + ix];
+        double pixel_light = 0;
+        for (int t = 0; t < s.scan.nt; ++t) pixel_light += sim.impulse.at(ix, iy, t);
+        light_sum += pixel_light;
+        ++count;
+      }
+    EXPECT_GT(count, 0);
+    if (light) *light = light_sum / count;
+    return sum / count;
+  };
+  double centre_light = 0, ring_light = 0;
+  EXPECT_NEAR(albedo_at_radius(0, 0.06, &centre_light), 1.0, 0.01) << "the white centre";
+  EXPECT_NEAR(albedo_at_radius(0.14, 0.19, &ring_light), 0.4, 0.02) << "the grey ring";
+  EXPECT_EQ(albedo_at_radius(0.30, 1.0, nullptr), 0.0) << "outside the disc";
+  // Each wall point sees the whole disc, so its light is not the albedo in front of it; but
+  // a ring point, farther from the bright centre, sees less than a centre point.
+  EXPECT_LT(ring_light, centre_light);
+  // A ring mask leaves its hole dark, and a missing file is a clear error.
+  const SimulatedCapture ring =
+      simulate_capture(parse_scene("mask:" + std::string(NLOS_SOURCE_DIR) + "/assets/masks/ring.png,depth=0.5,size=0.5"), s);
+  EXPECT_EQ(ring.truth.albedo[static_cast<std::size_t>(n / 2) * n + n / 2], 0.0f) << "the ring's hole";
+  EXPECT_THROW(simulate_capture(parse_scene("mask:/no/such/mask.png,depth=0.5"), s), InputError);
+}
+
 TEST(Simulator, RejectsBadScenes) {
   EXPECT_THROW(parse_scene(""), InputError);
   EXPECT_THROW(parse_scene("letter:ab"), InputError);

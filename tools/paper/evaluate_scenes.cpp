@@ -8,7 +8,7 @@
 // restorations: ideal-LCT (LCT of the noise-free transients before the IRF) above, and
 // gated-LCT (the capture gated and background-subtracted, their common input) beside them.
 //
-//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [the --sbl-* flags of nlos deconv]
+//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--check] [the --sbl-* flags of nlos deconv]
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
 #include <algorithm>
@@ -26,6 +26,7 @@
 #include "report_format.hpp"
 #include "io/atomic_output.hpp"
 #include "io/json_writer.hpp"
+#include "io/png_writer.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/transient_summary.hpp"
 #include "pipeline/restoration_stage.hpp"
@@ -37,11 +38,24 @@ namespace {
 using namespace nlos;
 
 struct SceneCase {
-  std::string name, scene, irf;  // irf as written: gauss:..., emg:..., measured or a file
-  std::string irf_path;          // what the simulation and restorations load
+  std::string name, scene, irf;  // scene and irf as written (irf: gauss:..., emg:..., measured or a file)
+  std::vector<SceneObject> objects;  // the scene, its mask files resolved beside the scene file
+  std::string irf_path;              // what the simulation and restorations load
   double photons = 0, background = 0;
   unsigned seed = 1;
 };
+
+// A file named inside a scene file (a mask PNG, an IRF) is relative to the scene file's
+// folder, so that a scene set runs from any working directory.
+std::string beside(const std::string& scene_file, const std::string& path) {
+  if (path.empty() || path.front() == '/') return path;
+  const auto slash = scene_file.rfind('/');
+  return slash == std::string::npos ? path : scene_file.substr(0, slash + 1) + path;
+}
+
+bool is_irf_file(const std::string& irf) {
+  return irf != "measured" && irf != "none" && irf.rfind("gauss:", 0) != 0 && irf.rfind("emg:", 0) != 0;
+}
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r");
@@ -79,8 +93,13 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
     // Every line is checked before the first scene runs, so a typo on the last line does not
     // cost the minutes of the others.
     try {
-      parse_scene(c.scene);
-      c.irf_path = c.irf == "measured" ? default_irf_path() : c.irf;
+      c.objects = parse_scene(c.scene);
+      for (SceneObject& o : c.objects)
+        if (o.kind == SceneObject::Kind::Mask) {
+          o.name = beside(path, o.name);
+          read_png(o.name);  // readable now, not minutes into the run
+        }
+      c.irf_path = c.irf == "measured" ? default_irf_path() : is_irf_file(c.irf) ? beside(path, c.irf) : c.irf;
       load_irf(c.irf_path);
     } catch (const InputError& e) {
       throw InputError(where + e.what());
@@ -126,7 +145,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   s.photons = c.photons;
   s.background_per_bin = c.background;
   s.seed = c.seed;
-  const SimulatedCapture sim = simulate_capture(parse_scene(c.scene), s);
+  const SimulatedCapture sim = simulate_capture(c.objects, s);
   const TransientCube& noisy = sim.noisy;
   const int n = noisy.nx;
   const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
@@ -205,6 +224,7 @@ int main(int argc, char** argv) {
         {"scenes", "FILE", "scene file, one scene per line (default assets/scenes/evaluation_scenes.txt)"},
         {"out", "DIR", "output folder (default out/scenes)"},
         {"first", "N", "only the first N scenes"},
+        {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
     specs.insert(specs.end(), sbl_specs.begin(), sbl_specs.end());
@@ -220,6 +240,10 @@ int main(int argc, char** argv) {
     }
     cli::apply_sbl_flags(a, sbl);
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
+    if (a.flag("check")) {
+      std::printf("%s: %zu scenes, every line valid\n", scenes_path.c_str(), cases.size());
+      return 0;
+    }
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
