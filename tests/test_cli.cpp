@@ -360,7 +360,7 @@ TEST(Cli, ShippedSceneFilesAreValid) {
   std::ofstream(dir + "/ring.txt") << "ring | mask:ring.png,depth=0.6,size=0.5 | gauss:500 | 2e5 | 0.01\n";
   const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/ring.txt", "--check"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("1 scenes, every line valid"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": 1 scene, every line valid"), std::string::npos) << r.out;
 }
 
 // The paper reproduction's flags (its run itself is the README's, 30 s): numbers parsed whole,

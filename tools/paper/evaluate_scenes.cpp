@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
     cli::apply_sbl_flags(a, sbl);
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (a.flag("check")) {
-      std::printf("%s: %zu scenes, every line valid\n", scenes_path.c_str(), cases.size());
+      std::printf("%s: %zu scene%s, every line valid\n", scenes_path.c_str(), cases.size(), cases.size() == 1 ? "" : "s");
       return 0;
     }
     if (first && first < cases.size()) cases.resize(first);
