@@ -342,8 +342,8 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
 }
 
 // Every scene set the README reports on is valid as shipped (--check reads every line, its
-// mask files and IRFs, and runs nothing), and a mask named in a scene file is found beside
-// the file whatever the working directory.
+// mask files and IRFs, and runs nothing), and a mask or IRF file named in a scene file is
+// found beside the file whatever the working directory.
 TEST(Cli, ShippedSceneFilesAreValid) {
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(NLOS_SOURCE_DIR) + "/assets/scenes")) {
@@ -357,7 +357,9 @@ TEST(Cli, ShippedSceneFilesAreValid) {
   const std::string dir = test::scratch_dir("scenes-mask");
   std::filesystem::copy_file(std::string(NLOS_SOURCE_DIR) + "/assets/masks/ring.png", dir + "/ring.png",
                              std::filesystem::copy_options::overwrite_existing);
-  std::ofstream(dir + "/ring.txt") << "ring | mask:ring.png,depth=0.6,size=0.5 | gauss:500 | 2e5 | 0.01\n";
+  std::filesystem::copy_file(std::string(NLOS_SOURCE_DIR) + "/assets/spad_jitter_4ps_system.mat", dir + "/irf.mat",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "/ring.txt") << "ring | mask:ring.png,depth=0.6,size=0.5 | irf.mat | 2e5 | 0.01\n";
   const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/ring.txt", "--check"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find(": 1 scene, every line valid"), std::string::npos) << r.out;

@@ -53,10 +53,6 @@ std::string beside(const std::string& scene_file, const std::string& path) {
   return slash == std::string::npos ? path : scene_file.substr(0, slash + 1) + path;
 }
 
-bool is_irf_file(const std::string& irf) {
-  return irf != "measured" && irf != "none" && irf.rfind("gauss:", 0) != 0 && irf.rfind("emg:", 0) != 0;
-}
-
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r");
   if (a == std::string::npos) return "";
@@ -99,7 +95,9 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
           o.name = beside(path, o.name);
           read_png(o.name);  // readable now, not minutes into the run
         }
-      c.irf_path = c.irf == "measured" ? default_irf_path() : is_irf_file(c.irf) ? beside(path, c.irf) : c.irf;
+      c.irf_path = c.irf == "measured"              ? default_irf_path()
+                   : is_synthetic_irf_spec(c.irf) ? c.irf
+                                                  : beside(path, c.irf);
       load_irf(c.irf_path);
     } catch (const InputError& e) {
       throw InputError(where + e.what());
