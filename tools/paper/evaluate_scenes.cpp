@@ -10,8 +10,10 @@
 //
 //   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--check] [the --sbl-* flags of nlos deconv]
 //                        (--help lists them)
-// Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (default DIR: out/scenes).
+// Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (truth, LCT, SBL-LCT and RL-LCT front
+// views; default DIR: out/scenes).
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -108,6 +110,10 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
   return cases;
 }
 
+// The front views scenes.png shows for each scene, in order: RL-LCT beside SBL-LCT, since
+// RL-LCT is the better picture of some scene classes (README: choosing a restoration).
+const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "RL-LCT"};
+
 struct MethodScore {
   std::string name;
   double ssim = 0, psnr_db = 0;
@@ -134,7 +140,7 @@ struct SceneScore {
   // pixel, where "narrowest" rewards a restoration sharper than the truth), and SBL's shapes
   // most like the truth's (1-D SSIM).
   bool width_nearest_truth = false, shape_nearest_truth = false;
-  std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT
+  std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT, RL-LCT (kPictureLabels)
 };
 
 SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
@@ -175,7 +181,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
     r.psnr_db = *m.psnr_db;
     r.transients = summarise_transients(cube.counts, sim.impulse.counts, cube.nt, bright, window.start, window.length);
     out.methods.push_back(r);
-    if (name == "LCT" || name == "SBL-LCT") out.pictures.push_back(front_view_picture(front, n));
+    if (std::find(kPictureLabels.begin(), kPictureLabels.end(), name) != kPictureLabels.end())
+      out.pictures.push_back(front_view_picture(front, n));
   };
   out.pictures.push_back(front_view_picture(truth, n));
   score("LCT", noisy);
@@ -316,10 +323,9 @@ int main(int argc, char** argv) {
       j["sbl_width_nearest_truth"] = r.width_nearest_truth;
       j["sbl_shape_nearest_truth"] = r.shape_nearest_truth;
       results.push_back(j);
-      const char* labels[] = {"truth", "LCT", "SBL-LCT"};
-      for (int k = 0; k < 3; ++k) {
+      for (std::size_t k = 0; k < kPictureLabels.size(); ++k) {
         pictures.push_back(r.pictures[k]);
-        captions.push_back(std::to_string(i + 1) + " " + labels[k]);
+        captions.push_back(std::to_string(i + 1) + " " + kPictureLabels[k]);
       }
     }
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
@@ -337,7 +343,7 @@ int main(int argc, char** argv) {
         << md.str();
     }
     write_json_file(out.stage("scenes.json"), results);
-    write_png(out.stage("scenes.png"), labelled_grid(pictures, captions, 6));
+    write_png(out.stage("scenes.png"), labelled_grid(pictures, captions, 2 * kPictureLabels.size()));
     for (const auto& f : out.commit()) std::printf("wrote %s\n", f.c_str());
     std::printf("\n%s", md.str().c_str());
   } catch (const nlos::InputError& e) {
