@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -50,9 +51,8 @@ struct SceneCase {
 // A file named inside a scene file (a mask PNG, an IRF) is relative to the scene file's
 // folder, so that a scene set runs from any working directory.
 std::string beside(const std::string& scene_file, const std::string& path) {
-  if (path.empty() || path.front() == '/') return path;
-  const auto slash = scene_file.rfind('/');
-  return slash == std::string::npos ? path : scene_file.substr(0, slash + 1) + path;
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(scene_file).parent_path() / path).string();
 }
 
 std::string trim(const std::string& s) {
