@@ -9,6 +9,7 @@ add_library(nlos_engine STATIC
   deconv/restoration.cpp
   deconv/temporal_gating.cpp
   deconv/banded_posterior.cpp
+  deconv/decay_dictionary.cpp
   deconv/residual_smoothing.cpp
   deconv/sbl.cpp
   deconv/triangular_inverse.cpp

@@ -15,6 +15,7 @@ set(NLOS_TESTS
   test_cli
   test_irf_model
   test_deconv
+  test_decay_atoms
   test_poisson_noise
   test_simulator
   test_metrics

@@ -240,6 +240,31 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(m.out.find("|FWHM err|"), std::string::npos) << m.out;
 }
 
+TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
+  const std::string dir = test::scratch_dir("decay_atoms");
+  const std::string capture = simulated_capture(dir);
+  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/spikes", "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-decay-atoms", "6", "--out",
+                              dir + "/decays", "--quiet"});
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  auto report_of = [&](const std::string& run) {
+    std::ifstream f(dir + "/" + run + "/report.json");
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(report_of("spikes").find("\"decay_atom_bins\": 0"), std::string::npos) << "spikes alone by default";
+  EXPECT_NE(report_of("decays").find("\"decay_atom_bins\": 6"), std::string::npos) << report_of("decays");
+  EXPECT_NE(read_npy(dir + "/decays/restored.npy").values, read_npy(dir + "/spikes/restored.npy").values)
+      << "the atoms change the restoration of a letter behind a broad IRF";
+  for (const char* bad : {"-2", "long"}) {
+    const auto refused = run_nlos({"deconv", capture, "--sbl-decay-atoms", bad, "--out", dir + "/bad"});
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find("sbl-decay-atoms"), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
 // The scene evaluation (tools/paper/evaluate_scenes.cpp) on a scene file of one broad-IRF
 // letter: its table, JSON and picture, and the verdict the restoration is judged by.
 TEST(Cli, EvaluateScenesScoresAScenesFile) {

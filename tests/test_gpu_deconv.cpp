@@ -341,6 +341,21 @@ TEST_F(GpuRestore, ABackgroundRangeTooLongForLavapipeRunsOnTheCpuAndSaysWhy) {
   }
 }
 
+// SBL's decay atoms have no device kernel: a device run with them restores on the CPU, gives
+// the CPU's cube exactly, and says why in the report.
+TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
+  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.decay_atom_bins = 8;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  const std::string report = gpu().report().dump();
+  EXPECT_NE(report.find("SBL's decay atoms (--sbl-decay-atoms) have no device kernel"), std::string::npos) << report;
+  EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
+  EXPECT_EQ(g.converged, cpu.converged);
+}
+
 // Numerical stress in float32 (the CPU twin: Sbl.StaysFiniteAndPlacesReturnsAcrossNine-
 // DecadesOfCounts in test_deconv.cpp): two returns of 3 to 1e9 counts each, noise-free and
 // one Poisson draw at 1e5 and 1e9, behind the measured IRF and a 500 ps one, over a 400-bin

@@ -34,21 +34,39 @@ const char* noise_model_name(NoiseModel n) {
 
 namespace {
 
+// Storage for the dense path's m x m matrices, kept per thread across iterations and pixels.
+// Allocated afresh each iteration, matrices of a few MB (m = 400 columns with decay atoms)
+// cost more in page faults than the factorisation itself: measured on a 300-bin window,
+// 0.059 s per transient against 0.0125 s with the storage kept.
+class SquareScratch {
+ public:
+  Eigen::Map<Eigen::MatrixXd> get(int m) {
+    const std::size_t need = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+    if (storage_.size() < need) storage_.resize(need);
+    return Eigen::Map<Eigen::MatrixXd>(storage_.data(), m, m);
+  }
+
+ private:
+  std::vector<double> storage_;
+};
+
 // Posterior on an active set: gram and kt_tau restricted to it. Each column of kt_tau_a is
 // one transient's right-hand side; mu gets one column per transient.
-bool posterior_scaled(const Eigen::MatrixXd& gram_a, const Eigen::MatrixXd& kt_tau_a, const Eigen::VectorXd& gamma_a,
-                      double sigma2, Eigen::MatrixXd& mu, Eigen::VectorXd& sigma_diag) {
+bool posterior_scaled(const Eigen::Ref<const Eigen::MatrixXd>& gram_a, const Eigen::MatrixXd& kt_tau_a,
+                      const Eigen::VectorXd& gamma_a, double sigma2, Eigen::MatrixXd& mu, Eigen::VectorXd& sigma_diag) {
+  thread_local SquareScratch scratch;
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
-  Eigen::MatrixXd b = (g.asDiagonal() * gram_a * g.asDiagonal()) / sigma2;
+  Eigen::Map<Eigen::MatrixXd> b = scratch.get(static_cast<int>(gamma_a.size()));
+  b = (g.asDiagonal() * gram_a * g.asDiagonal()) / sigma2;
   b.diagonal().array() += 1.0;
-  Eigen::LLT<Eigen::MatrixXd> llt(b);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(b);  // in place: b's lower triangle becomes L
   if (llt.info() != Eigen::Success) return false;
   // mu = G B^-1 G K^T tau / sigma^2
   mu = g.asDiagonal() * llt.solve(g.asDiagonal() * kt_tau_a / sigma2);
   // diag(B^-1) = column norms^2 of L^-1
-  Eigen::MatrixXd linv = llt.matrixL();
-  invert_lower_triangular(linv);
-  sigma_diag = gamma_a.cwiseProduct(linv.colwise().squaredNorm().transpose());
+  b.triangularView<Eigen::StrictlyUpper>().setZero();
+  invert_lower_triangular(b);
+  sigma_diag = gamma_a.cwiseProduct(b.colwise().squaredNorm().transpose());
   return mu.allFinite() && sigma_diag.allFinite();
 }
 
@@ -73,6 +91,11 @@ SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings&
     : model_(model), s_(settings) {
   if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
   beam_taps_ = residual_smoothing_taps(restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins()));
+  if (s_.decay_atom_bins > 0) {
+    const int band = std::min(static_cast<int>(model_.kernel().size()) - 1, model_.bins() - 1);
+    decays_ = DecayDictionary(model_.bins(), s_.decay_atom_bins, band);
+    if (s_.noise != NoiseModel::Poisson) decay_gram_ = decays_.gram(model_.gram());
+  }
 }
 
 SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* y,
@@ -103,6 +126,12 @@ void SblDeconvolver::restore_empty(const double* tau, double* y) const {
 SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_variance, double* y,
                                          const SharedProfile& neighbours, const double* bin_variance) const {
   const int t = model_.bins();
+  // The model's columns: a spike per bin, or with decay atoms a spike and a decay per bin,
+  // interleaved (decay_dictionary.hpp). Everything below works on columns; y is synthesised
+  // from them at the end.
+  const bool with_decays = !decays_.empty();
+  const int n = with_decays ? decays_.columns() : t;
+  const int stride = with_decays ? 2 : 1;  // from a column to the same kind of column at the next bin
   SblStatus st;
   std::fill(y, y + t, 0.0);
   // Work in units of the window's largest count so that thresholds mean the same at 10 and
@@ -119,7 +148,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   // Column 0: this pixel's K^T tau; then one column per neighbour sharing its profile, in
   // the same units.
   const int shared = static_cast<int>(neighbours.transients.size());
-  Eigen::MatrixXd kt_all(t, 1 + shared);
+  Eigen::MatrixXd kt_all(n, 1 + shared);
   Eigen::VectorXd weight = Eigen::VectorXd::Ones(1 + shared);
   // Per-bin variances enter as weights w = sigma^2 / variance on the data: K^T W K in place of
   // K^T K and K^T W tau in place of K^T tau, sigma^2 staying the scale (w = 1: one variance).
@@ -131,11 +160,15 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     bin_weight.resize(t);
     for (int i = 0; i < t; ++i) bin_weight[i] = noise_variance / bin_variance[i];
     weighted_gram = model_.weighted_gram(bin_weight.data());
+    if (with_decays) weighted_gram = decays_.gram(weighted_gram);
   }
-  const Eigen::MatrixXd& gram = bin_variance ? weighted_gram : model_.gram();
+  const Eigen::MatrixXd& gram = bin_variance ? weighted_gram : with_decays ? decay_gram_ : model_.gram();
+  std::vector<double> kt_bins(with_decays ? t : 0);
   auto adjoint = [&](Eigen::VectorXd v, double* out) {
     if (bin_variance) v.array() *= bin_weight.array();
-    model_.adjoint(v.data(), out);
+    if (!with_decays) return model_.adjoint(v.data(), out);
+    model_.adjoint(v.data(), kt_bins.data());
+    decays_.adjoint(kt_bins.data(), out);
   };
   adjoint(tau, kt_all.col(0).data());
   for (int l = 0; l < shared; ++l) {
@@ -156,8 +189,8 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   // return there as their prior variance.
   const Eigen::VectorXd diag = gram.diagonal();
   std::vector<int> active;
-  std::vector<double> gamma_all(t, 0.0);
-  for (int i = 0; i < t; ++i)
+  std::vector<double> gamma_all(n, 0.0);
+  for (int i = 0; i < n; ++i)
     if (kt_shared[i] > 0 && diag[i] > 0) {
       gamma_all[i] = kt_all.row(i).array().square().matrix().dot(weight) / (diag[i] * diag[i]);
       active.push_back(i);
@@ -168,11 +201,12 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     return st;
   }
 
-  const int band = std::min(static_cast<int>(model_.kernel().size()) - 1, t - 1);  // K^T K half-bandwidth
+  // The gram's half-bandwidth: K^T K's, or the interleaved dictionary's.
+  const int band = with_decays ? decays_.half_bandwidth() : std::min(static_cast<int>(model_.kernel().size()) - 1, t - 1);
   Eigen::MatrixXd mu_all;  // posterior means, one column per transient
   Eigen::VectorXd mu, sdiag;
   std::vector<int> mu_bins;  // the bins mu refers to (the active set it was computed on)
-  std::vector<double> mu_full(t, 0.0), mu_prev(t, 0.0);
+  std::vector<double> mu_full(n, 0.0), mu_prev(n, 0.0);
   for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
     const int m = static_cast<int>(active.size());
     Eigen::MatrixXd kt_a(m, 1 + shared);
@@ -184,9 +218,9 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     // Banded work while the active set is sparse next to the IRF's band (m q^2 instead of m^3).
     const int q = active_bandwidth(active, band);
     const bool banded = 2 * (q + 1) <= m;
-    Eigen::MatrixXd gram_a;
+    thread_local SquareScratch gram_scratch;
+    Eigen::Map<Eigen::MatrixXd> gram_a = gram_scratch.get(banded ? 0 : m);
     if (!banded) {
-      gram_a.resize(m, m);
       for (int a = 0; a < m; ++a)
         for (int b = 0; b < m; ++b) gram_a(a, b) = gram(active[a], active[b]);
     }
@@ -203,7 +237,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     std::fill(mu_full.begin(), mu_full.end(), 0.0);
     for (int a = 0; a < m; ++a) mu_full[active[a]] = mu[a];
     double mu_max = 0, mu_change = 0;
-    for (int i = 0; i < t; ++i) {
+    for (int i = 0; i < n; ++i) {
       mu_max = std::max(mu_max, std::abs(mu_full[i]));
       mu_change = std::max(mu_change, std::abs(mu_full[i] - mu_prev[i]));
     }
@@ -245,17 +279,19 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
       // Bins within coupling_range of each other share prior variance, so a surface that
       // returns light over a run of bins is kept as a run instead of being thinned into
       // isolated spikes; bins that near the active set may rejoin it.
-      std::vector<double> fresh(t, 0.0);
+      // With decay atoms a spike shares with the spikes beside it, a decay with the decays.
+      std::vector<double> fresh(n, 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
       gmax = 0;
       const int range = s_.coupling_range;
-      for (int i = 0; i < t; ++i) {
+      for (int i = 0; i < n; ++i) {
         double side = 0;
-        for (int d = 1; d <= range; ++d) side += (i - d >= 0 ? fresh[i - d] : 0) + (i + d < t ? fresh[i + d] : 0);
+        for (int d = stride; d <= range * stride; d += stride)
+          side += (i - d >= 0 ? fresh[i - d] : 0) + (i + d < n ? fresh[i + d] : 0);
         gamma_all[i] = (fresh[i] + beta * side) / (1 + 2 * range * beta);
         gmax = std::max(gmax, gamma_all[i]);
       }
-      for (int i = 0; i < t; ++i) {
+      for (int i = 0; i < n; ++i) {
         if (gamma_all[i] >= s_.prune_threshold * gmax && gamma_all[i] > 0) kept.push_back(i);
         else gamma_all[i] = 0;
       }
@@ -285,6 +321,12 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     return st;
   }
   st.active_bins = static_cast<int>(active.size());
+  if (with_decays) {
+    decays_.synthesise(mu_bins, mu, scale, y);
+    if (s_.nonnegative)
+      for (int i = 0; i < t; ++i) y[i] = std::max(0.0, y[i]);
+    return st;
+  }
   for (std::size_t a = 0; a < mu_bins.size(); ++a) {
     const double v = mu[a] * scale;
     y[mu_bins[a]] = s_.nonnegative ? std::max(0.0, v) : v;

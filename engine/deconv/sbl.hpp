@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "deconv/convolution_model.hpp"
+#include "deconv/decay_dictionary.hpp"
 
 namespace nlos {
 
@@ -102,6 +103,12 @@ struct SblSettings {
   double model_error = 0.05;
   double noise_floor() const { return model_error * model_error; }  // sigma^2's, in (largest count)^2
   bool nonnegative = true;          // clip mu >= 0 after the last iteration
+  // Decay atoms beside the spikes (decay_dictionary.hpp): each bin may also start a causal
+  // exponential of this e-folding length in bins, the step-and-decay return of an extended
+  // surface; 0 keeps spikes alone, the paper's dictionary. CPU only (the device's SBL has
+  // spikes alone; a GPU run with it restores on the CPU and says so). Measured on the tilted
+  // surfaces and the other scene sets (README: decay atoms).
+  double decay_atom_bins = 0;
 };
 
 struct SblStatus {
@@ -158,6 +165,8 @@ class SblDeconvolver {
   SblSettings s_;
   std::vector<double> residual_taps_;  // the residual's Gaussian (empty unless keep_residual)
   std::vector<double> beam_taps_;      // the restoring beam (empty when its width is 0)
+  DecayDictionary decays_;             // empty unless decay_atom_bins > 0
+  Eigen::MatrixXd decay_gram_;         // its gram from K^T K, for the noise models without per-bin weights
 };
 
 }  // namespace nlos

@@ -117,6 +117,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["tolerance"] = s.sbl.tolerance;
     settings["prune_threshold"] = s.sbl.prune_threshold;
     settings["model_error"] = s.sbl.model_error;  // sigma >= this x the window's largest count
+    settings["decay_atom_bins"] = s.sbl.decay_atom_bins;  // 0: spikes alone
   } else if (s.method == DeconvMethod::RichardsonLucy) {
     settings["iterations"] = s.rl.iterations;
   } else if (s.method == DeconvMethod::Tikhonov) {

@@ -157,6 +157,10 @@ GpuRestoration::~GpuRestoration() = default;
 bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                              const RestorationSettings& s, std::string* why_not) {
   if (s.method == DeconvMethod::None) throw DeviceError("GPU restoration prepared without a method");
+  if (s.method == DeconvMethod::Sbl && s.sbl.decay_atom_bins > 0) {
+    if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";
+    return false;
+  }
   settings_ = s;
   irf_ = irf;
   nt_ = cube.nt;
