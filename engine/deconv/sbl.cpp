@@ -37,7 +37,7 @@ namespace {
 // Storage for the dense path's m x m matrices, kept per thread across iterations and pixels.
 // Allocated afresh each iteration, matrices of a few MB (m = 400 columns with decay atoms)
 // cost more in page faults than the factorisation itself: measured on a 300-bin window,
-// 0.059 s per transient against 0.0125 s with the storage kept.
+// 0.059 s per transient against 0.0129 s with the storage kept (outputs bitwise the same).
 class SquareScratch {
  public:
   Eigen::Map<Eigen::MatrixXd> get(int m) {
@@ -205,7 +205,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   const int band = with_decays ? decays_.half_bandwidth() : std::min(static_cast<int>(model_.kernel().size()) - 1, t - 1);
   Eigen::MatrixXd mu_all;  // posterior means, one column per transient
   Eigen::VectorXd mu, sdiag;
-  std::vector<int> mu_bins;  // the bins mu refers to (the active set it was computed on)
+  std::vector<int> mu_bins;  // the columns mu refers to (the active set it was computed on)
   std::vector<double> mu_full(n, 0.0), mu_prev(n, 0.0);
   for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
     const int m = static_cast<int>(active.size());

@@ -3,8 +3,9 @@
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
 // measured data_s_u capture with the measured IRF. SBL runs four times: with its defaults,
 // with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
-// restored cube lies from the default's are the evidence for the default 1e-4), and with one
-// noise variance per window instead of one per bin (what the per-bin K^T W K costs).
+// restored cube lies from the default's are the evidence for the default 1e-4), with one
+// noise variance per window instead of one per bin (what the per-bin K^T W K costs), and with
+// 8-bin decay atoms beside the spikes (what --sbl-decay-atoms costs).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -36,8 +37,10 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     int neighbourhood;
     double prune_threshold;
     NoiseModel noise;
+    double decay_atom_bins = 0;
   };
-  double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0;
+  constexpr double kDecayBins = 8;  // the length measured on the scene sets (README)
+  double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   const SblSettings defaults;
@@ -48,6 +51,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                          Row{"sbl-alone", DeconvMethod::Sbl, 0, prune, noise},
                          Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6, noise},
                          Row{"sbl-fixed", DeconvMethod::Sbl, default_neighbourhood, prune, NoiseModel::Fixed},
+                         Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
                          Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
@@ -55,6 +59,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.neighbourhood = row.neighbourhood;
     s.sbl.prune_threshold = row.prune_threshold;
     s.sbl.noise = row.noise;
+    s.sbl.decay_atom_bins = row.decay_atom_bins;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -64,7 +69,9 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
     if (row.method != DeconvMethod::Sbl) continue;
-    if (row.noise != noise) {
+    if (row.decay_atom_bins > 0) {
+      decay_seconds = r.seconds;
+    } else if (row.noise != noise) {
       fixed_noise_seconds = r.seconds;
     } else if (row.prune_threshold != prune) {
       fine_prune_seconds = r.seconds;
@@ -82,6 +89,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
               shared_seconds / fine_prune_seconds, fine_prune_change);
   std::printf("noise %s / fixed (one variance per window): %.2fx the wall time\n", noise_model_name(noise),
               shared_seconds / fixed_noise_seconds);
+  std::printf("decay atoms (%g bins) / spikes alone: %.2fx the wall time\n", kDecayBins, decay_seconds / shared_seconds);
 }
 
 }  // namespace
