@@ -243,7 +243,9 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     }
     mu_prev.swap(mu_full);
     // Converged when the restored transient stops changing (gamma at the edge of the active
-    // set can keep flickering in and out without moving mu).
+    // set can keep flickering in and out without moving mu). With decay atoms the test is on
+    // the coefficients; on their synthesis instead the E behind gauss:500 took 58 iterations
+    // instead of 66 in the same time (the first, dense iterations are the cost).
     if (st.iterations > 1 && mu_max > 0 && mu_change / mu_max < s_.tolerance) {
       st.converged = true;
       break;
