@@ -57,7 +57,9 @@ TEST(DecayAtoms, GramAdjointAndSynthesisMatchTheDictionaryAsAMatrix) {
   // Nothing beyond the stated band, so SBL's banded posterior may read it as it reads K^T K.
   for (int r = 0; r < 2 * t; ++r)
     for (int c = 0; c < 2 * t; ++c)
-      if (std::abs(r - c) > dict.half_bandwidth()) ASSERT_EQ(expected(r, c), 0.0) << r << ", " << c;
+      if (std::abs(r - c) > dict.half_bandwidth()) {
+        ASSERT_EQ(expected(r, c), 0.0) << r << ", " << c;
+      }
 
   Eigen::VectorXd kt(t), out(2 * t);
   for (int i = 0; i < t; ++i) kt[i] = u(rng) - 1.5;

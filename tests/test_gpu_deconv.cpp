@@ -12,7 +12,8 @@
 //   within relative L2 1e-4 as well.
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
 // (the default) and 2, its prior coupled over 1, 2 (the default) and 3 bins, and with a noise
-// variance per bin (the default) and one per window.
+// variance per bin (the default) and one per window. With decay atoms, which have no device
+// kernel, SBL runs on the CPU: the cube exactly the CPU's, and the report says why.
 #include <algorithm>
 #include <cmath>
 #include <string>

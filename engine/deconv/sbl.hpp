@@ -107,14 +107,14 @@ struct SblSettings {
   // exponential of this e-folding length in bins, the step-and-decay return of an extended
   // surface; 0 keeps spikes alone, the paper's dictionary. CPU only (the device's SBL has
   // spikes alone; a GPU run with it restores on the CPU and says so). Measured on the tilted
-  // surfaces and the other scene sets (README: decay atoms).
+  // surfaces and the other scene sets (README: item 9 of Transient restoration).
   double decay_atom_bins = 0;
 };
 
 struct SblStatus {
   int iterations = 0;
   bool converged = false;
-  int active_bins = 0;
+  int active_bins = 0;      // active columns: bins, or with decay atoms spikes and decays
   double sigma2 = 0;       // final noise variance, in counts^2
   bool fallback = false;   // the posterior failed (non-finite); the pixel was left as its input
 };

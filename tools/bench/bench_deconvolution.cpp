@@ -1,7 +1,7 @@
 // Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
-// measured data_s_u capture with the measured IRF. SBL runs four times: with its defaults,
+// measured data_s_u capture with the measured IRF. SBL runs five times: with its defaults,
 // with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
 // noise variance per window instead of one per bin (what the per-bin K^T W K costs), and with
@@ -39,7 +39,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     NoiseModel noise;
     double decay_atom_bins = 0;
   };
-  constexpr double kDecayBins = 8;  // the length measured on the scene sets (README)
+  constexpr double kDecayBins = 8;  // the length the README suggests for tilted surfaces
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
