@@ -378,7 +378,7 @@ TEST(Cli, ShippedSceneFilesAreValid) {
     EXPECT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;
     EXPECT_NE(r.out.find("every line valid"), std::string::npos) << r.out;
   }
-  EXPECT_GE(files, 8);
+  EXPECT_GE(files, 10);
   const std::string dir = test::scratch_dir("scenes-mask");
   std::filesystem::copy_file(std::string(NLOS_SOURCE_DIR) + "/assets/masks/ring.png", dir + "/ring.png",
                              std::filesystem::copy_options::overwrite_existing);

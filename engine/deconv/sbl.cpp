@@ -220,9 +220,9 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     const bool banded = 2 * (q + 1) <= m;
     thread_local SquareScratch gram_scratch;
     Eigen::Map<Eigen::MatrixXd> gram_a = gram_scratch.get(banded ? 0 : m);
-    if (!banded) {
-      for (int a = 0; a < m; ++a)
-        for (int b = 0; b < m; ++b) gram_a(a, b) = gram(active[a], active[b]);
+    if (!banded) {  // column by column: both matrices are column-major
+      for (int b = 0; b < m; ++b)
+        for (int a = 0; a < m; ++a) gram_a(a, b) = gram(active[a], active[b]);
     }
     const bool ok = banded ? banded_posterior(gram, band, active, q, kt_a, gamma_a, sigma2, mu_all, sdiag)
                            : posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu_all, sdiag);
