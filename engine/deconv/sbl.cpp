@@ -245,7 +245,8 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     // Converged when the restored transient stops changing (gamma at the edge of the active
     // set can keep flickering in and out without moving mu). With decay atoms the test is on
     // the coefficients; on their synthesis instead the E behind gauss:500 took 58 iterations
-    // instead of 66 in the same time (the first, dense iterations are the cost).
+    // instead of 66 in the same time (nearly every iteration is dense: the coupled prior keeps
+    // whole runs of spikes and decays active, about 260 of the E's 680 columns, README).
     if (st.iterations > 1 && mu_max > 0 && mu_change / mu_max < s_.tolerance) {
       st.converged = true;
       break;

@@ -5,7 +5,8 @@
 // with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
 // noise variance per window instead of one per bin (what the per-bin K^T W K costs), and with
-// 8-bin decay atoms beside the spikes (what --sbl-decay-atoms costs).
+// 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
+// recommends).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -39,7 +40,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     NoiseModel noise;
     double decay_atom_bins = 0;
   };
-  constexpr double kDecayBins = 8;  // the length the README suggests for tilted surfaces
+  constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
