@@ -316,6 +316,21 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_NE(json.find("\"mean_abs_fwhm_error_bins\""), std::string::npos);
   // The transient cells carry the raw capture's figures, and the FWHM cell the truth's, in brackets.
   EXPECT_NE(table.find("(raw, truth)"), std::string::npos) << table;
+  // SBL's convergence: pixels deconvolved on the 32 x 32 scan, those at the iteration cap
+  // among them, and the console says so when there are any.
+  auto json_number = [&](const std::string& key) {
+    const std::size_t k = json.find("\"" + key + "\": ");
+    double v = -1;
+    if (k != std::string::npos) std::sscanf(json.c_str() + k + key.size() + 4, "%lf", &v);
+    return v;
+  };
+  const double deconvolved = json_number("sbl_pixels_deconvolved"), at_cap = json_number("sbl_pixels_at_iteration_cap");
+  EXPECT_GT(deconvolved, 0) << json;
+  EXPECT_LE(deconvolved, 32 * 32) << json;
+  EXPECT_GE(at_cap, 0) << json;
+  EXPECT_LE(at_cap, deconvolved) << json;
+  EXPECT_GT(json_number("sbl_mean_iterations"), 1) << json;
+  EXPECT_EQ(r.out.find("iteration cap on") != std::string::npos, at_cap > 0) << r.out;
 }
 
 TEST(Cli, EvaluateScenesRejectsABadScenesFile) {

@@ -133,6 +133,10 @@ struct SceneScore {
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
   double sbl_cpu_seconds_per_pixel = 0;
+  // SBL's convergence: the pixels it deconvolved, those stopped at the iteration cap (the
+  // decay atoms leave many there, README), and the mean iterations.
+  int sbl_pixels_deconvolved = 0, sbl_pixels_at_cap = 0;
+  double sbl_mean_iterations = 0;
   bool image_verdict = false;
   bool closest = false, narrowest = false;  // the transient verdict's two halves
   bool transient_verdict() const { return closest && narrowest; }
@@ -187,7 +191,11 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   out.pictures.push_back(front_view_picture(truth, n));
   score("LCT", noisy);
   for (const auto& [name, r] : restored) score(name, r.cube);
-  out.sbl_cpu_seconds_per_pixel = restored[0].second.seconds_per_pixel;
+  const RestorationResult& sbl_run = restored[0].second;
+  out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
+  out.sbl_pixels_deconvolved = sbl_run.converged + sbl_run.not_converged + sbl_run.fallback;
+  out.sbl_pixels_at_cap = sbl_run.not_converged;
+  out.sbl_mean_iterations = sbl_run.mean_iterations;
   const ImageMetrics ideal = image_metrics(max_over_depth(lct.run(sim.impulse)), &truth, n, n);
   out.truth_fwhm =
       summarise_transients(sim.impulse.counts, sim.impulse.counts, noisy.nt, bright, window.start, window.length).mean_fwhm;
@@ -289,6 +297,9 @@ int main(int argc, char** argv) {
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
+      if (r.sbl_pixels_at_cap > 0)
+        std::printf("    SBL stopped at the iteration cap on %d of %d pixels (--sbl-iterations)\n", r.sbl_pixels_at_cap,
+                    r.sbl_pixels_deconvolved);
       Json j = Json::object();
       j["name"] = c.name;
       j["scene"] = c.scene;
@@ -316,6 +327,9 @@ int main(int argc, char** argv) {
       j["gated-LCT"] = gated;
       j["truth_mean_fwhm_bins"] = r.truth_fwhm;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
+      j["sbl_pixels_deconvolved"] = r.sbl_pixels_deconvolved;
+      j["sbl_pixels_at_iteration_cap"] = r.sbl_pixels_at_cap;
+      j["sbl_mean_iterations"] = r.sbl_mean_iterations;
       j["sbl_lct_beats_lct"] = r.image_verdict;
       j["sbl_closest"] = r.closest;
       j["sbl_narrowest"] = r.narrowest;
