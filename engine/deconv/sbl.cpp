@@ -92,8 +92,7 @@ SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings&
   if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
   beam_taps_ = residual_smoothing_taps(restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins()));
   if (s_.decay_atom_bins > 0) {
-    const int band = std::min(static_cast<int>(model_.kernel().size()) - 1, model_.bins() - 1);
-    decays_ = DecayDictionary(model_.bins(), s_.decay_atom_bins, band);
+    decays_ = DecayDictionary(model_.bins(), s_.decay_atom_bins, spike_gram_half_bandwidth());
     if (s_.noise != NoiseModel::Poisson) decay_gram_ = decays_.gram(model_.gram());
   }
 }
@@ -202,7 +201,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   }
 
   // The gram's half-bandwidth: K^T K's, or the interleaved dictionary's.
-  const int band = with_decays ? decays_.half_bandwidth() : std::min(static_cast<int>(model_.kernel().size()) - 1, t - 1);
+  const int band = with_decays ? decays_.half_bandwidth() : spike_gram_half_bandwidth();
   Eigen::MatrixXd mu_all;  // posterior means, one column per transient
   Eigen::VectorXd mu, sdiag;
   std::vector<int> mu_bins;  // the columns mu refers to (the active set it was computed on)

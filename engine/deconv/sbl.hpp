@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -160,6 +161,10 @@ class SblDeconvolver {
   // bin_variance: a variance per bin (NoiseModel::Poisson), or null for noise_variance on all.
   SblStatus posterior_mean(const double* tau, double noise_variance, double* y, const SharedProfile& neighbours,
                            const double* bin_variance) const;
+  // K^T K's half-bandwidth: the IRF's length - 1, at most the window's T - 1.
+  int spike_gram_half_bandwidth() const {
+    return std::min(static_cast<int>(model_.kernel().size()) - 1, model_.bins() - 1);
+  }
 
   const ConvolutionModel& model_;
   SblSettings s_;
