@@ -19,6 +19,7 @@ add_library(nlos_engine STATIC
   metrics/signal_stats.cpp
   pipeline/cpu_backend.cpp
   pipeline/deconvolution_job.cpp
+  pipeline/pixel_status.cpp
   pipeline/reconstruction.cpp
   pipeline/restoration_stage.cpp
   io/capture_reader.cpp

@@ -20,6 +20,7 @@ set(NLOS_TESTS
   test_simulator
   test_metrics
   test_sbl_lct
+  test_pixel_status
 )
 foreach(name IN LISTS NLOS_TESTS)
   add_executable(${name} ${name}.cpp test_support.cpp)

@@ -136,10 +136,34 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   const std::string capture = simulated_capture(dir);
   const auto dec = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/dec"});
   ASSERT_EQ(dec.exit_code, 0) << dec.err;
-  for (const char* f : {"restored.npy", "transients.png", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/dec/" + f)) << f;
+  for (const char* f : {"restored.npy", "transients.png", "status.npy", "status.png", "report.json"})
+    EXPECT_TRUE(fs::exists(dir + "/dec/" + f)) << f;
   EXPECT_EQ(read_npy(dir + "/dec/restored.npy").shape, (std::vector<std::size_t>{16, 16, 256}));
   std::ifstream rep(dir + "/dec/report.json");
   const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  // status.npy: a state code per pixel (channel 0) whose counts are the report's, and SBL's
+  // iterations (channel 1) between 1 and the cap wherever a pixel was deconvolved.
+  const NpyArray status = read_npy(dir + "/dec/status.npy");
+  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 6}));
+  std::vector<int> per_state(5, 0);
+  for (std::size_t p = 0; p < 256; ++p) {
+    const double state = status.values[p * 6], iterations = status.values[p * 6 + 1];
+    ASSERT_TRUE(state >= 0 && state <= 4 && state == std::floor(state)) << state;
+    ++per_state[static_cast<int>(state)];
+    if (state == 1 || state == 2) {
+      EXPECT_TRUE(iterations >= 1 && iterations <= 100) << iterations;
+    }
+  }
+  auto reported = [&](const std::string& key) {
+    const auto at = report.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1 : std::stoi(report.substr(at + key.size() + 4));
+  };
+  EXPECT_EQ(per_state[0], reported("skipped_empty"));
+  EXPECT_EQ(per_state[1], reported("converged"));
+  EXPECT_EQ(per_state[2], reported("not_converged"));
+  EXPECT_EQ(per_state[3], reported("fallback"));
+  EXPECT_GT(per_state[1], 0);
+  EXPECT_NE(report.find("\"state_codes\""), std::string::npos) << "the report says what the codes mean";
   for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"echo_from_neighbourhood\"", "\"converged\"",
                           "\"cpu_seconds_per_pixel\"", "\"coupling\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
@@ -219,6 +243,9 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     const std::string said = r.out + r.err;
     EXPECT_EQ(said.find(deconv + ": window") != std::string::npos, deconv != "none") << said;
     EXPECT_EQ(said.find(" converged, ") != std::string::npos, deconv == "sbl") << said;
+    // Every restoration writes its per-pixel status beside the volume; no restoration, none.
+    for (const char* f : {"status.npy", "status.png"})
+      EXPECT_EQ(fs::exists(dir + "/rec_" + deconv + "/" + f), deconv != "none") << deconv << " " << f;
   }
   EXPECT_NE(dec.out.find(" pixels restored ("), std::string::npos) << "nlos deconv prints the same summary: " << dec.out;
   const std::string json = dir + "/metrics.json";

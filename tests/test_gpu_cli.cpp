@@ -136,6 +136,41 @@ TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
   EXPECT_FALSE(fs::exists(volume_only + "/front.png"));
 }
 
+// A restoration on the device writes the same per-pixel status files as on the CPU, also when
+// only the pictures come back: the states agree on all but at most 1 pixel in 50 (a pixel that
+// converges in the last iterations before the cap on one backend may reach the cap on the
+// other: float32 against double in the stopping test, as test_gpu_deconv states) and the
+// iterations of pixels in the same state within 3.
+TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
+  const std::string dir = test::scratch_dir("gpu_cli_status");
+  const std::string input = point_capture(dir, 16, 128);
+  std::vector<NpyArray> statuses;
+  for (const char* backend : {"cpu", "gpu"}) {
+    const std::string out = dir + "/" + backend;
+    std::vector<std::string> args = {"reconstruct", input, "--deconv", "sbl", "--backend", backend, "--outputs",
+                                     "pictures", "--bin-ps", "16", "--wall-width", "0.5", "--out", out, "--quiet"};
+    if (std::string(backend) == "gpu") args.push_back("--device-sbl");  // SBL on lavapipe too, not its CPU fallback
+    const auto r = run_nlos(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out + "/status.png"));
+    EXPECT_NE(read_text(out + "/report.json").find("\"pixel_status\""), std::string::npos);
+    statuses.push_back(read_npy(out + "/status.npy"));
+    ASSERT_EQ(statuses.back().shape, (std::vector<std::size_t>{16, 16, 6})) << backend;
+  }
+  int differ = 0, restored = 0;
+  for (std::size_t p = 0; p < 256; ++p) {
+    const double cpu_state = statuses[0].values[p * 6], gpu_state = statuses[1].values[p * 6];
+    restored += cpu_state != 0;
+    if (cpu_state != gpu_state) {
+      ++differ;
+      continue;
+    }
+    EXPECT_NEAR(statuses[0].values[p * 6 + 1], statuses[1].values[p * 6 + 1], 3) << "iterations, pixel " << p;
+  }
+  EXPECT_GT(restored, 0);
+  EXPECT_LE(differ * 50, 256) << differ << " pixels in another state";
+}
+
 struct BadFlag {
   std::vector<std::string> extra;
   const char* expect;

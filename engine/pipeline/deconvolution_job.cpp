@@ -5,6 +5,7 @@
 #include "core/errors.hpp"
 #include "io/atomic_output.hpp"
 #include "io/npy.hpp"
+#include "pipeline/pixel_status.hpp"
 #include "render/plot.hpp"
 
 namespace nlos {
@@ -76,6 +77,7 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
       panels.push_back(panel);
     }
     write_png(out.stage("transients.png"), plot_panels(panels));
+    stage_pixel_status(out, PixelStatusGrid{cube.nx, cube.ny, r.pixels});
   }
   Json& rep = result.report;
   rep = Json::object();
@@ -87,6 +89,7 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
   params["output_bin_width_ps"] = cube.bin_width_s * 1e12;
   rep["parameters"] = params;
   rep["deconvolution"] = restoration_report(result.outcome, job.deconv);
+  rep["pixel_status"] = pixel_status_report();
   rep["backend"] = backend.report();
   Json plotted = Json::array();
   for (const auto& [x, y] : pixels) plotted.push_back(Json(Json::Array{x, y}));

@@ -1,6 +1,7 @@
 // `nlos deconv`: read and preprocess a capture, restore its transients, and write the
 // restored cube (restored.npy, shape (Nx, Ny, T) at the working bin width), a PNG comparing
-// raw and restored transients of a few pixels, and report.json. All or nothing on disk.
+// raw and restored transients of a few pixels, every pixel's status (status.npy and
+// status.png, pipeline/pixel_status.hpp) and report.json. All or nothing on disk.
 #pragma once
 
 #include <utility>

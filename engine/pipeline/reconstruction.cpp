@@ -163,7 +163,7 @@ DepthRange picture_depth_range(const ReconstructionJob& job, const PreparedCaptu
 }
 
 ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
-                                          StageTimes* times, DepthRange* display) {
+                                          StageTimes* times, DepthRange* display, PixelStatusGrid* pixel_status) {
   if (!job.write_volume && !job.write_pictures) throw InputError("--outputs: ask for the volume, the pictures or both");
   auto say = [&](const std::string& s) { if (progress) progress(s); };
   PreparedCapture prepared = read_and_preprocess(job, progress, times);
@@ -203,6 +203,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
       backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
                           job.method == Method::Lct, lct_settings, wanted, times);
   if (restoration) say(std::string(deconv_method_name(job.deconv.settings.method)) + ": " + restoration_summary(restoration->result));
+  if (restoration && pixel_status) *pixel_status = PixelStatusGrid{cube.nx, cube.ny, restoration->result.pixels};
   if (kept.count() != full.nz) {
     out.volume = crop_slices(out.volume, kept);
     if (out.projections) shift_slices(*out.projections, kept.first);
@@ -246,6 +247,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
     params["outputs"] = outputs;
     r["parameters"] = params;
     r["deconvolution"] = restoration ? restoration_report(*restoration, job.deconv) : Json("none");
+    if (restoration) r["pixel_status"] = pixel_status_report();
     Json recon = cube_facts(cube);
     recon["range_m"] = geometry.range_m();
     recon["counts_after_preprocessing"] = pre_report.counts_after;
@@ -270,7 +272,7 @@ ReconstructionResult run_reconstruction(const ReconstructionJob& job, const Prog
   ReconstructionResult result;
   StageTimes times;
   DepthRange shown;
-  ReconstructionOutputs outputs = reconstruct_outputs(job, progress, &result.report, &times, &shown);
+  ReconstructionOutputs outputs = reconstruct_outputs(job, progress, &result.report, &times, &shown, &result.pixel_status);
   result.volume = std::move(outputs.volume);
   result.projections = std::move(outputs.projections);
   result.display_zmin_m = shown.zmin_m;
@@ -292,6 +294,7 @@ ReconstructionResult run_reconstruction(const ReconstructionJob& job, const Prog
       write_png(out.stage("side.png"), render_intensity(side, job.render));
       write_png(out.stage("depth.png"), render_depth(depth_of_maximum(p, v, job.render.depth_mask_fraction), job.render));
     }
+    if (!result.pixel_status.pixels.empty()) stage_pixel_status(out, result.pixel_status);
   }
   result.report["stage_seconds"] = stage_times_report(times);
   write_json_file(out.stage("report.json"), result.report);

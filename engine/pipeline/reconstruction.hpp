@@ -13,6 +13,7 @@
 #include "io/capture_reader.hpp"
 #include "io/json_writer.hpp"
 #include "pipeline/reconstruction_backend.hpp"
+#include "pipeline/pixel_status.hpp"
 #include "pipeline/restoration_stage.hpp"
 #include "preprocess/preprocess.hpp"
 #include "recon/light_cone_transform.hpp"
@@ -58,6 +59,7 @@ struct ReconstructionResult {
   Volume volume;  // without voxels when the job did not ask for the volume
   std::optional<VolumeProjections> projections;  // the pictures' inputs, in `volume`'s slices
   double display_zmin_m = 0, display_zmax_m = 0;
+  PixelStatusGrid pixel_status;  // the restoration's, written as status.npy / status.png; no pixels without one
   Json report;
   std::vector<std::string> files;
 };
@@ -86,9 +88,11 @@ struct DepthRange {
 
 // Everything up to the outputs the job asks for, no files written: the volume (cropped to
 // zmin/zmax; voxels only if job.write_volume) and, if job.write_pictures, the projections
-// over the picture depth range, numbered in the returned volume's slices.
+// over the picture depth range, numbered in the returned volume's slices. `pixel_status`, if
+// given, receives the restoration's per-pixel statuses (left without pixels when none ran).
 ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
-                                          StageTimes* times, DepthRange* display = nullptr);
+                                          StageTimes* times, DepthRange* display = nullptr,
+                                          PixelStatusGrid* pixel_status = nullptr);
 // The volume alone, whatever the job's output flags (tests and benchmarks).
 Volume reconstruct_volume(const ReconstructionJob& job, const ProgressFn& progress, Json* report,
                           StageTimes* times, DepthRange* display = nullptr);

@@ -15,10 +15,7 @@ Image2d make(int w, int h, float fill) {
   return img;
 }
 
-int upscale_factor(const Image2d& img, int min_size) {
-  const int longest = std::max(img.width, img.height);
-  return std::max(1, (min_size + longest - 1) / std::max(1, longest));
-}
+int upscale_factor(const Image2d& img, int min_size) { return picture_upscale_factor(img.width, img.height, min_size); }
 
 RgbImage colourise(const Image2d& img, int factor, const auto& colour_of) {
   RgbImage out(img.width * factor, img.height * factor);
@@ -31,6 +28,11 @@ RgbImage colourise(const Image2d& img, int factor, const auto& colour_of) {
 }
 
 }  // namespace
+
+int picture_upscale_factor(int width, int height, int min_size) {
+  const int longest = std::max(width, height);
+  return std::max(1, (min_size + longest - 1) / std::max(1, longest));
+}
 
 VolumeProjections project_volume(const Volume& v, SliceRange r) {
   VolumeProjections p;
@@ -125,12 +127,16 @@ RgbImage render_depth(const Image2d& depth, const RenderSettings& s) {
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-  const double span = hi > lo ? hi - lo : 1.0;
   // The depth map always uses a colour map with a clear order; gray would hide the scale.
   const Colormap map = s.colormap == Colormap::Gray ? Colormap::Viridis : s.colormap;
-  return colourise(depth, upscale_factor(depth, s.min_size), [&](float d) -> std::array<std::uint8_t, 3> {
-    if (!std::isfinite(d)) return {0, 0, 0};
-    return apply_colormap(map, (d - lo) / span);
+  return render_scalar_map(depth, lo, hi > lo ? hi : lo + 1.0, map, s.min_size);
+}
+
+RgbImage render_scalar_map(const Image2d& image, double lo, double hi, Colormap map, int min_size) {
+  const double span = hi > lo ? hi - lo : 1.0;
+  return colourise(image, upscale_factor(image, min_size), [&](float v) -> std::array<std::uint8_t, 3> {
+    if (!std::isfinite(v)) return {0, 0, 0};
+    return apply_colormap(map, std::clamp((v - lo) / span, 0.0, 1.0));
   });
 }
 

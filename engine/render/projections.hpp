@@ -66,5 +66,10 @@ struct RenderSettings {
 RgbImage render_intensity(const Image2d& image, const RenderSettings& s);
 // Colours depth between the valid minimum and maximum; masked pixels are black.
 RgbImage render_depth(const Image2d& depth, const RenderSettings& s);
+// The integer factor that enlarges a width x height picture to at least `min_size` pixels.
+int picture_upscale_factor(int width, int height, int min_size);
+// Colours values from `lo` (the map's first colour) to `hi` (its last), clamped; NaN pixels
+// are black. Enlarged like every picture to at least `min_size` pixels.
+RgbImage render_scalar_map(const Image2d& image, double lo, double hi, Colormap map, int min_size);
 
 }  // namespace nlos

@@ -48,6 +48,7 @@ const char* const kReconstructUsage =
     "  front.png top.png side.png   maximum-intensity projections\n"
     "  depth.png    depth of each pixel's maximum, masked where weak\n"
     "  report.json  input facts, every parameter, stage times, volume statistics\n"
+    "  status.npy status.png   with --deconv: every pixel's restoration status (see nlos deconv --help)\n"
     "--outputs volume or --outputs pictures writes only one of the two (with report.json).\n"
     "Files appear together when the run succeeds and not at all when it fails.\n"
     "\n"

@@ -1,0 +1,94 @@
+// The per-pixel restoration status files (pipeline/pixel_status.hpp): status.npy keeps the
+// cube's pixel layout and channel order, and status.png shows each pixel's state where
+// front.png shows that scan point.
+#include <gtest/gtest.h>
+
+#include "core/errors.hpp"
+#include "pipeline/pixel_status.hpp"
+
+namespace nlos {
+namespace {
+
+// A 4 x 2 grid whose every field tells its pixel apart: pixel p = x * ny + y.
+PixelStatusGrid numbered_grid() {
+  PixelStatusGrid g;
+  g.nx = 4;
+  g.ny = 2;
+  g.pixels.resize(8);
+  for (int p = 0; p < 8; ++p) {
+    PixelRestoration& s = g.pixels[p];
+    s.state = static_cast<PixelState>(p % 5);
+    s.iterations = 10 * p;
+    s.active_bins = 100 + p;
+    s.sigma2 = 0.5f * static_cast<float>(p + 1);
+    s.background = 0.01f * static_cast<float>(p);
+    s.echo_from_neighbourhood = p == 6;
+  }
+  return g;
+}
+
+TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
+  const PixelStatusGrid g = numbered_grid();
+  const std::vector<float> a = pixel_status_array(g);
+  const std::size_t c = kPixelStatusChannels.size();
+  ASSERT_EQ(c, 6u);
+  ASSERT_EQ(a.size(), 8 * c);
+  for (int x = 0; x < g.nx; ++x)
+    for (int y = 0; y < g.ny; ++y) {
+      const int p = x * g.ny + y;
+      const float* v = a.data() + static_cast<std::size_t>(p) * c;
+      EXPECT_EQ(v[0], static_cast<float>(p % 5)) << "state code, pixel " << p;
+      EXPECT_EQ(v[1], 10.0f * p);
+      EXPECT_EQ(v[2], 100.0f + p);
+      EXPECT_FLOAT_EQ(v[3], 0.5f * (p + 1));
+      EXPECT_FLOAT_EQ(v[4], 0.01f * p);
+      EXPECT_EQ(v[5], p == 6 ? 1.0f : 0.0f);
+    }
+  EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::NotConverged)], "at_iteration_cap");
+  EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::Empty)], "empty");
+}
+
+TEST(PixelStatus, StateMapShowsEachPixelWhereFrontPngShowsIt) {
+  PixelStatusGrid g;
+  g.nx = 4;
+  g.ny = 4;
+  g.pixels.assign(16, PixelRestoration{});
+  for (PixelRestoration& p : g.pixels) p.state = PixelState::Converged;
+  g.pixels[0 * 4 + 1].state = PixelState::Fallback;      // x = 0, y = 1
+  g.pixels[2 * 4 + 3].state = PixelState::NotConverged;  // x = 2, y = 3
+  const RgbImage img = render_pixel_status(g);
+  // The state map is the grid's first cell: a 6-pixel gap and a 22-pixel caption above it,
+  // each scan point a block of 64 x 64 (enlarged to 256), x flipped like front.png.
+  constexpr int kLeft = 6, kTop = 6 + 22, kBlock = 64;
+  auto colour_at = [&](int cube_x, int cube_y) {
+    RgbImage& im = const_cast<RgbImage&>(img);
+    const std::uint8_t* c = im.pixel(kLeft + (g.nx - 1 - cube_x) * kBlock + kBlock / 2, kTop + cube_y * kBlock + kBlock / 2);
+    return Colour{c[0], c[1], c[2]};
+  };
+  EXPECT_EQ(colour_at(0, 1), pixel_state_colour(PixelState::Fallback));
+  EXPECT_EQ(colour_at(2, 3), pixel_state_colour(PixelState::NotConverged));
+  EXPECT_EQ(colour_at(1, 1), pixel_state_colour(PixelState::Converged));
+  EXPECT_EQ(colour_at(3, 1), pixel_state_colour(PixelState::Converged)) << "x is flipped, not y";
+  // Five maps and a legend, three to a row.
+  EXPECT_EQ(img.width, 3 * (256 + 6) + 6);
+  EXPECT_EQ(img.height, 2 * (256 + 22 + 6) + 6);
+}
+
+TEST(PixelStatus, EveryStateHasItsOwnColour) {
+  for (int a = 0; a < 5; ++a)
+    for (int b = a + 1; b < 5; ++b)
+      EXPECT_NE(pixel_state_colour(static_cast<PixelState>(a)), pixel_state_colour(static_cast<PixelState>(b)))
+          << kPixelStateNames[a] << " and " << kPixelStateNames[b];
+}
+
+TEST(PixelStatus, StatusesThatDoNotFillTheGridAreRefused) {
+  PixelStatusGrid g = numbered_grid();
+  g.pixels.pop_back();
+  EXPECT_THROW(render_pixel_status(g), InputError);
+  g = numbered_grid();
+  g.nx = 0;
+  EXPECT_THROW(render_pixel_status(g), InputError);
+}
+
+}  // namespace
+}  // namespace nlos
