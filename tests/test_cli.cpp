@@ -303,7 +303,7 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_EQ(test::count_files(dir + "/out"), 3);
   std::ifstream md(dir + "/out/scenes.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  const std::string row = "| letter L | gauss:500 | 2e5 | 0.01 | ";
+  const std::string row = "| letter L | gauss:500 | 32x32, 512 x 16 ps, wall 1 m | 2e5 | 0.01 | ";
   const std::size_t at = table.find(row);
   ASSERT_NE(at, std::string::npos) << table;
   // The ideal-LCT column (LCT of the transients before the IRF and the noise) is the ceiling
@@ -360,6 +360,28 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_EQ(r.out.find("iteration cap on") != std::string::npos, at_cap > 0) << r.out;
 }
 
+// A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram
+// length or wall: the table and the JSON say which, and SBL deconvolves on that grid.
+TEST(Cli, EvaluateScenesSimulatesTheCaptureAScenesLineAsks) {
+  const std::string dir = test::scratch_dir("scenes-capture");
+  std::ofstream(dir + "/scenes.txt")
+      << "letter L | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, wall_width=0.4\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream md(dir + "/out/scenes.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| letter L | gauss:500 | 16x16, 256 x 32 ps, wall 0.8 m | 1e5 | 0.01 | "), std::string::npos) << table;
+  std::ifstream js(dir + "/out/scenes.json");
+  const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"grid\": 16", "\"bins\": 256", "\"bin_ps\": 32", "\"wall_half_width_m\": 0.4"})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  const std::size_t k = json.find("\"sbl_pixels_deconvolved\": ");
+  ASSERT_NE(k, std::string::npos) << json;
+  const int deconvolved = std::stoi(json.substr(k + 27));
+  EXPECT_GT(deconvolved, 0);
+  EXPECT_LE(deconvolved, 16 * 16) << "the 16 x 16 grid, not the default 32 x 32";
+}
+
 TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   const std::string dir = test::scratch_dir("scenes-bad");
   std::ofstream(dir + "/short.txt") << "# header\nletter L | letter:L | gauss:500\n";
@@ -367,13 +389,19 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   std::ofstream(dir + "/typo.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01\nbad | letter:L,dpth=1 | gauss:500 | 2e5 | 0.01\n";
   // A missing mask is found before the first scene runs, not when its own scene comes.
   std::ofstream(dir + "/mask.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01\nring | mask:no_such_ring.png | gauss:500 | 2e5 | 0.01\n";
+  std::ofstream(dir + "/grid.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | grid=6\n";
+  std::ofstream(dir + "/key.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | gird=64\n";
+  std::ofstream(dir + "/bin.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | | bin_ps=16ps\n";
   const struct {
     std::string file, message;
   } cases[] = {{dir + "/short.txt", "short.txt:2: expected NAME | SCENE | IRF | PHOTONS | BACKGROUND"},
                {dir + "/nan.txt", "must be numbers"},
                {dir + "/typo.txt", "typo.txt:2: --scene: unknown key 'dpth'"},
                {dir + "/mask.txt", "mask.txt:2: " + dir + "/no_such_ring.png: not a readable PNG"},
-               {dir + "/missing.txt", "cannot open the scene file"}};
+               {dir + "/missing.txt", "cannot open the scene file"},
+               {dir + "/grid.txt", "grid.txt:1: CAPTURE: grid must be a whole number from 8 to 128, got '6'"},
+               {dir + "/key.txt", "key.txt:1: CAPTURE: unknown key 'gird'"},
+               {dir + "/bin.txt", "bin.txt:1: CAPTURE: bin_ps expects a number, got '16ps'"}};
   for (const auto& c : cases) {
     const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", c.file, "--out", dir + "/out"});
     EXPECT_EQ(r.exit_code, 2) << c.file;

@@ -14,6 +14,7 @@
 // views; default DIR: out/scenes).
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -40,13 +41,61 @@
 namespace {
 using namespace nlos;
 
+std::string trim(const std::string& s);
+
 struct SceneCase {
   std::string name, scene, irf;  // scene and irf as written (irf: gauss:..., emg:..., measured or a file)
   std::vector<SceneObject> objects;  // the scene, its mask files resolved beside the scene file
   std::string irf_path;              // what the simulation and restorations load
   double photons = 0, background = 0;
   unsigned seed = 1;
+  ScanSettings scan = paper_letter_settings().scan;  // the optional CAPTURE field overrides it
 };
+
+// "grid=64,bins=1024,bin_ps=8,wall_width=0.5": the capture a scene is simulated as, the keys
+// named like nlos simulate's flags (wall_width the wall's HALF-width in metres); keys not
+// given keep paper_letter_settings(). Bounds keep a typo from running for hours.
+void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
+  std::stringstream ss(spec);
+  for (std::string item; std::getline(ss, item, ',');) {
+    item = trim(item);
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("CAPTURE expects KEY=VALUE items, got '" + item + "'");
+    const std::string key = item.substr(0, eq), text = item.substr(eq + 1);
+    double v = 0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(text, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(v)) throw InputError("CAPTURE: " + key + " expects a number, got '" + text + "'");
+    auto whole = [&](double lo, double hi) {
+      if (v != std::floor(v) || v < lo || v > hi)
+        throw InputError("CAPTURE: " + key + " must be a whole number from " + std::to_string(static_cast<int>(lo)) + " to " +
+                         std::to_string(static_cast<int>(hi)) + ", got '" + text + "'");
+      return static_cast<int>(v);
+    };
+    if (key == "grid") scan.n = whole(8, 128);
+    else if (key == "bins") scan.nt = whole(64, 4096);
+    else if (key == "bin_ps") {
+      if (!(v > 0 && v <= 1000)) throw InputError("CAPTURE: bin_ps must lie in (0, 1000], got '" + text + "'");
+      scan.bin_width_s = v * 1e-12;
+    } else if (key == "wall_width") {
+      if (!(v > 0 && v <= 5)) throw InputError("CAPTURE: wall_width (the half-width, m) must lie in (0, 5], got '" + text + "'");
+      scan.wall_half_width_m = v;
+    } else
+      throw InputError("CAPTURE: unknown key '" + key + "' (grid, bins, bin_ps, wall_width)");
+  }
+}
+
+// For the table: "32x32, 512 x 16 ps, wall 1 m".
+std::string capture_text(const ScanSettings& scan) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%dx%d, %d x %g ps, wall %g m", scan.n, scan.n, scan.nt, scan.bin_width_s * 1e12,
+                2 * scan.wall_half_width_m);
+  return b;
+}
 
 // A file named inside a scene file (a mask PNG, an IRF) is relative to the scene file's
 // folder, so that a scene set runs from any working directory.
@@ -73,8 +122,8 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
     std::stringstream ss(line);
     for (std::string item; std::getline(ss, item, '|');) f.push_back(trim(item));
     const std::string where = path + ":" + std::to_string(number) + ": ";
-    if (f.size() != 5 && f.size() != 6)
-      throw InputError(where + "expected NAME | SCENE | IRF | PHOTONS | BACKGROUND [| SEED], got " +
+    if (f.size() < 5 || f.size() > 7)
+      throw InputError(where + "expected NAME | SCENE | IRF | PHOTONS | BACKGROUND [| SEED [| CAPTURE]], got " +
                        std::to_string(f.size()) + " fields");
     SceneCase c;
     c.name = f[0];
@@ -83,7 +132,7 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
     try {
       c.photons = std::stod(f[3]);
       c.background = std::stod(f[4]);
-      if (f.size() == 6) c.seed = static_cast<unsigned>(std::stoul(f[5]));
+      if (f.size() >= 6 && !f[5].empty()) c.seed = static_cast<unsigned>(std::stoul(f[5]));
     } catch (...) {
       throw InputError(where + "PHOTONS, BACKGROUND and SEED must be numbers");
     }
@@ -91,6 +140,7 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
     // Every line is checked before the first scene runs, so a typo on the last line does not
     // cost the minutes of the others.
     try {
+      if (f.size() == 7) apply_capture_spec(f[6], c.scan);
       c.objects = parse_scene(c.scene);
       for (SceneObject& o : c.objects)
         if (o.kind == SceneObject::Kind::Mask) {
@@ -149,6 +199,7 @@ struct SceneScore {
 
 SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   SimulationSettings s = paper_letter_settings();
+  s.scan = c.scan;
   s.irf = c.irf_path;
   s.photons = c.photons;
   s.background_per_bin = c.background;
@@ -260,9 +311,9 @@ int main(int argc, char** argv) {
     if (first && first < cases.size()) cases.resize(first);
     nlos::OutputFolder out(out_dir);
     std::ostringstream md;
-    md << "| scene | IRF | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | gated-LCT | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
+    md << "| scene | IRF | capture | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | gated-LCT | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
           "mean FWHM SBL / RL / TK (raw, truth) | SBL closest and narrowest | FWHM error SBL / RL / TK | transient SSIM SBL / RL / TK (raw) |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
@@ -279,7 +330,7 @@ int main(int argc, char** argv) {
       narrowest_wins += r.narrowest;
       width_wins += r.width_nearest_truth;
       shape_wins += r.shape_nearest_truth;
-      md << "| " << c.name << " | " << c.irf << " | " << photons_text(c.photons) << " | " << c.background << " | "
+      md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       auto image_cell = [&](double ssim, double psnr_db) { md << " | " << fixed_digits(ssim, 3) << " / " << fixed_digits(psnr_db, 1); };
       image_cell(r.methods[0].ssim, r.methods[0].psnr_db);  // LCT, then gated-LCT beside it, then the restorations
@@ -307,6 +358,12 @@ int main(int argc, char** argv) {
       j["photons"] = c.photons;
       j["background_per_bin"] = c.background;
       j["seed"] = static_cast<double>(c.seed);
+      Json capture = Json::object();
+      capture["grid"] = c.scan.n;
+      capture["bins"] = c.scan.nt;
+      capture["bin_ps"] = c.scan.bin_width_s * 1e12;
+      capture["wall_half_width_m"] = c.scan.wall_half_width_m;
+      j["capture"] = capture;
       for (const MethodScore& m : r.methods) {
         Json jm = Json::object();
         jm["ssim"] = m.ssim;
