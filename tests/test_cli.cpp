@@ -267,6 +267,39 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(m.out.find("|FWHM err|"), std::string::npos) << m.out;
 }
 
+// SBL's coupling range and beam, chosen on 16 ps bins, follow an 8 ps capture's bins (item 10
+// of the README's Transient restoration) unless given on the command line, and the report
+// says which were rescaled.
+TEST(Cli, SblBinCountsFollowTheCapturesBinWidthUnlessGiven) {
+  const std::string dir = test::scratch_dir("bin-width");
+  const auto sim = run_nlos({"simulate", "--scene", "letter:T,depth=0.3,size=0.3", "--grid", "8", "--bins", "512",
+                             "--bin-ps", "8", "--wall-width", "0.3", "--irf", "gauss:200", "--photons", "5e4", "--out",
+                             dir + "/t8.mat", "--quiet"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  auto report_of = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> args = {"deconv", dir + "/t8.mat", "--irf", "gauss:200", "--out", dir + "/" + name, "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_nlos(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream f(dir + "/" + name + "/report.json");
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  auto rescaled = [](const std::string& report) {  // the scaled_from_16ps_bins list, as written
+    const std::size_t at = report.find("\"scaled_from_16ps_bins\": [");
+    return at == std::string::npos ? std::string("missing") : report.substr(at, report.find(']', at) - at);
+  };
+  const std::string scaled = report_of({}, "defaults");
+  EXPECT_NE(scaled.find("\"coupling_range\": 4,"), std::string::npos) << "+-32 ps at 8 ps: " << scaled;
+  EXPECT_NE(scaled.find("\"restoring_beam_bins\": 2,"), std::string::npos) << scaled;
+  EXPECT_NE(rescaled(scaled).find("\"coupling_range\""), std::string::npos) << rescaled(scaled);
+  EXPECT_NE(rescaled(scaled).find("\"restoring_beam_bins\""), std::string::npos) << rescaled(scaled);
+  const std::string given = report_of({"--sbl-coupling-range", "2"}, "given");
+  EXPECT_NE(given.find("\"coupling_range\": 2,"), std::string::npos) << "the user's bins: " << given;
+  EXPECT_NE(given.find("\"restoring_beam_bins\": 2,"), std::string::npos) << given;
+  EXPECT_EQ(rescaled(given).find("\"coupling_range\""), std::string::npos) << rescaled(given);
+  EXPECT_NE(rescaled(given).find("\"restoring_beam_bins\""), std::string::npos) << rescaled(given);
+}
+
 TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   const std::string dir = test::scratch_dir("decay_atoms");
   const std::string capture = simulated_capture(dir);

@@ -15,6 +15,7 @@
 #include "deconv/restoration.hpp"
 #include "deconv/triangular_inverse.hpp"
 #include "metrics/metrics.hpp"
+#include "sim/capture_simulator.hpp"
 #include "dense_tail_case.hpp"
 #include "dynamic_range_case.hpp"
 #include "test_support.hpp"
@@ -741,6 +742,62 @@ TEST(Restoration, SplitsEchoGroupsSeparatedByAQuietGapIntoWindows) {
   EXPECT_TRUE(r.pixels[3].echo_from_neighbourhood) << "the far echo is in its neighbourhood";
   EXPECT_EQ(r.pixels[4].state, PixelState::Empty);
   EXPECT_NEAR(r.pixels[0].background, 1.0, 0.3);
+}
+
+// SBL's bin counts chosen on 16 ps captures (the coupling range, the restoring beam) follow
+// the capture's bin width: the same +-32 ps and 16 ps at 4, 8 and 32 ps; values a user gives
+// count the capture's own bins.
+TEST(SblSettings, BinCountsChosenAt16psFollowTheBinWidth) {
+  const SblSettings d;
+  ASSERT_EQ(d.coupling_range, 2);
+  ASSERT_EQ(d.restoring_beam_bins, 1.0);
+  const struct {
+    double bin_ps;
+    int range;
+    double beam;
+  } cases[] = {{16, 2, 1.0}, {8, 4, 2.0}, {4, 8, 4.0}, {32, 1, 0.5}, {64, 1, 0.25}, {12, 3, 16.0 / 12}};
+  for (const auto& c : cases) {
+    const SblSettings r = sbl_settings_for_bin_width(d, c.bin_ps * 1e-12);
+    EXPECT_EQ(r.coupling_range, c.range) << c.bin_ps << " ps";
+    EXPECT_DOUBLE_EQ(r.restoring_beam_bins, c.beam) << c.bin_ps << " ps";
+    const SblSettings again = sbl_settings_for_bin_width(r, 1e-12);  // resolved once: left alone
+    EXPECT_EQ(again.coupling_range, c.range);
+    EXPECT_DOUBLE_EQ(again.restoring_beam_bins, c.beam);
+  }
+  SblSettings user = d;
+  user.coupling_range = 3;
+  user.coupling_range_in_16ps_bins = false;
+  const SblSettings kept = sbl_settings_for_bin_width(user, 8e-12);
+  EXPECT_EQ(kept.coupling_range, 3) << "the user's bins";
+  EXPECT_DOUBLE_EQ(kept.restoring_beam_bins, 2.0) << "the default beam still follows the bin width";
+  EXPECT_THROW(sbl_settings_for_bin_width(d, 0.0), InputError);
+}
+
+// restore_cube applies it: on an 8 ps capture the defaults restore exactly as +-4 bins and a
+// 2-bin beam asked for in that capture's bins, and differently from +-2 and 1 bin.
+TEST(SblSettings, RestoreCubeRescalesTheDefaultsToTheCapture) {
+  SimulationSettings sim = paper_letter_settings();
+  sim.scan.n = 8;
+  sim.scan.nt = 512;
+  sim.scan.bin_width_s = 8e-12;
+  sim.irf = "gauss:200";
+  const SimulatedCapture capture = simulate_capture(parse_scene("letter:L,depth=0.4,size=0.4"), sim);
+  auto restore = [&](const SblSettings& sbl) {
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl = sbl;
+    return restore_cube(capture.noisy, 0, capture.irf, s).cube.counts;
+  };
+  SblSettings in_capture_bins;
+  in_capture_bins.coupling_range = 4;
+  in_capture_bins.restoring_beam_bins = 2;
+  in_capture_bins.coupling_range_in_16ps_bins = in_capture_bins.restoring_beam_in_16ps_bins = false;
+  SblSettings unscaled = in_capture_bins;
+  unscaled.coupling_range = 2;
+  unscaled.restoring_beam_bins = 1;
+  const std::vector<float> defaults = restore(SblSettings{});
+  EXPECT_EQ(defaults, restore(in_capture_bins));
+  EXPECT_NE(defaults, restore(unscaled));
 }
 
 }  // namespace

@@ -282,6 +282,32 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
   }
 }
 
+// On a 32 ps capture the device rescales SBL's bin counts chosen at 16 ps (the coupling range
+// and the restoring beam, sbl_settings_for_bin_width) as the CPU does: the two agree, and both
+// differ from the CPU left at 16 ps's counts by far more than the tolerance. (32 ps rather
+// than 8: behind the measured IRF at 8 ps, 4.7 bins wide, with thousands of photons a pixel,
+// SBL converges slowly (a third of such a scan at the cap) and on a pixel or two float32 and
+// double end on opposite sides of the stopping test, with or without the rescaling; at a
+// few hundred photons a pixel the backends agree on every pixel. The README's Vulkan section
+// gives the figures.)
+TEST_F(GpuRestore, SblRescalesItsBinCountsToA32psCaptureLikeTheCpu) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  sim_settings.scan.n = 8;
+  sim_settings.scan.nt = 256;
+  sim_settings.scan.bin_width_s = 32e-12;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.max_iterations = 40;
+  const auto [cpu, g] = expect_rendered_cube_matches_cpu(sim, s, "32 ps");
+  RestorationSettings unscaled = s;
+  unscaled.sbl.coupling_range_in_16ps_bins = unscaled.sbl.restoring_beam_in_16ps_bins = false;
+  const RestorationResult at_16ps_counts = restore_cube(sim.noisy, 0, sim.irf, unscaled);
+  const std::vector<double> ref(at_16ps_counts.cube.counts.begin(), at_16ps_counts.cube.counts.end());
+  EXPECT_GT(relative_l2(cpu.cube.counts, ref), 100 * kRenderedCubeTolerance) << "the rescaling must matter here";
+}
+
 // A window empty alone is tested again on its neighbourhood (restore_neighbourhood.comp) from
 // the counts and backgrounds restore_facts measured, so a wide neighbourhood over a long
 // background range runs on every device, lavapipe included (whose invocations end silently

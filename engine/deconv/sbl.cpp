@@ -81,6 +81,16 @@ SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& k
   return p;
 }
 
+SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
+  if (!(bin_width_s > 0) || !std::isfinite(bin_width_s)) throw InputError("SBL settings: the bin width must be positive");
+  const double per_reference_bin = kSblReferenceBinSeconds / bin_width_s;
+  if (s.coupling_range_in_16ps_bins)
+    s.coupling_range = std::max(1, static_cast<int>(std::lround(s.coupling_range * per_reference_bin)));
+  if (s.restoring_beam_in_16ps_bins) s.restoring_beam_bins *= per_reference_bin;
+  s.coupling_range_in_16ps_bins = s.restoring_beam_in_16ps_bins = false;
+  return s;
+}
+
 bool parse_residual_switch(const std::string& text) {
   if (text == "on") return true;
   if (text == "off") return false;

@@ -110,7 +110,24 @@ struct SblSettings {
   // spikes alone; a GPU run with it restores on the CPU and says so). Measured on the tilted
   // surfaces and the other scene sets (README: item 9 of Transient restoration).
   double decay_atom_bins = 0;
+  // coupling_range and restoring_beam_bins count bins, and their defaults were chosen on
+  // captures of 16 ps bins (every evaluated scene set). While these are set, the value counts
+  // bins of 16 ps and the restoration rescales it to the capture's bin width
+  // (sbl_settings_for_bin_width: +-32 ps of coupling, a 16 ps beam); a value the user gives
+  // (--sbl-coupling-range, --sbl-beam) clears them and counts the capture's own bins. Kept in
+  // bins, an 8 ps capture coupled over +-16 ps and lost to LCT behind the measured IRF, and
+  // 196 of a 1024-pixel scan stopped at the iteration cap (README: the eighth hold-out set).
+  bool coupling_range_in_16ps_bins = true;
+  bool restoring_beam_in_16ps_bins = true;
 };
+
+// The bin width coupling_range and restoring_beam_bins were chosen at (see SblSettings).
+inline constexpr double kSblReferenceBinSeconds = 16e-12;
+
+// `s` with coupling_range and restoring_beam_bins in bins of `bin_width_s` wherever they were
+// given in 16 ps bins (the coupling range rounded, at least 1 bin); the flags are cleared, so
+// applying it twice changes nothing. At 16 ps it returns `s` unchanged but for the flags.
+SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s);
 
 struct SblStatus {
   int iterations = 0;

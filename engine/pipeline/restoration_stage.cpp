@@ -96,7 +96,8 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   j["windows"] = jws;
   j["windows_chosen_by"] = r.window_chosen_by;
   Json settings = Json::object();
-  const RestorationSettings& s = o.settings;
+  RestorationSettings s = o.settings;  // as the restoration applied them: in the capture's bins
+  s.sbl = sbl_settings_for_bin_width(o.settings.sbl, irf.bin_width_s);
   settings["empty_sigma"] = s.empty_sigma;
   settings["nonnegative"] = s.nonnegative;
   if (s.method == DeconvMethod::Sbl) {
@@ -108,6 +109,11 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     }
     settings["coupling"] = s.sbl.coupling;
     settings["coupling_range"] = s.sbl.coupling_range;
+    // Which bin counts were defaults given at 16 ps and rescaled to this capture's bin width.
+    Json scaled = Json::array();
+    if (o.settings.sbl.coupling_range_in_16ps_bins) scaled.push_back("coupling_range");
+    if (o.settings.sbl.restoring_beam_in_16ps_bins) scaled.push_back("restoring_beam_bins");
+    settings["scaled_from_16ps_bins"] = scaled;
     settings["neighbourhood"] = s.sbl.neighbourhood;
     settings["keep_residual"] = s.sbl.keep_residual;
     // The beam asked for, and the one applied (at most the IRF's standard deviation).

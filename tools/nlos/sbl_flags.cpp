@@ -10,10 +10,10 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-noise", "poisson|fixed|learned", "SBL noise variance: per bin from the counts around it (default), one per window from the counts, or one learned with a floor"},
       {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance, nor below one photon in the bins it averages (default 0.03)"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
-      {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default 2)"},
+      {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default: the bins within 32 ps, 2 at 16 ps)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
-      {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default 1; 0 = as it is, the paper's output with --sbl-residual off)"},
+      {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps; 0 = as it is, the paper's output with --sbl-residual off)"},
       {"sbl-decay-atoms", "BINS", "SBL's dictionary also holds, at every bin, a causal exponential decay of BINS bins (e-folding): the step-and-decay return of an extended or tilted surface; CPU only (default 0: spikes alone, the paper's)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
@@ -27,13 +27,19 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
   if (auto n = a.text("sbl-noise")) s.noise = parse_noise_model(*n);
   if (auto f = a.number_above("sbl-bin-variance-floor", 0)) s.bin_variance_floor = *f;
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.coupling = *c;
-  if (auto r = a.integer_at_least("sbl-coupling-range", 1)) s.coupling_range = *r;
+  if (auto r = a.integer_at_least("sbl-coupling-range", 1)) {
+    s.coupling_range = *r;
+    s.coupling_range_in_16ps_bins = false;  // the user's bins, not rescaled
+  }
   if (auto r = a.integer("sbl-neighbours")) {
     if (*r < 0) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + *a.text("sbl-neighbours") + "'");
     s.neighbourhood = *r;
   }
   if (auto r = a.text("sbl-residual")) s.keep_residual = parse_residual_switch(*r);
-  if (auto b = a.number_at_least("sbl-beam", 0)) s.restoring_beam_bins = *b;
+  if (auto b = a.number_at_least("sbl-beam", 0)) {
+    s.restoring_beam_bins = *b;
+    s.restoring_beam_in_16ps_bins = false;
+  }
   if (auto d = a.number_at_least("sbl-decay-atoms", 0)) s.decay_atom_bins = *d;
   if (auto i = a.integer_at_least("sbl-iterations", 1)) s.max_iterations = *i;
   if (auto t = a.number_above("sbl-tolerance", 0)) s.tolerance = *t;
