@@ -14,7 +14,7 @@
 namespace nlos {
 namespace {
 
-constexpr int kMinPictureSize = 256;  // as the volume's pictures (RenderSettings::min_size)
+constexpr int kMinPictureSize = RenderSettings{}.min_size;  // enlarged like the volume's pictures
 
 // One colour per PixelState code, chosen to read apart at a glance: grey for nothing to do,
 // green for done, orange for stopped early, red for failed, blue for the non-iterative baselines.
@@ -137,9 +137,13 @@ RgbImage render_pixel_status(const PixelStatusGrid& grid) {
   });
   const Range v = finite_range(log_var);
   maps.push_back(render_scalar_map(log_var, v.any() ? v.lo : 0.0, v.any() ? v.hi : 1.0, Colormap::Viridis, kMinPictureSize));
-  char var_caption[64];
-  std::snprintf(var_caption, sizeof var_caption, "LOG VAR %.1f TO %.1f", v.lo, v.hi);
-  captions.push_back(v.any() ? var_caption : "NOISE VAR: NONE");
+  std::string var_caption = "NOISE VAR: NONE";
+  if (v.any()) {
+    char text[64];
+    std::snprintf(text, sizeof text, "LOG VAR %.1f TO %.1f", v.lo, v.hi);
+    var_caption = text;
+  }
+  captions.push_back(var_caption);
   add_map_from_zero("BACKGROUND", 0.0, [](const PixelRestoration& p) { return p.background; });
   maps.push_back(legend(pixels, maps[0].width, maps[0].height));
   captions.push_back("");
