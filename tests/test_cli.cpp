@@ -394,19 +394,19 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
 }
 
 // A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram
-// length or wall: the table and the JSON say which, and SBL deconvolves on that grid.
+// length, wall or falloff: the table and the JSON say which, and SBL deconvolves on that grid.
 TEST(Cli, EvaluateScenesSimulatesTheCaptureAScenesLineAsks) {
   const std::string dir = test::scratch_dir("scenes-capture");
   std::ofstream(dir + "/scenes.txt")
-      << "letter L | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, wall_width=0.4\n";
+      << "letter L | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, wall_width=0.4, falloff=retro\n";
   const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream md(dir + "/out/scenes.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(table.find("| letter L | gauss:500 | 16x16, 256 x 32 ps, wall 0.8 m | 1e5 | 0.01 | "), std::string::npos) << table;
+  EXPECT_NE(table.find("| letter L | gauss:500 | 16x16, 256 x 32 ps, wall 0.8 m, retro | 1e5 | 0.01 | "), std::string::npos) << table;
   std::ifstream js(dir + "/out/scenes.json");
   const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"grid\": 16", "\"bins\": 256", "\"bin_ps\": 32", "\"wall_half_width_m\": 0.4"})
+  for (const char* key : {"\"grid\": 16", "\"bins\": 256", "\"bin_ps\": 32", "\"wall_half_width_m\": 0.4", "\"falloff\": \"retro\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   const std::size_t k = json.find("\"sbl_pixels_deconvolved\": ");
   ASSERT_NE(k, std::string::npos) << json;
@@ -425,6 +425,7 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   std::ofstream(dir + "/grid.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | grid=6\n";
   std::ofstream(dir + "/key.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | gird=64\n";
   std::ofstream(dir + "/bin.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | | bin_ps=16ps\n";
+  std::ofstream(dir + "/falloff.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | falloff=shiny\n";
   const struct {
     std::string file, message;
   } cases[] = {{dir + "/short.txt", "short.txt:2: expected NAME | SCENE | IRF | PHOTONS | BACKGROUND"},
@@ -434,7 +435,8 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {dir + "/missing.txt", "cannot open the scene file"},
                {dir + "/grid.txt", "grid.txt:1: CAPTURE: grid must be a whole number from 8 to 128, got '6'"},
                {dir + "/key.txt", "key.txt:1: CAPTURE: unknown key 'gird'"},
-               {dir + "/bin.txt", "bin.txt:1: CAPTURE: bin_ps expects a number, got '16ps'"}};
+               {dir + "/bin.txt", "bin.txt:1: CAPTURE: bin_ps expects a number, got '16ps'"},
+               {dir + "/falloff.txt", "falloff.txt:1: CAPTURE: falloff must be diffuse or retro, got 'shiny'"}};
   for (const auto& c : cases) {
     const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", c.file, "--out", dir + "/out"});
     EXPECT_EQ(r.exit_code, 2) << c.file;

@@ -52,9 +52,9 @@ struct SceneCase {
   ScanSettings scan = paper_letter_settings().scan;  // the optional CAPTURE field overrides it
 };
 
-// "grid=64,bins=1024,bin_ps=8,wall_width=0.5": the capture a scene is simulated as, the keys
-// named like nlos simulate's flags (wall_width the wall's HALF-width in metres); keys not
-// given keep paper_letter_settings(). Bounds keep a typo from running for hours.
+// "grid=64,bins=1024,bin_ps=8,wall_width=0.5,falloff=retro": the capture a scene is simulated
+// as, the keys named like nlos simulate's flags (wall_width the wall's HALF-width in metres);
+// keys not given keep paper_letter_settings() (diffuse returns). Bounds keep a typo from running for hours.
 void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
   std::stringstream ss(spec);
   for (std::string item; std::getline(ss, item, ',');) {
@@ -62,6 +62,12 @@ void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) throw InputError("CAPTURE expects KEY=VALUE items, got '" + item + "'");
     const std::string key = item.substr(0, eq), text = item.substr(eq + 1);
+    if (key == "falloff") {  // the one word among numbers: nlos simulate --falloff
+      if (text == "diffuse") scan.falloff = Falloff::Diffuse;
+      else if (text == "retro") scan.falloff = Falloff::Retroreflective;
+      else throw InputError("CAPTURE: falloff must be diffuse or retro, got '" + text + "'");
+      continue;
+    }
     double v = 0;
     std::size_t used = 0;
     try {
@@ -85,15 +91,15 @@ void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
       if (!(v > 0 && v <= 5)) throw InputError("CAPTURE: wall_width (the half-width, m) must lie in (0, 5], got '" + text + "'");
       scan.wall_half_width_m = v;
     } else
-      throw InputError("CAPTURE: unknown key '" + key + "' (grid, bins, bin_ps, wall_width)");
+      throw InputError("CAPTURE: unknown key '" + key + "' (grid, bins, bin_ps, wall_width, falloff)");
   }
 }
 
-// For the table: "32x32, 512 x 16 ps, wall 1 m".
+// For the table: "32x32, 512 x 16 ps, wall 1 m" (", retro" for retroreflective returns).
 std::string capture_text(const ScanSettings& scan) {
   char b[96];
-  std::snprintf(b, sizeof b, "%dx%d, %d x %g ps, wall %g m", scan.n, scan.n, scan.nt, scan.bin_width_s * 1e12,
-                2 * scan.wall_half_width_m);
+  std::snprintf(b, sizeof b, "%dx%d, %d x %g ps, wall %g m%s", scan.n, scan.n, scan.nt, scan.bin_width_s * 1e12,
+                2 * scan.wall_half_width_m, scan.falloff == Falloff::Retroreflective ? ", retro" : "");
   return b;
 }
 
@@ -211,8 +217,11 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
 
   LightConeTransform lct;
   LctSettings ls;
-  ls.falloff = Falloff::Diffuse;  // nlos reconstruct --diffuse
-  ls.snr = 0.08;
+  // As nlos reconstruct reconstructs each kind: --diffuse (t^4, snr 0.08) for diffuse returns,
+  // the reference's retroreflective default (t^2, snr 0.8) otherwise.
+  const bool diffuse = c.scan.falloff == Falloff::Diffuse;
+  ls.falloff = c.scan.falloff;
+  ls.snr = diffuse ? 0.08 : 0.8;
   lct.prepare(ConfocalGeometry::of(noisy, "LCT"), ls);
 
   std::vector<std::pair<std::string, RestorationResult>> restored;
@@ -363,6 +372,7 @@ int main(int argc, char** argv) {
       capture["bins"] = c.scan.nt;
       capture["bin_ps"] = c.scan.bin_width_s * 1e12;
       capture["wall_half_width_m"] = c.scan.wall_half_width_m;
+      capture["falloff"] = c.scan.falloff == Falloff::Diffuse ? "diffuse" : "retro";
       j["capture"] = capture;
       for (const MethodScore& m : r.methods) {
         Json jm = Json::object();
@@ -408,7 +418,7 @@ int main(int argc, char** argv) {
           "simulation's transients before the IRF and the noise.\n";
     {
       std::ofstream f(out.stage("scenes.md"));
-      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08. "
+      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08 (retroreflective captures: t^2, snr 0.8). "
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << " over +-" << sbl.coupling_range << " bins" << (sbl.coupling_range_in_16ps_bins ? " of 16 ps (rescaled to each capture's bins)" : "")
         << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", model error " << sbl.model_error << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << (sbl.restoring_beam_in_16ps_bins ? " bins of 16 ps" : " bins") << ", decay atoms " << (sbl.decay_atom_bins > 0 ? std::to_string(sbl.decay_atom_bins) + " bins" : std::string("off")) << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();
