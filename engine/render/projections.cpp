@@ -129,7 +129,7 @@ RgbImage render_depth(const Image2d& depth, const RenderSettings& s) {
     }
   // The depth map always uses a colour map with a clear order; gray would hide the scale.
   const Colormap map = s.colormap == Colormap::Gray ? Colormap::Viridis : s.colormap;
-  return render_scalar_map(depth, lo, hi > lo ? hi : lo + 1.0, map, s.min_size);
+  return render_scalar_map(depth, lo, hi, map, s.min_size);  // one depth only: its first colour
 }
 
 RgbImage render_scalar_map(const Image2d& image, double lo, double hi, Colormap map, int min_size) {

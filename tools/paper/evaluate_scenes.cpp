@@ -33,6 +33,7 @@
 #include "io/png_writer.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/transient_summary.hpp"
+#include "pipeline/reconstruction.hpp"
 #include "pipeline/restoration_stage.hpp"
 #include "recon/light_cone_transform.hpp"
 #include "render/plot.hpp"
@@ -41,7 +42,11 @@
 namespace {
 using namespace nlos;
 
-std::string trim(const std::string& s);
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
 
 struct SceneCase {
   std::string name, scene, irf;  // scene and irf as written (irf: gauss:..., emg:..., measured or a file)
@@ -108,12 +113,6 @@ std::string capture_text(const ScanSettings& scan) {
 std::string beside(const std::string& scene_file, const std::string& path) {
   if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
   return (std::filesystem::path(scene_file).parent_path() / path).string();
-}
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
 }
 
 std::vector<SceneCase> read_scene_file(const std::string& path) {
@@ -216,13 +215,11 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
 
   LightConeTransform lct;
-  LctSettings ls;
-  // As nlos reconstruct reconstructs each kind: --diffuse (t^4, snr 0.08) for diffuse returns,
-  // the reference's retroreflective default (t^2, snr 0.8) otherwise.
-  const bool diffuse = c.scan.falloff == Falloff::Diffuse;
-  ls.falloff = c.scan.falloff;
-  ls.snr = diffuse ? 0.08 : 0.8;
-  lct.prepare(ConfocalGeometry::of(noisy, "LCT"), ls);
+  // As nlos reconstruct reconstructs each kind: with --diffuse for diffuse returns, with the
+  // reference's retroreflective defaults otherwise.
+  ReconstructionJob as_reconstructed;
+  as_reconstructed.diffuse = c.scan.falloff == Falloff::Diffuse;
+  lct.prepare(ConfocalGeometry::of(noisy, "LCT"), resolve_lct(as_reconstructed));
 
   std::vector<std::pair<std::string, RestorationResult>> restored;
   for (auto [name, method] : {std::pair{"SBL-LCT", DeconvMethod::Sbl}, {"RL-LCT", DeconvMethod::RichardsonLucy},
