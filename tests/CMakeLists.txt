@@ -21,6 +21,7 @@ set(NLOS_TESTS
   test_metrics
   test_sbl_lct
   test_pixel_status
+  test_docs
 )
 foreach(name IN LISTS NLOS_TESTS)
   add_executable(${name} ${name}.cpp test_support.cpp)
