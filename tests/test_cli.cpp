@@ -632,6 +632,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"UnknownFlag", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--frobnicate"}, true), "unknown flag"},
         BadCase{"UnknownDeconv", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "wiener"}, true), "unknown --deconv"},
         BadCase{"BadIrfSpec", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:-3"}, true), "positive number"},
+        BadCase{"HugeIrfSpec", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:1e9"}, true), "longer than a synthetic IRF may be"},
         BadCase{"MissingIrfFile", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "{dir}/no_irf.csv"}, true), "no such file"},
         BadCase{"MismatchedIrfBinWidth", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "rl", "--irf", "{dir}/coarse_irf.csv"}, true), "mismatched bin width"},
         BadCase{"WindowOutOfRange", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:16", "--window", "4:100"}, true), "ends past"},

@@ -65,6 +65,10 @@ TEST(IrfModel, RejectsCoarserIrfThanCaptureAndBadSpecs) {
   EXPECT_THROW(load_irf("gauss:-5"), InputError);
   EXPECT_THROW(load_irf("gauss:abc"), InputError);
   EXPECT_THROW(load_irf("emg:100"), InputError);
+  // Widths beyond 100 ns are refused before sampling (gauss:1e9 would need 5e9 samples).
+  EXPECT_THROW(load_irf("gauss:1e9"), InputError);
+  EXPECT_THROW(load_irf("emg:100,2e5"), InputError);
+  EXPECT_NO_THROW(load_irf("emg:100,1e5"));
   EXPECT_TRUE(is_synthetic_irf_spec("emg:1,2"));
   EXPECT_FALSE(is_synthetic_irf_spec("irf.csv"));
 }

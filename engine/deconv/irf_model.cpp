@@ -10,6 +10,11 @@ namespace nlos {
 namespace {
 
 constexpr double kFwhmToSigma = 1.0 / 2.354820045030949;  // 1 / (2 sqrt(2 ln 2))
+// A synthetic IRF is sampled every picosecond over its whole span (12 sigma plus 12 tails), so
+// its widths are bounded before sampling: at 100 ns each the span is 1.7 us, 1.7 M samples,
+// where gauss:1e9 would ask for 5e9 and exhaust memory. No detector or laser is that slow,
+// and the IRF must in any case be shorter than the capture (restoration_stage.cpp).
+constexpr double kMaxSyntheticWidthPs = 1e5;
 
 std::vector<double> parse_numbers(const std::string& spec, const std::string& args) {
   std::vector<double> v;
@@ -25,6 +30,8 @@ std::vector<double> parse_numbers(const std::string& spec, const std::string& ar
     }
     if (used == 0 || used != item.size() || !std::isfinite(x) || !(x > 0))
       throw InputError("--irf " + spec + ": '" + item + "' is not a positive number of picoseconds");
+    if (x > kMaxSyntheticWidthPs)
+      throw InputError("--irf " + spec + ": " + item + " ps is longer than a synthetic IRF may be (at most 100000 ps)");
     v.push_back(x);
   }
   return v;
