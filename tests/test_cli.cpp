@@ -646,6 +646,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"SimulateNotAMatFile", {"simulate", "--scene", "letter:E", "--out", "{dir}/out/s.txt"}, "give DIR/NAME.mat"},
         BadCase{"SimulateTrailingPlus", {"simulate", "--scene", "letter:E+", "--out", "{dir}/out/s.mat"}, "empty object"},
         BadCase{"SimulateTiltedAway", {"simulate", "--scene", "plane,tilt_x=95", "--out", "{dir}/out/s.mat"}, "between -90 and 90"},
+        BadCase{"SimulateTooManyPhotons", {"simulate", "--scene", "letter:E", "--photons", "1e30", "--out", "{dir}/out/s.mat"}, "at most 1e15"},
+        BadCase{"SimulateTooMuchBackground", {"simulate", "--scene", "letter:E", "--background", "1e20", "--out", "{dir}/out/s.mat"}, "at most 1e12"},
         BadCase{"MetricsNothing", {"metrics"}, "nothing to score"},
         BadCase{"MetricsNaNCube", {"metrics", "--truth-cube", "{dir}/ok.npy", "--cube", "a={dir}/nan.npy"}, "NaN"},
         BadCase{"MetricsInfVolume", {"metrics", "--volume", "a={dir}/inf.npy"}, "Inf"},

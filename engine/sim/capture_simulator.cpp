@@ -26,8 +26,12 @@ SimulationSettings paper_letter_settings() {
 }
 
 SimulatedCapture simulate_capture(const std::vector<SceneObject>& scene, const SimulationSettings& s) {
-  if (!(s.photons > 0)) throw InputError("--photons must be > 0");
-  if (s.background_per_bin < 0) throw InputError("--background must be >= 0");
+  // Upper bounds: the Poisson draw counts in a long, and at 1e30 photons libstdc++'s sampler
+  // never returns; 1e15 photons is far beyond any capture (float32 counts resolve no Poisson
+  // noise there anyway).
+  if (!(s.photons > 0) || !(s.photons <= 1e15)) throw InputError("--photons must be > 0 and at most 1e15");
+  if (!(s.background_per_bin >= 0) || !(s.background_per_bin <= 1e12))
+    throw InputError("--background must be >= 0 and at most 1e12 counts per bin");
   if (s.scan.n < 2 || s.scan.nt < 2) throw InputError("--grid and --bins must be >= 2");
   if (!(s.scan.bin_width_s > 0)) throw InputError("--bin-ps must be > 0");
   if (!(s.scan.wall_half_width_m > 0)) throw InputError("--wall-width must be > 0");
