@@ -27,21 +27,24 @@ ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
 
 Eigen::MatrixXd ConvolutionModel::weighted_gram(const double* w) const {
   // (K^T W K)[i, i + d] = sum_t h[t - i + o] h[t - i - d + o] w[t]; with k = t - i + o that is
-  // sum_k p_d[k] w[i + k - o], p_d[k] = h[k] h[k - d] (k = d .. L - 1): for each d a
-  // correlation of w with one product kernel, half the terms of the direct sum and no
-  // product inside the loop.
+  // sum_k p_d[k] w[i + k - o], p_d[k] = h[k] h[k - d] (k = d .. L - 1, t in [0, T)): for each
+  // d a correlation of w with one product kernel. The sum runs over k outside and i inside, so
+  // that each i still adds its terms in ascending k (the rounding of a scalar loop over k) while
+  // the inner loop, contiguous in w and in the row sums, vectorises without reassociating: a
+  // long IRF made this 16 % of SBL's time as a scalar loop (a 453-bin window behind an EMG IRF).
   const int l = static_cast<int>(h_.size());
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(t_, t_);
-  std::vector<double> p(l);
+  std::vector<double> row_sums(t_);
   for (int d = 0; d < std::min(l, t_); ++d) {
-    for (int k = d; k < l; ++k) p[k] = h_[k] * h_[k - d];
-    for (int i = 0; i + d < t_; ++i) {
-      // t = i + k - o must lie in [0, T), and k in [d, L).
-      const int k_lo = std::max(d, origin_ - i), k_hi = std::min(l, t_ - i + origin_);
-      double acc = 0;
-      for (int k = k_lo; k < k_hi; ++k) acc += p[k] * w[i + k - origin_];
-      g(i, i + d) = g(i + d, i) = acc;
+    const int rows = t_ - d;  // i in [0, T - d)
+    std::fill(row_sums.begin(), row_sums.begin() + rows, 0.0);
+    for (int k = d; k < l; ++k) {
+      const double product = h_[k] * h_[k - d];
+      // t = i + k - o must lie in [0, T).
+      const int i_lo = std::max(0, origin_ - k), i_hi = std::min(rows, t_ - k + origin_);
+      for (int i = i_lo; i < i_hi; ++i) row_sums[i] += product * w[i + k - origin_];
     }
+    for (int i = 0; i < rows; ++i) g(i, i + d) = g(i + d, i) = row_sums[i];
   }
   return g;
 }

@@ -50,15 +50,23 @@ class SquareScratch {
   std::vector<double> storage_;
 };
 
-// Posterior on an active set: gram and kt_tau restricted to it. Each column of kt_tau_a is
-// one transient's right-hand side; mu gets one column per transient.
-bool posterior_scaled(const Eigen::Ref<const Eigen::MatrixXd>& gram_a, const Eigen::MatrixXd& kt_tau_a,
+// Posterior on an active set: columns[a] of gram (all its columns when `columns` is empty) and
+// kt_tau restricted to it. Each column of kt_tau_a is one transient's right-hand side; mu gets
+// one column per transient. B = I + G^1/2 gram_a G^1/2 / sigma^2 is gathered straight from the
+// window's gram, its lower triangle only (all the Cholesky reads): one pass over m^2 / 2
+// entries instead of a gathered copy and a scaled one (the gather was 8 % of SBL's time on a
+// 453-bin window behind an EMG IRF, README).
+bool posterior_scaled(const Eigen::MatrixXd& gram, const std::vector<int>& columns, const Eigen::MatrixXd& kt_tau_a,
                       const Eigen::VectorXd& gamma_a, double sigma2, Eigen::MatrixXd& mu, Eigen::VectorXd& sigma_diag) {
   thread_local SquareScratch scratch;
+  const int m = static_cast<int>(gamma_a.size());
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
-  Eigen::Map<Eigen::MatrixXd> b = scratch.get(static_cast<int>(gamma_a.size()));
-  b = (g.asDiagonal() * gram_a * g.asDiagonal()) / sigma2;
-  b.diagonal().array() += 1.0;
+  Eigen::Map<Eigen::MatrixXd> b = scratch.get(m);
+  for (int c = 0; c < m; ++c) {  // column by column: both matrices are column-major
+    const double* gram_column = gram.col(columns.empty() ? c : columns[c]).data();
+    for (int a = c; a < m; ++a) b(a, c) = (g[a] * gram_column[columns.empty() ? a : columns[a]] * g[c]) / sigma2;
+    b(c, c) += 1.0;
+  }
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(b);  // in place: b's lower triangle becomes L
   if (llt.info() != Eigen::Success) return false;
   // mu = G B^-1 G K^T tau / sigma^2
@@ -70,13 +78,25 @@ bool posterior_scaled(const Eigen::Ref<const Eigen::MatrixXd>& gram_a, const Eig
   return mu.allFinite() && sigma_diag.allFinite();
 }
 
+// mu^T gram_a mu, gram_a the active columns and rows of gram.
+double active_quadratic(const Eigen::MatrixXd& gram, const std::vector<int>& active, const Eigen::VectorXd& mu) {
+  double sum = 0;
+  for (std::size_t c = 0; c < active.size(); ++c) {
+    const double* gram_column = gram.col(active[c]).data();
+    double column = 0;
+    for (std::size_t a = 0; a < active.size(); ++a) column += gram_column[active[a]] * mu[a];
+    sum += column * mu[c];
+  }
+  return sum;
+}
+
 }  // namespace
 
 SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& kt_tau, const Eigen::VectorXd& gamma,
                            double sigma2) {
   SblPosterior p;
   Eigen::MatrixXd mu;
-  if (!posterior_scaled(gram, kt_tau, gamma, sigma2, mu, p.sigma_diag)) throw InputError("SBL posterior is not finite");
+  if (!posterior_scaled(gram, {}, kt_tau, gamma, sigma2, mu, p.sigma_diag)) throw InputError("SBL posterior is not finite");
   p.mu = mu.col(0);
   return p;
 }
@@ -227,14 +247,8 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     // Banded work while the active set is sparse next to the IRF's band (m q^2 instead of m^3).
     const int q = active_bandwidth(active, band);
     const bool banded = 2 * (q + 1) <= m;
-    thread_local SquareScratch gram_scratch;
-    Eigen::Map<Eigen::MatrixXd> gram_a = gram_scratch.get(banded ? 0 : m);
-    if (!banded) {  // column by column: both matrices are column-major
-      for (int b = 0; b < m; ++b)
-        for (int a = 0; a < m; ++a) gram_a(a, b) = gram(active[a], active[b]);
-    }
     const bool ok = banded ? banded_posterior(gram, band, active, q, kt_a, gamma_a, sigma2, mu_all, sdiag)
-                           : posterior_scaled(gram_a, kt_a, gamma_a, sigma2, mu_all, sdiag);
+                           : posterior_scaled(gram, active, kt_a, gamma_a, sigma2, mu_all, sdiag);
     if (!ok) {
       st.fallback = true;
       break;
@@ -280,7 +294,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     }
     if (s_.noise == NoiseModel::Learned) {
       // |tau - K mu|^2 = |tau|^2 - 2 mu^T K^T tau + mu^T K^T K mu
-      const double quad = banded ? banded_quadratic(gram, band, active, mu) : mu.dot(gram_a * mu);
+      const double quad = banded ? banded_quadratic(gram, band, active, mu) : active_quadratic(gram, active, mu);
       const double resid = std::max(0.0, tau_norm2 - 2 * mu.dot(kt_a.col(0)) + quad);
       sigma2 = std::max(resid / std::max(1.0, t - sum_g), floor);
     }
