@@ -29,9 +29,9 @@ Eigen::MatrixXd ConvolutionModel::weighted_gram(const double* w) const {
   // (K^T W K)[i, i + d] = sum_t h[t - i + o] h[t - i - d + o] w[t]; with k = t - i + o that is
   // sum_k p_d[k] w[i + k - o], p_d[k] = h[k] h[k - d] (k = d .. L - 1, t in [0, T)): for each
   // d a correlation of w with one product kernel. The sum runs over k outside and i inside, so
-  // that each i still adds its terms in ascending k (the rounding of a scalar loop over k) while
-  // the inner loop, contiguous in w and in the row sums, vectorises without reassociating: a
-  // long IRF made this 16 % of SBL's time as a scalar loop (a 453-bin window behind an EMG IRF).
+  // that each i still adds its terms in ascending k while the inner loop, contiguous in w and in
+  // the row sums, vectorises without reassociating any sum: as a scalar loop over k for each i
+  // this was 16 % of SBL's time behind a long IRF (a 453-bin window behind an EMG IRF).
   const int l = static_cast<int>(h_.size());
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(t_, t_);
   std::vector<double> row_sums(t_);

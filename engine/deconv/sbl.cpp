@@ -50,21 +50,21 @@ class SquareScratch {
   std::vector<double> storage_;
 };
 
-// Posterior on an active set: columns[a] of gram (all its columns when `columns` is empty) and
-// kt_tau restricted to it. Each column of kt_tau_a is one transient's right-hand side; mu gets
+// Posterior on an active set: the columns (and rows) `active` of gram, and kt_tau restricted to
+// them. Each column of kt_tau_a is one transient's right-hand side; mu gets
 // one column per transient. B = I + G^1/2 gram_a G^1/2 / sigma^2 is gathered straight from the
 // window's gram, its lower triangle only (all the Cholesky reads): one pass over m^2 / 2
 // entries instead of a gathered copy and a scaled one (the gather was 8 % of SBL's time on a
 // 453-bin window behind an EMG IRF, README).
-bool posterior_scaled(const Eigen::MatrixXd& gram, const std::vector<int>& columns, const Eigen::MatrixXd& kt_tau_a,
+bool posterior_scaled(const Eigen::MatrixXd& gram, const std::vector<int>& active, const Eigen::MatrixXd& kt_tau_a,
                       const Eigen::VectorXd& gamma_a, double sigma2, Eigen::MatrixXd& mu, Eigen::VectorXd& sigma_diag) {
   thread_local SquareScratch scratch;
   const int m = static_cast<int>(gamma_a.size());
   const Eigen::VectorXd g = gamma_a.cwiseSqrt();
   Eigen::Map<Eigen::MatrixXd> b = scratch.get(m);
   for (int c = 0; c < m; ++c) {  // column by column: both matrices are column-major
-    const double* gram_column = gram.col(columns.empty() ? c : columns[c]).data();
-    for (int a = c; a < m; ++a) b(a, c) = (g[a] * gram_column[columns.empty() ? a : columns[a]] * g[c]) / sigma2;
+    const double* gram_column = gram.col(active[c]).data();
+    for (int a = c; a < m; ++a) b(a, c) = (g[a] * gram_column[active[a]] * g[c]) / sigma2;
     b(c, c) += 1.0;
   }
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(b);  // in place: b's lower triangle becomes L
@@ -96,7 +96,10 @@ SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& k
                            double sigma2) {
   SblPosterior p;
   Eigen::MatrixXd mu;
-  if (!posterior_scaled(gram, {}, kt_tau, gamma, sigma2, mu, p.sigma_diag)) throw InputError("SBL posterior is not finite");
+  std::vector<int> every_column(gram.cols());
+  for (int i = 0; i < static_cast<int>(every_column.size()); ++i) every_column[i] = i;
+  if (!posterior_scaled(gram, every_column, kt_tau, gamma, sigma2, mu, p.sigma_diag))
+    throw InputError("SBL posterior is not finite");
   p.mu = mu.col(0);
   return p;
 }
