@@ -267,6 +267,29 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(m.out.find("|FWHM err|"), std::string::npos) << m.out;
 }
 
+// Behind an IRF much wider in bins than the 30 of a 500 ps IRF at 16 ps, nlos deconv suggests
+// coarser bins among its progress lines (README: choosing a restoration); an IRF of fewer bins,
+// or a restoration other than SBL, gets no hint.
+TEST(Cli, SblSuggestsCoarserBinsBehindAnIrfOfManyBins) {
+  const std::string dir = test::scratch_dir("binning-hint");
+  const auto sim = run_nlos({"simulate", "--scene", "letter:T,depth=0.3,size=0.3", "--grid", "8", "--bins", "512",
+                             "--bin-ps", "8", "--wall-width", "0.3", "--irf", "gauss:600", "--photons", "5e4", "--out",
+                             dir + "/t8.mat", "--quiet"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  auto deconv = [&](const std::string& irf, const std::string& method, const std::string& name) {
+    const auto r = run_nlos({"deconv", dir + "/t8.mat", "--irf", irf, "--deconv", method, "--out", dir + "/" + name});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;  // the progress lines, the hint among them
+  };
+  const std::string broad = deconv("gauss:600", "sbl", "broad");  // 75 bins at half maximum
+  EXPECT_NE(broad.find("hint: the IRF spans 75"), std::string::npos) << broad;
+  EXPECT_NE(broad.find("at 16 ps bins (--binning)"), std::string::npos) << broad;
+  const std::string broader = deconv("gauss:1000", "sbl", "broader");  // 125 bins: 31 at 32 ps
+  EXPECT_NE(broader.find("at 32 ps bins (--binning)"), std::string::npos) << broader;
+  EXPECT_EQ(deconv("gauss:400", "sbl", "narrow").find("hint:"), std::string::npos) << "50 bins: no hint";
+  EXPECT_EQ(deconv("gauss:600", "rl", "rl").find("hint:"), std::string::npos) << "only SBL's time grows so";
+}
+
 // SBL's coupling range and beam, chosen on 16 ps bins, follow an 8 ps capture's bins (item 10
 // of the README's Transient restoration) unless given on the command line, and the report
 // says which were rescaled.

@@ -32,6 +32,22 @@ std::string default_irf_path() {
   throw InputError("no --irf given and the bundled measured IRF (assets/spad_jitter_4ps_system.mat) was not found; pass --irf FILE|gauss:FWHM_PS|emg:FWHM_PS,TAIL_PS");
 }
 
+namespace {
+
+// A 500 ps IRF at 16 ps bins spans about 30 bins at half maximum. Far wider in bins, SBL's time
+// grows with the IRF's length while the picture does not gain: an 8 ps capture behind 500 ps,
+// binned to 16 ps, gave SBL-LCT the same SSIM in a sixth of the time (README: choosing a
+// restoration). The bin width at which the IRF would still span that many bins, or the
+// capture's own when it already does not span twice as many.
+constexpr double kEnoughIrfFwhmBins = 30;
+double suggested_bin_width_s(const PreparedIrf& irf, double bin_width_s) {
+  double factor = 1;
+  while (irf.fwhm_bins / (2 * factor) >= kEnoughIrfFwhmBins) factor *= 2;
+  return bin_width_s * factor;
+}
+
+}  // namespace
+
 PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const DeconvolutionOptions& o, const MessageFn& progress) {
   const std::string spec = o.irf.empty() ? default_irf_path() : o.irf;
   PreparedIrf irf = prepare_irf(load_irf(spec), cube.bin_width_s);
@@ -43,6 +59,14 @@ PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const Deconvolu
     msg << deconv_method_name(o.settings.method) << ": IRF " << spec << " -> " << irf.length() << " bins of "
         << cube.bin_width_s * 1e12 << " ps, FWHM " << irf.fwhm_bins << " bins";
     progress(msg.str());
+    const double coarser_s = suggested_bin_width_s(irf, cube.bin_width_s);
+    if (o.settings.method == DeconvMethod::Sbl && coarser_s > cube.bin_width_s) {
+      std::ostringstream hint;
+      hint.precision(3);
+      hint << "sbl: hint: the IRF spans " << irf.fwhm_bins << " bins at half maximum; at " << coarser_s * 1e12
+           << " ps bins (--binning) SBL would take far less time for about the same picture (README: choosing a restoration)";
+      progress(hint.str());
+    }
   }
   return irf;
 }
