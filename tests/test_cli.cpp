@@ -560,6 +560,9 @@ TEST(Cli, BenchmarksRejectBadFlags) {
   const auto threads = test::run_program(exes[1], {"--threads", "0"});
   EXPECT_EQ(threads.exit_code, 2);
   EXPECT_NE(threads.err.find("--threads must be >= 1"), std::string::npos) << threads.err;
+  const auto too_many = test::run_program(exes[1], {"--threads", "5000"});
+  EXPECT_EQ(too_many.exit_code, 2);
+  EXPECT_NE(too_many.err.find("--threads must be at most 1024"), std::string::npos) << too_many.err;
 }
 
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------
@@ -651,6 +654,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NegativeDepthCrop", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--zmin", "-0.2"}, true), "--zmin must be >= 0"},
         BadCase{"BadMethod", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--method", "fbp"}, true), "unknown --method"},
         BadCase{"BadBinning", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--binning", "3"}, true), "power of two"},
+        BadCase{"TooManyThreads", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--threads", "100000"}, true), "--threads must be at most 1024"},
         BadCase{"NoOut", rec({"{dir}/ok.npy"}, true), "--out"},
         BadCase{"UnknownFlag", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--frobnicate"}, true), "unknown flag"},
         BadCase{"UnknownDeconv", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "wiener"}, true), "unknown --deconv"},

@@ -8,7 +8,10 @@
 
 namespace nlos {
 
-// Number of worker threads used by parallel_for (default: hardware concurrency).
+// Number of worker threads used by parallel_for (default: hardware concurrency). A request
+// beyond kMaxWorkerThreads is the caller's to refuse: parallel_for starts one thread per worker
+// (up to one per pixel), and thousands of them can exceed the system's thread limit.
+constexpr int kMaxWorkerThreads = 1024;
 void set_worker_threads(int n);
 int worker_threads();
 
