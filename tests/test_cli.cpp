@@ -267,15 +267,21 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(m.out.find("|FWHM err|"), std::string::npos) << m.out;
 }
 
+// A small capture of 8 ps bins (an 8 x 8 scan of a T, 512 bins) behind `irf`, written to `path`.
+::testing::AssertionResult simulate_8ps_capture(const std::string& path, const std::string& irf) {
+  const auto sim = run_nlos({"simulate", "--scene", "letter:T,depth=0.3,size=0.3", "--grid", "8", "--bins", "512",
+                             "--bin-ps", "8", "--wall-width", "0.3", "--irf", irf, "--photons", "5e4", "--out", path,
+                             "--quiet"});
+  if (sim.exit_code == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "nlos simulate: " << sim.err;
+}
+
 // Behind an IRF much wider in bins than the 30 of a 500 ps IRF at 16 ps, nlos deconv suggests
 // coarser bins among its progress lines (README: choosing a restoration); an IRF of fewer bins,
 // or a restoration other than SBL, gets no hint.
 TEST(Cli, SblSuggestsCoarserBinsBehindAnIrfOfManyBins) {
   const std::string dir = test::scratch_dir("binning-hint");
-  const auto sim = run_nlos({"simulate", "--scene", "letter:T,depth=0.3,size=0.3", "--grid", "8", "--bins", "512",
-                             "--bin-ps", "8", "--wall-width", "0.3", "--irf", "gauss:600", "--photons", "5e4", "--out",
-                             dir + "/t8.mat", "--quiet"});
-  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  ASSERT_TRUE(simulate_8ps_capture(dir + "/t8.mat", "gauss:600"));
   auto deconv = [&](const std::string& irf, const std::string& method, const std::string& name) {
     const auto r = run_nlos({"deconv", dir + "/t8.mat", "--irf", irf, "--deconv", method, "--out", dir + "/" + name});
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -295,10 +301,7 @@ TEST(Cli, SblSuggestsCoarserBinsBehindAnIrfOfManyBins) {
 // says which were rescaled.
 TEST(Cli, SblBinCountsFollowTheCapturesBinWidthUnlessGiven) {
   const std::string dir = test::scratch_dir("bin-width");
-  const auto sim = run_nlos({"simulate", "--scene", "letter:T,depth=0.3,size=0.3", "--grid", "8", "--bins", "512",
-                             "--bin-ps", "8", "--wall-width", "0.3", "--irf", "gauss:200", "--photons", "5e4", "--out",
-                             dir + "/t8.mat", "--quiet"});
-  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  ASSERT_TRUE(simulate_8ps_capture(dir + "/t8.mat", "gauss:200"));
   auto report_of = [&](std::vector<std::string> extra, const std::string& name) {
     std::vector<std::string> args = {"deconv", dir + "/t8.mat", "--irf", "gauss:200", "--out", dir + "/" + name, "--quiet"};
     args.insert(args.end(), extra.begin(), extra.end());
