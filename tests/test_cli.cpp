@@ -380,7 +380,7 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   // gain must come from undoing the blur, not from the gating.
   EXPECT_GT(sbl_ssim, gated_ssim + 0.03) << table;
   EXPECT_GT(sbl_psnr, gated_psnr + 0.5) << table;
-  EXPECT_NE(table.find("(above gated-LCT on 1)"), std::string::npos) << table;
+  EXPECT_NE(table.find("(above gated-LCT on 1;"), std::string::npos) << table;
   std::ifstream js(dir + "/out/scenes.json");
   const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   for (const char* key : {"\"LCT\"", "\"SBL-LCT\"", "\"RL-LCT\"", "\"TK-LCT\"", "\"ideal-LCT\"", "\"gated-LCT\"", "\"truth_mean_fwhm_bins\"", "\"mean_abs_shift_bins\"", "\"sbl_lct_beats_lct\": true"})
@@ -417,6 +417,22 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_LE(at_cap, deconvolved) << json;
   EXPECT_GT(json_number("sbl_mean_iterations"), 1) << json;
   EXPECT_EQ(r.out.find("iteration cap on") != std::string::npos, at_cap > 0) << r.out;
+  // The margin over LCT is SBL-LCT's SSIM minus LCT's, and the summary counts the scenes where
+  // it reaches the paper's (+0.0431, its F) as the JSON states them.
+  auto method_ssim = [&](const std::string& method) {
+    const std::size_t k = json.find("\"" + method + "\": {");
+    double v = -1;
+    const std::size_t s_at = json.find("\"ssim\": ", k);
+    if (k != std::string::npos && s_at != std::string::npos) std::sscanf(json.c_str() + s_at + 8, "%lf", &v);
+    return v;
+  };
+  const double margin = json_number("sbl_lct_ssim_margin_over_lct");
+  EXPECT_NEAR(margin, method_ssim("SBL-LCT") - method_ssim("LCT"), 1e-9) << json;
+  const bool reaches = json.find("\"sbl_lct_reaches_papers_margin\": true") != std::string::npos;
+  EXPECT_EQ(reaches, margin >= 0.1471 - 0.1040) << json;
+  EXPECT_NE(table.find("by at least the paper's SSIM margin, +0.0431 on its F, on " + std::to_string(reaches ? 1 : 0) + ")"),
+            std::string::npos)
+      << table;
 }
 
 // A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram

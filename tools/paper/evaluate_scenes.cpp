@@ -169,6 +169,11 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
 // RL-LCT is the better picture of some scene classes (README: choosing a restoration).
 const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "RL-LCT"};
 
+// The paper's SSIM margin of SBL-LCT over LCT (its Table 3): 0.1471 - 0.1040 on its F, the
+// smaller of its two letters (0.2005 - 0.1472 on its E). "Margins at least as large as the
+// paper's" is counted against it.
+constexpr double kPaperSsimMarginOverLct = 0.1471 - 0.1040;
+
 struct MethodScore {
   std::string name;
   double ssim = 0, psnr_db = 0;
@@ -193,6 +198,8 @@ struct SceneScore {
   int sbl_pixels_deconvolved = 0, sbl_pixels_at_cap = 0;
   double sbl_mean_iterations = 0;
   bool image_verdict = false;
+  double ssim_margin_over_lct() const { return methods[1].ssim - methods[0].ssim; }
+  bool reaches_papers_margin() const { return image_verdict && ssim_margin_over_lct() >= kPaperSsimMarginOverLct; }
   bool closest = false, narrowest = false;  // the transient verdict's two halves
   bool transient_verdict() const { return closest && narrowest; }
   // Two views of the transients beside the verdict: SBL's widths nearest the truth's (per
@@ -323,13 +330,14 @@ int main(int argc, char** argv) {
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
-    int image_wins = 0, over_gated_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
+    int image_wins = 0, margin_wins = 0, over_gated_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
       const SceneScore r = evaluate(c, sbl);
       image_wins += r.image_verdict;
+      margin_wins += r.reaches_papers_margin();
       over_gated_wins += r.methods[1].ssim > r.gated_ssim && r.methods[1].psnr_db > r.gated_psnr_db;
       transient_wins += r.transient_verdict();
       closest_wins += r.closest;
@@ -395,6 +403,8 @@ int main(int argc, char** argv) {
       j["sbl_pixels_at_iteration_cap"] = r.sbl_pixels_at_cap;
       j["sbl_mean_iterations"] = r.sbl_mean_iterations;
       j["sbl_lct_beats_lct"] = r.image_verdict;
+      j["sbl_lct_ssim_margin_over_lct"] = r.ssim_margin_over_lct();
+      j["sbl_lct_reaches_papers_margin"] = r.reaches_papers_margin();
       j["sbl_closest"] = r.closest;
       j["sbl_narrowest"] = r.narrowest;
       j["sbl_closest_and_narrowest"] = r.transient_verdict();
@@ -407,7 +417,8 @@ int main(int argc, char** argv) {
       }
     }
     md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
-       << " scenes (above gated-LCT on " << over_gated_wins << "); SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
+       << " scenes (above gated-LCT on " << over_gated_wins << "; by at least the paper's SSIM margin, +"
+       << fixed_digits(kPaperSsimMarginOverLct, 4) << " on its F, on " << margin_wins << "); SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
        << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins
        << "); SBL's widths nearest the truth's (mean |FWHM - the truth's| per pixel) on " << width_wins
        << ", its shapes most like the truth's (mean 1-D SSIM) on " << shape_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
