@@ -101,10 +101,7 @@ int main(int argc, char** argv) {
     const auto parsed = cli::Arguments::for_program("Usage: nlos_bench_deconvolution [flags]", specs, argc, argv);
     if (!parsed) return 0;
     const cli::Arguments& a = *parsed;
-    if (auto t = a.integer_at_least("threads", 1)) {
-      if (*t > kMaxWorkerThreads) throw InputError("--threads must be at most " + std::to_string(kMaxWorkerThreads));
-      set_worker_threads(*t);
-    }
+    if (auto t = a.integer_between("threads", 1, kMaxWorkerThreads)) set_worker_threads(*t);
     nlos::bench::print_cpu_build();
     std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
                 worker_threads());

@@ -119,6 +119,12 @@ std::optional<int> Arguments::integer_at_least(const std::string& name, int low)
   return v;
 }
 
+std::optional<int> Arguments::integer_between(const std::string& name, int low, int high) const {
+  const auto v = integer_at_least(name, low);
+  if (v && *v > high) throw InputError("--" + name + " must be at most " + std::to_string(high));
+  return v;
+}
+
 std::optional<Arguments> Arguments::for_program(const std::string& usage, std::vector<FlagSpec> specs, int argc,
                                                 char** argv, std::size_t max_positional) {
   const std::string help = describe(specs);

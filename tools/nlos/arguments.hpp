@@ -32,6 +32,8 @@ class Arguments {
   std::optional<double> number_above(const std::string& name, double low) const;
   std::optional<double> number_at_least(const std::string& name, double low) const;
   std::optional<int> integer_at_least(const std::string& name, int low) const;
+  // ... and against an upper bound as well ("--NAME must be at most HIGH").
+  std::optional<int> integer_between(const std::string& name, int low, int high) const;
 
   static std::string describe(const std::vector<FlagSpec>& specs);
 

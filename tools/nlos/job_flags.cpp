@@ -111,10 +111,7 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
 }
 
 ProgressFn apply_run_flags(const Arguments& a) {
-  if (auto t = a.integer_at_least("threads", 1)) {
-    if (*t > kMaxWorkerThreads) throw InputError("--threads must be at most " + std::to_string(kMaxWorkerThreads));
-    set_worker_threads(*t);
-  }
+  if (auto t = a.integer_between("threads", 1, kMaxWorkerThreads)) set_worker_threads(*t);
   // Progress goes to stdout: stderr carries nothing but the one line that names a problem.
   if (a.flag("quiet")) return nullptr;
   return [](const std::string& s) { std::cout << "nlos: " << s << std::endl; };
