@@ -90,6 +90,7 @@ std::set<std::string> anchors_of(const std::string& text) {
 std::vector<std::string> broken_links(const fs::path& file) {
   std::vector<std::string> broken;
   const std::string text = read_text(file);
+  std::map<std::string, std::set<std::string>> anchors_by_file;  // each linked file parsed once
   static const std::regex link("\\]\\(([^)\\s]+)\\)"), inline_code("`[^`]*`");
   for (const std::string& raw : lines_outside_fences(text)) {
     const std::string line = std::regex_replace(raw, inline_code, "");
@@ -106,7 +107,9 @@ std::vector<std::string> broken_links(const fs::path& file) {
       }
       if (hash == std::string::npos) continue;
       const std::string anchor = target.substr(hash + 1);
-      if (!anchors_of(read_text(resolved)).count(anchor)) broken.push_back(file.string() + ": no anchor " + target);
+      const std::string key = fs::weakly_canonical(resolved).string();
+      if (!anchors_by_file.count(key)) anchors_by_file[key] = anchors_of(read_text(resolved));
+      if (!anchors_by_file[key].count(anchor)) broken.push_back(file.string() + ": no anchor " + target);
     }
   }
   return broken;
