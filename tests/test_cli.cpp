@@ -433,6 +433,63 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_NE(table.find("by at least the paper's SSIM margin, +0.0431 on its F, on " + std::to_string(reaches ? 1 : 0) + ")"),
             std::string::npos)
       << table;
+  // What a perfect restoration would win follows from the JSON's own figures: ideal-LCT against
+  // LCT (a 500 ps IRF leaves room for both, and for the paper's margin), and the truth's mean
+  // FWHM against RL's and Tikhonov's; the summary counts them and SBL's wins among them.
+  auto method_figure = [&](const std::string& method, const std::string& key) {
+    const std::size_t k = json.find("\"" + method + "\": {");
+    const std::size_t at_key = k == std::string::npos ? k : json.find("\"" + key + "\": ", k);
+    double v = -1;
+    if (at_key != std::string::npos) std::sscanf(json.c_str() + at_key + key.size() + 4, "%lf", &v);
+    return v;
+  };
+  auto json_flag = [&](const std::string& key) {
+    const bool yes = json.find("\"" + key + "\": true") != std::string::npos;
+    EXPECT_NE(json.find("\"" + key + (yes ? "\": true" : "\": false")), std::string::npos) << key;
+    return yes;
+  };
+  EXPECT_EQ(json_flag("ideal_lct_beats_lct"), method_figure("ideal-LCT", "ssim") > method_figure("LCT", "ssim") &&
+                                                  method_figure("ideal-LCT", "psnr_db") > method_figure("LCT", "psnr_db"));
+  EXPECT_TRUE(json_flag("ideal_lct_beats_lct")) << json;
+  EXPECT_TRUE(json_flag("ideal_lct_leaves_papers_margin")) << json;
+  const bool truth_narrower = json_flag("truth_narrower_than_rl_and_tk");
+  EXPECT_EQ(truth_narrower, json_number("truth_mean_fwhm_bins") < std::min(method_figure("RL-LCT", "mean_fwhm_bins"),
+                                                                           method_figure("TK-LCT", "mean_fwhm_bins")))
+      << json;
+  const std::string bound = "ideal-LCT is above LCT in SSIM and PSNR on 1 scenes and SBL-LCT on 1 of them; ideal-LCT leaves "
+                            "the paper's margin on 1 and SBL-LCT reaches it on " + std::to_string(reaches ? 1 : 0) +
+                            " of them; the truth's transients are narrower than RL's and Tikhonov's on " +
+                            std::to_string(truth_narrower ? 1 : 0) + " and SBL's on " +
+                            std::to_string(truth_narrower && narrowest ? 1 : 0) + " of them";
+  EXPECT_NE(table.find(bound), std::string::npos) << table;
+  EXPECT_EQ(table.find("(ideal-LCT not either)"), std::string::npos) << "ideal-LCT lies above LCT here";
+  EXPECT_EQ(table.find("(the truth wider than RL's or TK's)") == std::string::npos, truth_narrower) << table;
+}
+
+// A scene where no restoration can win the image verdict or "narrowest": the twelfth hold-out
+// set's 6 at 0.3 m behind the measured 36 ps IRF. LCT of the capture scores above ideal-LCT
+// there (the stray background photons' far field, README), and the truth's transients, a
+// letter seen from a wall point over many bins, are wider than RL's and Tikhonov's, which
+// are sharper than the truth. The table marks both, and the JSON and the summary count them.
+TEST(Cli, EvaluateScenesMarksVerdictsNoRestorationCouldWin) {
+  const std::string dir = test::scratch_dir("scenes-bound");
+  std::ofstream(dir + "/scenes.txt") << "digit 6 at 0.3 m | letter:6,depth=0.3,size=0.35 | measured | 2e5 | 0.01 | 37\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream md(dir + "/out/scenes.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  std::ifstream js(dir + "/out/scenes.json");
+  const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"ideal_lct_beats_lct\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"ideal_lct_leaves_papers_margin\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"truth_narrower_than_rl_and_tk\": false"), std::string::npos) << json;
+  EXPECT_NE(table.find("(ideal-LCT not either)"), std::string::npos) << table;
+  EXPECT_NE(table.find("(the truth wider than RL's or TK's)"), std::string::npos) << table;
+  EXPECT_NE(table.find("ideal-LCT is above LCT in SSIM and PSNR on 0 scenes and SBL-LCT on 0 of them; ideal-LCT leaves the "
+                       "paper's margin on 0 and SBL-LCT reaches it on 0 of them; the truth's transients are narrower than "
+                       "RL's and Tikhonov's on 0 and SBL's on 0 of them"),
+            std::string::npos)
+      << table;
 }
 
 // A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram

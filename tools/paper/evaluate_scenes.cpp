@@ -202,6 +202,19 @@ struct SceneScore {
   bool reaches_papers_margin() const { return image_verdict && ssim_margin_over_lct() >= kPaperSsimMarginOverLct; }
   bool closest = false, narrowest = false;  // the transient verdict's two halves
   bool transient_verdict() const { return closest && narrowest; }
+  // What a perfect restoration would win, so that a verdict lost where no restoration can win
+  // it reads apart from one lost where there was room: ideal-LCT above LCT in SSIM and PSNR
+  // (behind a narrow IRF at some backgrounds LCT of the capture scores above it, README), by
+  // the paper's margin or more, and the truth's own transients narrower than RL's and
+  // Tikhonov's (behind a narrow IRF theirs are sharper than the truth). A perfect restoration
+  // is always closest (its shift is 0), so that half has no such bound.
+  bool ideal_beats_lct() const { return ideal_ssim > methods[0].ssim && ideal_psnr_db > methods[0].psnr_db; }
+  bool ideal_leaves_papers_margin() const {
+    return ideal_beats_lct() && ideal_ssim - methods[0].ssim >= kPaperSsimMarginOverLct;
+  }
+  bool truth_narrower_than_baselines() const {
+    return truth_fwhm < std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm);
+  }
   // Two views of the transients beside the verdict: SBL's widths nearest the truth's (per
   // pixel, where "narrowest" rewards a restoration sharper than the truth), and SBL's shapes
   // most like the truth's (1-D SSIM).
@@ -331,6 +344,9 @@ int main(int argc, char** argv) {
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
     int image_wins = 0, margin_wins = 0, over_gated_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
+    // The same verdicts where a perfect restoration would win them (SceneScore::ideal_beats_lct).
+    int ideal_image_wins = 0, image_wins_there = 0, ideal_margin_room = 0, margin_wins_there = 0, truth_narrowest = 0,
+        narrowest_wins_there = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
@@ -344,6 +360,12 @@ int main(int argc, char** argv) {
       narrowest_wins += r.narrowest;
       width_wins += r.width_nearest_truth;
       shape_wins += r.shape_nearest_truth;
+      ideal_image_wins += r.ideal_beats_lct();
+      image_wins_there += r.ideal_beats_lct() && r.image_verdict;
+      ideal_margin_room += r.ideal_leaves_papers_margin();
+      margin_wins_there += r.ideal_leaves_papers_margin() && r.reaches_papers_margin();
+      truth_narrowest += r.truth_narrower_than_baselines();
+      narrowest_wins_there += r.truth_narrower_than_baselines() && r.narrowest;
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       auto image_cell = [&](double ssim, double psnr_db) { md << " | " << fixed_digits(ssim, 3) << " / " << fixed_digits(psnr_db, 1); };
@@ -352,10 +374,11 @@ int main(int argc, char** argv) {
       for (std::size_t k = 1; k < r.methods.size(); ++k) image_cell(r.methods[k].ssim, r.methods[k].psnr_db);
       const TransientSummary &raw = r.methods[0].transients, &sbl = r.methods[1].transients, &rl = r.methods[2].transients,
                              &tk = r.methods[3].transients;
-      md << " | " << (r.image_verdict ? "yes" : "**no**") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
+      md << " | " << (r.image_verdict ? "yes" : "**no**") << (r.ideal_beats_lct() ? "" : " (ideal-LCT not either)") << " | " << fixed_digits(sbl.mean_abs_shift, 2) << " / " << fixed_digits(rl.mean_abs_shift, 2)
          << " / " << fixed_digits(tk.mean_abs_shift, 2) << " (" << fixed_digits(raw.mean_abs_shift, 2) << ") | " << fixed_digits(sbl.mean_fwhm, 2)
          << " / " << fixed_digits(rl.mean_fwhm, 2) << " / " << fixed_digits(tk.mean_fwhm, 2) << " (" << fixed_digits(raw.mean_fwhm, 2) << ", "
-         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict() ? "yes" : "**no**") << " | "
+         << fixed_digits(r.truth_fwhm, 2) << ") | " << (r.transient_verdict() ? "yes" : "**no**")
+         << (r.truth_narrower_than_baselines() ? "" : " (the truth wider than RL's or TK's)") << " | "
          << fixed_digits(sbl.mean_abs_fwhm_error, 2) << " / " << fixed_digits(rl.mean_abs_fwhm_error, 2) << " / "
          << fixed_digits(tk.mean_abs_fwhm_error, 2) << " | " << fixed_digits(sbl.mean_ssim, 3) << " / " << fixed_digits(rl.mean_ssim, 3)
          << " / " << fixed_digits(tk.mean_ssim, 3) << " (" << fixed_digits(raw.mean_ssim, 3) << ") |\n";
@@ -410,6 +433,9 @@ int main(int argc, char** argv) {
       j["sbl_closest_and_narrowest"] = r.transient_verdict();
       j["sbl_width_nearest_truth"] = r.width_nearest_truth;
       j["sbl_shape_nearest_truth"] = r.shape_nearest_truth;
+      j["ideal_lct_beats_lct"] = r.ideal_beats_lct();
+      j["ideal_lct_leaves_papers_margin"] = r.ideal_leaves_papers_margin();
+      j["truth_narrower_than_rl_and_tk"] = r.truth_narrower_than_baselines();
       results.push_back(j);
       for (std::size_t k = 0; k < kPictureLabels.size(); ++k) {
         pictures.push_back(r.pictures[k]);
@@ -421,7 +447,11 @@ int main(int argc, char** argv) {
        << fixed_digits(kPaperSsimMarginOverLct, 4) << " on its F, on " << margin_wins << "); SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
        << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins
        << "); SBL's widths nearest the truth's (mean |FWHM - the truth's| per pixel) on " << width_wins
-       << ", its shapes most like the truth's (mean 1-D SSIM) on " << shape_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
+       << ", its shapes most like the truth's (mean 1-D SSIM) on " << shape_wins
+       << ". Where a perfect restoration would win: ideal-LCT is above LCT in SSIM and PSNR on " << ideal_image_wins
+       << " scenes and SBL-LCT on " << image_wins_there << " of them; ideal-LCT leaves the paper's margin on " << ideal_margin_room
+       << " and SBL-LCT reaches it on " << margin_wins_there << " of them; the truth's transients are narrower than RL's and Tikhonov's on "
+       << truth_narrowest << " and SBL's on " << narrowest_wins_there << " of them (a perfect restoration is always closest). ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     {
