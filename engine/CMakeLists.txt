@@ -15,6 +15,7 @@ add_library(nlos_engine STATIC
   deconv/triangular_inverse.cpp
   core/parallel.cpp
   io/atomic_output.cpp
+  io/json_reader.cpp
   metrics/metrics.cpp
   metrics/signal_stats.cpp
   pipeline/cpu_backend.cpp

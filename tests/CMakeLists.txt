@@ -31,9 +31,10 @@ foreach(name IN LISTS NLOS_TESTS)
     NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NLOS_EXE="$<TARGET_FILE:nlos>"
     NLOS_EVALUATE_SCENES_EXE="$<TARGET_FILE:nlos_evaluate_scenes>"
+    NLOS_SUMMARISE_SCENES_EXE="$<TARGET_FILE:nlos_summarise_scenes>"
     NLOS_REPRODUCE_PAPER_EXE="$<TARGET_FILE:nlos_reproduce_paper>"
     NLOS_BENCH_EXES="$<TARGET_FILE:nlos_bench_reconstruction>|$<TARGET_FILE:nlos_bench_deconvolution>|$<TARGET_FILE:nlos_bench_gpu>")
-  add_dependencies(${name} nlos nlos_evaluate_scenes nlos_reproduce_paper nlos_bench_reconstruction nlos_bench_deconvolution
+  add_dependencies(${name} nlos nlos_evaluate_scenes nlos_summarise_scenes nlos_reproduce_paper nlos_bench_reconstruction nlos_bench_deconvolution
                    nlos_bench_gpu)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

@@ -490,6 +490,76 @@ TEST(Cli, EvaluateScenesMarksVerdictsNoRestorationCouldWin) {
                        "RL's and Tikhonov's on 0 and SBL's on 0 of them"),
             std::string::npos)
       << table;
+  // nlos_summarise_scenes reads the run back and decides the same verdicts from its figures.
+  const auto summary = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/out"});
+  ASSERT_EQ(summary.exit_code, 0) << summary.err;
+  auto flag = [&](const char* key) { return json.find("\"" + std::string(key) + "\": true") != std::string::npos ? "1" : "0"; };
+  const std::string row = std::string("| out | 1 | ") + flag("sbl_lct_beats_lct") + " | ";
+  EXPECT_NE(summary.out.find(row), std::string::npos) << summary.out;
+  const std::string verdicts = std::string(" | ") + flag("sbl_lct_reaches_papers_margin") + " | " + flag("sbl_closest") + " | " +
+                               flag("sbl_narrowest") + " | " + flag("sbl_closest_and_narrowest") + " | " +
+                               flag("sbl_width_nearest_truth") + " | " + flag("sbl_shape_nearest_truth") + " | ";
+  EXPECT_NE(summary.out.find(verdicts), std::string::npos) << summary.out << json;
+  EXPECT_NE(summary.out.find("| behind the measured IRF | 1 | "), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("| behind other IRFs | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 |"),
+            std::string::npos)
+      << summary.out;
+}
+
+// nlos_summarise_scenes on hand-written runs whose verdicts are known: a broad-IRF scene SBL
+// wins in every respect, and a measured-IRF one where LCT scores above ideal-LCT and the
+// truth is wider than RL's and Tikhonov's. One row per run (named by its folder), the totals,
+// and the split by IRF; bad runs end in one line and exit 2.
+TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
+  const std::string dir = test::scratch_dir("summarise");
+  auto method = [](double ssim, double psnr, double shift, double fwhm, double fwhm_error, double transient_ssim) {
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "{\"ssim\": %g, \"psnr_db\": %g, \"mean_abs_shift_bins\": %g, \"mean_fwhm_bins\": %g, "
+                  "\"mean_abs_fwhm_error_bins\": %g, \"mean_transient_ssim\": %g}",
+                  ssim, psnr, shift, fwhm, fwhm_error, transient_ssim);
+    return std::string(b);
+  };
+  const std::string won = "{\"name\": \"letter\", \"irf\": \"gauss:500\", \"LCT\": " + method(0.20, 12, 9, 4, 3, 0.6) +
+                          ", \"SBL-LCT\": " + method(0.26, 13, 3, 8, 2, 0.9) + ", \"RL-LCT\": " + method(0.25, 12.8, 4, 12, 6, 0.8) +
+                          ", \"TK-LCT\": " + method(0.22, 12.5, 5, 20, 14, 0.7) +
+                          ", \"ideal-LCT\": {\"ssim\": 0.32, \"psnr_db\": 14}, \"gated-LCT\": {\"ssim\": 0.2, \"psnr_db\": 12}, "
+                          "\"truth_mean_fwhm_bins\": 6, \"sbl_cpu_seconds_per_pixel\": 0.007}";
+  const std::string bound = "{\"name\": \"near 6\", \"irf\": \"measured\", \"LCT\": " + method(0.30, 16.5, 3, 8, 3, 0.88) +
+                            ", \"SBL-LCT\": " + method(0.29, 16.4, 2.0, 8, 3.3, 0.9) + ", \"RL-LCT\": " + method(0.28, 16, 1.8, 2.3, 2.4, 0.88) +
+                            ", \"TK-LCT\": " + method(0.27, 15.9, 2.5, 2.1, 2.6, 0.83) +
+                            ", \"ideal-LCT\": {\"ssim\": 0.29, \"psnr_db\": 16.3}, \"gated-LCT\": {\"ssim\": 0.28, \"psnr_db\": 16.2}, "
+                            "\"truth_mean_fwhm_bins\": 4.7, \"sbl_cpu_seconds_per_pixel\": 0.001}";
+  fs::create_directories(dir + "/setA");
+  fs::create_directories(dir + "/setB");
+  std::ofstream(dir + "/setA/scenes.json") << "[" << won << ", " << bound << "]\n";
+  std::ofstream(dir + "/setB/scenes.json") << "[" << won << "]\n";
+  const auto r = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/setA", dir + "/setB/scenes.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Columns: scenes, above LCT, above gated-LCT, paper's margin, closest, narrowest, both, width,
+  // shape, RL-LCT or TK-LCT higher, ideal above LCT, SBL there, room for the margin, reached
+  // there, the truth narrower, SBL narrowest there.
+  for (const char* row : {"| setA | 2 | 1 | 2 | 1 | 1 | 1 | 1 | 1 | 2 | 0 | 1 | 1 | 1 | 1 | 1 | 1 |",
+                          "| setB | 1 | 1 | 1 | 1 | 1 | 1 | 1 | 1 | 1 | 0 | 1 | 1 | 1 | 1 | 1 | 1 |",
+                          "| all 2 runs | 3 | 2 | 3 | 2 | 2 | 2 | 2 | 2 | 3 | 0 | 2 | 2 | 2 | 2 | 2 | 2 |",
+                          "| behind the measured IRF | 1 | 0 | 1 | 0 | 0 | 0 | 0 | 0 | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 0 |",
+                          "| behind other IRFs | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 0 | 2 | 2 | 2 | 2 | 2 | 2 |"})
+    EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
+
+  std::ofstream(dir + "/broken.json") << "[" << won << ", {\"name\": \"x\"";
+  std::ofstream(dir + "/short.json") << "[{\"name\": \"x\", \"irf\": \"measured\"}]";
+  std::ofstream(dir + "/empty.json") << "[]";
+  fs::create_directories(dir + "/no_run");
+  for (const auto& [arg, says] : {std::pair{dir + "/absent", "no scenes.json"}, {dir + "/no_run", "no scenes.json in this folder"},
+                                  {dir + "/broken.json", "not JSON at line 1"}, {dir + "/short.json", "scene 1: no \"LCT\""},
+                                  {dir + "/empty.json", "holds no scene"}}) {
+    const auto bad = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/setA", arg});
+    EXPECT_EQ(bad.exit_code, 2) << arg;
+    EXPECT_NE(bad.err.find(says), std::string::npos) << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_TRUE(bad.out.empty()) << "nothing printed before every run was read: " << bad.out;
+  }
+  EXPECT_EQ(test::run_program(NLOS_SUMMARISE_SCENES_EXE, {}).exit_code, 2);
 }
 
 // A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram

@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "io/atomic_output.hpp"
+#include "io/json_reader.hpp"
 #include "io/json_writer.hpp"
 #include "io/npy.hpp"
 #include "io/png_writer.hpp"
@@ -106,6 +107,58 @@ TEST(JsonWriter, EscapesAndOrders) {
   EXPECT_NE(s.find("\"x\\\"y\\n\""), std::string::npos);
   EXPECT_NE(s.find("1.5"), std::string::npos);
   EXPECT_NE(s.find("null"), std::string::npos);
+}
+
+// What the writer writes, the reader reads back to the same text: order, escapes, numbers
+// of every size the reports hold, and the kinds the accessors tell apart.
+TEST(JsonReader, ReadsBackWhatTheWriterWrote) {
+  Json j = Json::object();
+  j["name"] = "a \"quoted\"\tname\nwith\x01 control";
+  j["count"] = 4095;
+  j["tiny"] = 1.25e-300;
+  j["negative"] = -0.0431;
+  j["flags"] = Json(Json::Array{true, false, nullptr});
+  Json inner = Json::object();
+  inner["ssim"] = 0.2345678901;
+  inner["empty"] = Json::array();
+  j["inner"] = inner;
+  const std::string text = j.dump();
+  const Json back = parse_json(text, "test");
+  EXPECT_EQ(back.dump(), text);
+  ASSERT_NE(back.find("name"), nullptr);
+  EXPECT_EQ(*back.find("name")->text(), "a \"quoted\"\tname\nwith\x01 control");
+  EXPECT_EQ(*back.find("count")->number(), 4095);
+  EXPECT_DOUBLE_EQ(*back.find("tiny")->number(), 1.25e-300);
+  EXPECT_EQ(back.find("count")->text(), nullptr) << "a number is not a string";
+  EXPECT_EQ(back.find("missing"), nullptr);
+  ASSERT_NE(back.find("flags")->items(), nullptr);
+  EXPECT_TRUE(*(*back.find("flags")->items())[0].boolean());
+  EXPECT_NEAR(*back.find("inner")->find("ssim")->number(), 0.2345678901, 1e-12);
+  // Escapes the writer never emits but other JSON may hold.
+  const Json other = parse_json(R"({"u": "\u00e9\u20ac\ud83d\ude00\/"})", "test");
+  EXPECT_EQ(*other.find("u")->text(), "\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80/");
+}
+
+// Text that is not JSON is an InputError naming the source and the line, never a crash:
+// truncated files, stray commas, bad numbers and words, trailing text, deep nesting.
+TEST(JsonReader, RefusesWhatIsNotJson) {
+  for (const char* bad : {"", "{", "[1,]", "{\"a\" 1}", "{\"a\": tru}", "[1.]", "[1e]", "[-]", "[\"open", "{} {}",
+                          "[\"\\x\"]", "[\"\\ud800\"]", "[1e999]", "{'a': 1}", "[\"a\nb\"]"}) {
+    try {
+      parse_json(bad, "scenes.json");
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("scenes.json: not JSON at line "), std::string::npos) << e.what();
+    }
+  }
+  try {
+    parse_json("[\n1,\n2,\n]", "run.json");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 4"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_json(std::string(10000, '['), "deep.json"), InputError);
+  EXPECT_THROW(read_json_file(test::scratch_dir("json") + "/absent.json"), InputError);
 }
 
 TEST(OutputFolder, CommitMovesAllFilesIntoPlace) {

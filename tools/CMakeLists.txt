@@ -23,7 +23,7 @@ target_compile_definitions(nlos_bench_reconstruction PRIVATE NLOS_SOURCE_DIR="${
 add_executable(nlos_reproduce_paper paper/reproduce_paper.cpp)
 target_link_libraries(nlos_reproduce_paper PRIVATE nlos_arguments nlos_engine)
 
-add_executable(nlos_evaluate_scenes paper/evaluate_scenes.cpp)
+add_executable(nlos_evaluate_scenes paper/evaluate_scenes.cpp paper/scene_score.cpp)
 target_link_libraries(nlos_evaluate_scenes PRIVATE nlos_arguments nlos_engine)
 target_compile_definitions(nlos_evaluate_scenes PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -34,3 +34,6 @@ target_compile_definitions(nlos_bench_deconvolution PRIVATE NLOS_SOURCE_DIR="${P
 add_executable(nlos_bench_gpu bench/bench_gpu.cpp)
 target_link_libraries(nlos_bench_gpu PRIVATE nlos_arguments nlos_host nlos_engine)
 target_compile_definitions(nlos_bench_gpu PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(nlos_summarise_scenes paper/summarise_scenes.cpp paper/scene_score.cpp)
+target_link_libraries(nlos_summarise_scenes PRIVATE nlos_arguments nlos_engine)

@@ -1,5 +1,6 @@
 // A small ordered JSON value, enough for report.json: objects keep insertion order so that a
-// report reads top-down in the order the pipeline ran.
+// report reads top-down in the order the pipeline ran. What dump() writes, parse_json
+// (json_reader.hpp) reads back, and the accessors below read.
 #pragma once
 
 #include <cmath>
@@ -48,6 +49,19 @@ class Json {
     return obj.back().second;
   }
   void push_back(Json v) { std::get<Array>(value_).push_back(std::move(v)); }
+
+  // Reading: each accessor returns nullptr when the value is of another kind (or the key is
+  // missing), so that a reader can name what it expected.
+  const Json* find(const std::string& key) const {
+    if (const Object* obj = std::get_if<Object>(&value_))
+      for (const auto& [k, v] : *obj)
+        if (k == key) return &v;
+    return nullptr;
+  }
+  const Array* items() const { return std::get_if<Array>(&value_); }
+  const double* number() const { return std::get_if<double>(&value_); }
+  const bool* boolean() const { return std::get_if<bool>(&value_); }
+  const std::string* text() const { return std::get_if<std::string>(&value_); }
 
   std::string dump(int indent = 2) const {
     std::ostringstream out;

@@ -28,6 +28,7 @@
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
 #include "report_format.hpp"
+#include "scene_score.hpp"
 #include "io/atomic_output.hpp"
 #include "io/json_writer.hpp"
 #include "io/png_writer.hpp"
@@ -169,60 +170,9 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
 // RL-LCT is the better picture of some scene classes (README: choosing a restoration).
 const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "RL-LCT"};
 
-// The paper's SSIM margin of SBL-LCT over LCT (its Table 3): 0.1471 - 0.1040 on its F, the
-// smaller of its two letters (0.2005 - 0.1472 on its E). "Margins at least as large as the
-// paper's" is counted against it.
-constexpr double kPaperSsimMarginOverLct = 0.1471 - 0.1040;
-
-struct MethodScore {
-  std::string name;
-  double ssim = 0, psnr_db = 0;
-  TransientSummary transients;  // of the restoration (raw for LCT)
-};
-
-struct SceneScore {
-  std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
-  // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
-  // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
-  double ideal_ssim = 0, ideal_psnr_db = 0;
-  // LCT of the capture gated and with its background removed (nlos deconv's `none`): the
-  // input every restoration starts from, so SBL-LCT minus gated-LCT is what the restoration
-  // itself adds, and gated-LCT minus LCT what the gating and the background removal cost.
-  double gated_ssim = 0, gated_psnr_db = 0;
-  // The truth's own mean FWHM over the same pixels and window: an extended surface returns
-  // over a run of bins, so a restoration far narrower than this is sharper than the truth.
-  double truth_fwhm = 0;
-  double sbl_cpu_seconds_per_pixel = 0;
-  // SBL's convergence: the pixels it deconvolved, those stopped at the iteration cap (the
-  // decay atoms leave many there, README), and the mean iterations.
-  int sbl_pixels_deconvolved = 0, sbl_pixels_at_cap = 0;
-  double sbl_mean_iterations = 0;
-  bool image_verdict = false;
-  double ssim_margin_over_lct() const { return methods[1].ssim - methods[0].ssim; }
-  bool reaches_papers_margin() const { return image_verdict && ssim_margin_over_lct() >= kPaperSsimMarginOverLct; }
-  bool closest = false, narrowest = false;  // the transient verdict's two halves
-  bool transient_verdict() const { return closest && narrowest; }
-  // What a perfect restoration would win, so that a verdict lost where no restoration can win
-  // it reads apart from one lost where there was room: ideal-LCT above LCT in SSIM and PSNR
-  // (behind a narrow IRF at some backgrounds LCT of the capture scores above it, README), by
-  // the paper's margin or more, and the truth's own transients narrower than RL's and
-  // Tikhonov's (behind a narrow IRF theirs are sharper than the truth). A perfect restoration
-  // is always closest (its shift is 0), so that half has no such bound.
-  bool ideal_beats_lct() const { return ideal_ssim > methods[0].ssim && ideal_psnr_db > methods[0].psnr_db; }
-  bool ideal_leaves_papers_margin() const {
-    return ideal_beats_lct() && ideal_ssim - methods[0].ssim >= kPaperSsimMarginOverLct;
-  }
-  bool truth_narrower_than_baselines() const {
-    return truth_fwhm < std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm);
-  }
-  // Two views of the transients beside the verdict: SBL's widths nearest the truth's (per
-  // pixel, where "narrowest" rewards a restoration sharper than the truth), and SBL's shapes
-  // most like the truth's (1-D SSIM).
-  bool width_nearest_truth = false, shape_nearest_truth = false;
-  std::vector<RgbImage> pictures;  // truth, LCT, SBL-LCT, RL-LCT (kPictureLabels)
-};
-
-SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
+// Simulates, restores, reconstructs and scores one scene; its front views (kPictureLabels)
+// go to `pictures`.
+SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, std::vector<RgbImage>& pictures) {
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
   s.irf = c.irf_path;
@@ -263,9 +213,9 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
     r.transients = summarise_transients(cube.counts, sim.impulse.counts, cube.nt, bright, window.start, window.length);
     out.methods.push_back(r);
     if (std::find(kPictureLabels.begin(), kPictureLabels.end(), name) != kPictureLabels.end())
-      out.pictures.push_back(front_view_picture(front, n));
+      pictures.push_back(front_view_picture(front, n));
   };
-  out.pictures.push_back(front_view_picture(truth, n));
+  pictures.push_back(front_view_picture(truth, n));
   score("LCT", noisy);
   for (const auto& [name, r] : restored) score(name, r.cube);
   const RestorationResult& sbl_run = restored[0].second;
@@ -284,13 +234,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings) {
   out.gated_ssim = *gated.ssim;
   out.gated_psnr_db = *gated.psnr_db;
 
-  const MethodScore &lct_score = out.methods[0], &sbl = out.methods[1], &rl = out.methods[2], &tk = out.methods[3];
-  out.image_verdict = sbl.ssim > lct_score.ssim && sbl.psnr_db > lct_score.psnr_db;
-  out.closest = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift);
-  out.narrowest = sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
-  out.width_nearest_truth = sbl.transients.mean_abs_fwhm_error <
-                            std::min(rl.transients.mean_abs_fwhm_error, tk.transients.mean_abs_fwhm_error);
-  out.shape_nearest_truth = sbl.transients.mean_ssim > std::max(rl.transients.mean_ssim, tk.transients.mean_ssim);
+  out.measured_irf = c.irf == "measured";
+  decide_verdicts(out);
   return out;
 }
 
@@ -343,29 +288,14 @@ int main(int argc, char** argv) {
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
-    int image_wins = 0, margin_wins = 0, over_gated_wins = 0, transient_wins = 0, closest_wins = 0, narrowest_wins = 0, width_wins = 0, shape_wins = 0;
-    // The same verdicts where a perfect restoration would win them (SceneScore::ideal_beats_lct).
-    int ideal_image_wins = 0, image_wins_there = 0, ideal_margin_room = 0, margin_wins_there = 0, truth_narrowest = 0,
-        narrowest_wins_there = 0;
+    SceneTally tally;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
-      const SceneScore r = evaluate(c, sbl);
-      image_wins += r.image_verdict;
-      margin_wins += r.reaches_papers_margin();
-      over_gated_wins += r.methods[1].ssim > r.gated_ssim && r.methods[1].psnr_db > r.gated_psnr_db;
-      transient_wins += r.transient_verdict();
-      closest_wins += r.closest;
-      narrowest_wins += r.narrowest;
-      width_wins += r.width_nearest_truth;
-      shape_wins += r.shape_nearest_truth;
-      ideal_image_wins += r.ideal_beats_lct();
-      image_wins_there += r.ideal_beats_lct() && r.image_verdict;
-      ideal_margin_room += r.ideal_leaves_papers_margin();
-      margin_wins_there += r.ideal_leaves_papers_margin() && r.reaches_papers_margin();
-      truth_narrowest += r.truth_narrower_than_baselines();
-      narrowest_wins_there += r.truth_narrower_than_baselines() && r.narrowest;
+      std::vector<RgbImage> scene_pictures;
+      const SceneScore r = evaluate(c, sbl, scene_pictures);
+      tally.add(r);
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       auto image_cell = [&](double ssim, double psnr_db) { md << " | " << fixed_digits(ssim, 3) << " / " << fixed_digits(psnr_db, 1); };
@@ -438,20 +368,20 @@ int main(int argc, char** argv) {
       j["truth_narrower_than_rl_and_tk"] = r.truth_narrower_than_baselines();
       results.push_back(j);
       for (std::size_t k = 0; k < kPictureLabels.size(); ++k) {
-        pictures.push_back(r.pictures[k]);
+        pictures.push_back(scene_pictures[k]);
         captions.push_back(std::to_string(i + 1) + " " + kPictureLabels[k]);
       }
     }
-    md << "\nSBL-LCT above LCT in SSIM and PSNR on " << image_wins << " of " << cases.size()
-       << " scenes (above gated-LCT on " << over_gated_wins << "; by at least the paper's SSIM margin, +"
-       << fixed_digits(kPaperSsimMarginOverLct, 4) << " on its F, on " << margin_wins << "); SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << transient_wins << " of "
-       << cases.size() << " (closest on " << closest_wins << ", narrowest on " << narrowest_wins
-       << "); SBL's widths nearest the truth's (mean |FWHM - the truth's| per pixel) on " << width_wins
-       << ", its shapes most like the truth's (mean 1-D SSIM) on " << shape_wins
-       << ". Where a perfect restoration would win: ideal-LCT is above LCT in SSIM and PSNR on " << ideal_image_wins
-       << " scenes and SBL-LCT on " << image_wins_there << " of them; ideal-LCT leaves the paper's margin on " << ideal_margin_room
-       << " and SBL-LCT reaches it on " << margin_wins_there << " of them; the truth's transients are narrower than RL's and Tikhonov's on "
-       << truth_narrowest << " and SBL's on " << narrowest_wins_there << " of them (a perfect restoration is always closest). ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
+    md << "\nSBL-LCT above LCT in SSIM and PSNR on " << tally.image_wins << " of " << cases.size()
+       << " scenes (above gated-LCT on " << tally.over_gated_wins << "; by at least the paper's SSIM margin, +"
+       << fixed_digits(kPaperSsimMarginOverLct, 4) << " on its F, on " << tally.margin_wins << "); SBL's transients closest and narrowest (mean over the 64 brightest pixels) on " << tally.transient_wins << " of "
+       << cases.size() << " (closest on " << tally.closest_wins << ", narrowest on " << tally.narrowest_wins
+       << "); SBL's widths nearest the truth's (mean |FWHM - the truth's| per pixel) on " << tally.width_wins
+       << ", its shapes most like the truth's (mean 1-D SSIM) on " << tally.shape_wins
+       << ". Where a perfect restoration would win: ideal-LCT is above LCT in SSIM and PSNR on " << tally.ideal_image_wins
+       << " scenes and SBL-LCT on " << tally.image_wins_there << " of them; ideal-LCT leaves the paper's margin on " << tally.ideal_margin_room
+       << " and SBL-LCT reaches it on " << tally.margin_wins_there << " of them; the truth's transients are narrower than RL's and Tikhonov's on "
+       << tally.truth_narrowest << " and SBL's on " << tally.narrowest_wins_there << " of them (a perfect restoration is always closest). ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     {

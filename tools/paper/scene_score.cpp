@@ -1,0 +1,105 @@
+#include "scene_score.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "core/errors.hpp"
+
+namespace nlos {
+
+void decide_verdicts(SceneScore& s) {
+  const MethodScore &lct = s.methods[0], &sbl = s.methods[1], &rl = s.methods[2], &tk = s.methods[3];
+  s.image_verdict = sbl.ssim > lct.ssim && sbl.psnr_db > lct.psnr_db;
+  s.closest = sbl.transients.mean_abs_shift < std::min(rl.transients.mean_abs_shift, tk.transients.mean_abs_shift);
+  s.narrowest = sbl.transients.mean_fwhm < std::min(rl.transients.mean_fwhm, tk.transients.mean_fwhm);
+  s.width_nearest_truth =
+      sbl.transients.mean_abs_fwhm_error < std::min(rl.transients.mean_abs_fwhm_error, tk.transients.mean_abs_fwhm_error);
+  s.shape_nearest_truth = sbl.transients.mean_ssim > std::max(rl.transients.mean_ssim, tk.transients.mean_ssim);
+}
+
+namespace {
+
+const Json& member(const Json& object, const std::string& key, const std::string& where) {
+  const Json* v = object.find(key);
+  if (!v) throw InputError(where + ": no \"" + key + "\"");
+  return *v;
+}
+
+double number_of(const Json& object, const std::string& key, const std::string& where) {
+  const double* v = member(object, key, where).number();
+  if (!v) throw InputError(where + ": \"" + key + "\" is not a number");
+  return *v;
+}
+
+}  // namespace
+
+SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
+  SceneScore s;
+  for (const char* name : {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT"}) {
+    const Json& m = member(scene, name, where);
+    const std::string at = where + " " + name;
+    MethodScore score;
+    score.name = name;
+    score.ssim = number_of(m, "ssim", at);
+    score.psnr_db = number_of(m, "psnr_db", at);
+    score.transients.mean_abs_shift = number_of(m, "mean_abs_shift_bins", at);
+    score.transients.mean_fwhm = number_of(m, "mean_fwhm_bins", at);
+    score.transients.mean_abs_fwhm_error = number_of(m, "mean_abs_fwhm_error_bins", at);
+    score.transients.mean_ssim = number_of(m, "mean_transient_ssim", at);
+    s.methods.push_back(score);
+  }
+  const Json& ideal = member(scene, "ideal-LCT", where);
+  s.ideal_ssim = number_of(ideal, "ssim", where + " ideal-LCT");
+  s.ideal_psnr_db = number_of(ideal, "psnr_db", where + " ideal-LCT");
+  const Json& gated = member(scene, "gated-LCT", where);
+  s.gated_ssim = number_of(gated, "ssim", where + " gated-LCT");
+  s.gated_psnr_db = number_of(gated, "psnr_db", where + " gated-LCT");
+  s.truth_fwhm = number_of(scene, "truth_mean_fwhm_bins", where);
+  const std::string* irf = member(scene, "irf", where).text();
+  if (!irf) throw InputError(where + ": \"irf\" is not a string");
+  s.measured_irf = *irf == "measured";
+  s.sbl_cpu_seconds_per_pixel = number_of(scene, "sbl_cpu_seconds_per_pixel", where);
+  decide_verdicts(s);
+  return s;
+}
+
+void SceneTally::add(const SceneScore& s) {
+  scenes += 1;
+  image_wins += s.image_verdict;
+  over_gated_wins += s.above_gated();
+  margin_wins += s.reaches_papers_margin();
+  closest_wins += s.closest;
+  narrowest_wins += s.narrowest;
+  transient_wins += s.transient_verdict();
+  width_wins += s.width_nearest_truth;
+  shape_wins += s.shape_nearest_truth;
+  baseline_picture_higher += s.baseline_picture_higher();
+  ideal_image_wins += s.ideal_beats_lct();
+  image_wins_there += s.ideal_beats_lct() && s.image_verdict;
+  ideal_margin_room += s.ideal_leaves_papers_margin();
+  margin_wins_there += s.ideal_leaves_papers_margin() && s.reaches_papers_margin();
+  truth_narrowest += s.truth_narrower_than_baselines();
+  narrowest_wins_there += s.truth_narrower_than_baselines() && s.narrowest;
+}
+
+void SceneTally::add(const SceneTally& t) {
+  const std::array<std::pair<int*, int>, 16> sums = {{{&scenes, t.scenes},
+                                                      {&image_wins, t.image_wins},
+                                                      {&over_gated_wins, t.over_gated_wins},
+                                                      {&margin_wins, t.margin_wins},
+                                                      {&closest_wins, t.closest_wins},
+                                                      {&narrowest_wins, t.narrowest_wins},
+                                                      {&transient_wins, t.transient_wins},
+                                                      {&width_wins, t.width_wins},
+                                                      {&shape_wins, t.shape_wins},
+                                                      {&baseline_picture_higher, t.baseline_picture_higher},
+                                                      {&ideal_image_wins, t.ideal_image_wins},
+                                                      {&image_wins_there, t.image_wins_there},
+                                                      {&ideal_margin_room, t.ideal_margin_room},
+                                                      {&margin_wins_there, t.margin_wins_there},
+                                                      {&truth_narrowest, t.truth_narrowest},
+                                                      {&narrowest_wins_there, t.narrowest_wins_there}}};
+  for (const auto& [sum, part] : sums) *sum += part;
+}
+
+}  // namespace nlos

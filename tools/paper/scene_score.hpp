@@ -1,0 +1,91 @@
+// A scene's scores and the verdicts the restoration is judged by, shared by the scene
+// evaluation (evaluate_scenes.cpp, which computes them) and the summary of its runs
+// (summarise_scenes.cpp, which reads them back from scenes.json), so that both count alike.
+#pragma once
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "io/json_writer.hpp"
+#include "metrics/transient_summary.hpp"
+
+namespace nlos {
+
+// The paper's SSIM margin of SBL-LCT over LCT (its Table 3): 0.1471 - 0.1040 on its F, the
+// smaller of its two letters (0.2005 - 0.1472 on its E). "Margins at least as large as the
+// paper's" is counted against it.
+constexpr double kPaperSsimMarginOverLct = 0.1471 - 0.1040;
+
+struct MethodScore {
+  std::string name;
+  double ssim = 0, psnr_db = 0;
+  TransientSummary transients;  // of the restoration (raw for LCT)
+};
+
+struct SceneScore {
+  std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
+  // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
+  // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
+  double ideal_ssim = 0, ideal_psnr_db = 0;
+  // LCT of the capture gated and with its background removed (nlos deconv's `none`): the
+  // input every restoration starts from, so SBL-LCT minus gated-LCT is what the restoration
+  // itself adds, and gated-LCT minus LCT what the gating and the background removal cost.
+  double gated_ssim = 0, gated_psnr_db = 0;
+  // The truth's own mean FWHM over the same pixels and window: an extended surface returns
+  // over a run of bins, so a restoration far narrower than this is sharper than the truth.
+  double truth_fwhm = 0;
+  bool measured_irf = false;  // behind the bundled measured IRF (the tallies split on it)
+  double sbl_cpu_seconds_per_pixel = 0;
+  // SBL's convergence: the pixels it deconvolved, those stopped at the iteration cap (the
+  // decay atoms leave many there, README), and the mean iterations.
+  int sbl_pixels_deconvolved = 0, sbl_pixels_at_cap = 0;
+  double sbl_mean_iterations = 0;
+
+  // The verdicts (decide_verdicts sets them from the figures above).
+  bool image_verdict = false;      // SBL-LCT above LCT in SSIM and PSNR
+  bool closest = false, narrowest = false;  // the transient verdict's two halves
+  // Two views of the transients beside the verdict: SBL's widths nearest the truth's (per
+  // pixel, where "narrowest" rewards a restoration sharper than the truth), and SBL's shapes
+  // most like the truth's (1-D SSIM).
+  bool width_nearest_truth = false, shape_nearest_truth = false;
+
+  double ssim_margin_over_lct() const { return methods[1].ssim - methods[0].ssim; }
+  bool reaches_papers_margin() const { return image_verdict && ssim_margin_over_lct() >= kPaperSsimMarginOverLct; }
+  bool above_gated() const { return methods[1].ssim > gated_ssim && methods[1].psnr_db > gated_psnr_db; }
+  bool transient_verdict() const { return closest && narrowest; }
+  // What a perfect restoration would win, so that a verdict lost where no restoration can win
+  // it reads apart from one lost where there was room: ideal-LCT above LCT in SSIM and PSNR
+  // (behind a narrow IRF at some backgrounds LCT of the capture scores above it, README), by
+  // the paper's margin or more, and the truth's own transients narrower than RL's and
+  // Tikhonov's (behind a narrow IRF theirs are sharper than the truth). A perfect restoration
+  // is always closest (its shift is 0), so that half has no such bound.
+  bool ideal_beats_lct() const { return ideal_ssim > methods[0].ssim && ideal_psnr_db > methods[0].psnr_db; }
+  bool ideal_leaves_papers_margin() const {
+    return ideal_beats_lct() && ideal_ssim - methods[0].ssim >= kPaperSsimMarginOverLct;
+  }
+  bool truth_narrower_than_baselines() const {
+    return truth_fwhm < std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm);
+  }
+  bool baseline_picture_higher() const { return std::max(methods[2].ssim, methods[3].ssim) > methods[1].ssim; }
+};
+
+// Sets the verdicts of `s` from its figures (methods in the order LCT, SBL-LCT, RL-LCT, TK-LCT).
+void decide_verdicts(SceneScore& s);
+
+// One scene of a scenes.json (an element of its array) read back, its verdicts decided again
+// from its figures; InputError naming `where` and the member missing.
+SceneScore scene_score_from_json(const Json& scene, const std::string& where);
+
+// The counts of the summary line and of the summary table, over any number of scenes.
+struct SceneTally {
+  int scenes = 0, image_wins = 0, over_gated_wins = 0, margin_wins = 0, closest_wins = 0, narrowest_wins = 0,
+      transient_wins = 0, width_wins = 0, shape_wins = 0, baseline_picture_higher = 0;
+  // The same verdicts where a perfect restoration would win them (SceneScore::ideal_beats_lct).
+  int ideal_image_wins = 0, image_wins_there = 0, ideal_margin_room = 0, margin_wins_there = 0, truth_narrowest = 0,
+      narrowest_wins_there = 0;
+  void add(const SceneScore& s);
+  void add(const SceneTally& t);
+};
+
+}  // namespace nlos
