@@ -520,12 +520,14 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
                   ssim, psnr, shift, fwhm, fwhm_error, transient_ssim);
     return std::string(b);
   };
-  const std::string won = "{\"name\": \"letter\", \"irf\": \"gauss:500\", \"LCT\": " + method(0.20, 12, 9, 4, 3, 0.6) +
+  const std::string won = "{\"name\": \"letter\", \"scene\": \"letter:L,depth=0.6\", \"photons\": 2e5, \"background_per_bin\": 0.01, "
+                          "\"irf\": \"gauss:500\", \"LCT\": " + method(0.20, 12, 9, 4, 3, 0.6) +
                           ", \"SBL-LCT\": " + method(0.26, 13, 3, 8, 2, 0.9) + ", \"RL-LCT\": " + method(0.25, 12.8, 4, 12, 6, 0.8) +
                           ", \"TK-LCT\": " + method(0.22, 12.5, 5, 20, 14, 0.7) +
                           ", \"ideal-LCT\": {\"ssim\": 0.32, \"psnr_db\": 14}, \"gated-LCT\": {\"ssim\": 0.2, \"psnr_db\": 12}, "
                           "\"truth_mean_fwhm_bins\": 6, \"sbl_cpu_seconds_per_pixel\": 0.007}";
-  const std::string bound = "{\"name\": \"near 6\", \"irf\": \"measured\", \"LCT\": " + method(0.30, 16.5, 3, 8, 3, 0.88) +
+  const std::string bound = "{\"name\": \"near 6\", \"scene\": \"letter:6,depth=0.3\", \"photons\": 2e5, \"background_per_bin\": 0.01, "
+                            "\"irf\": \"measured\", \"LCT\": " + method(0.30, 16.5, 3, 8, 3, 0.88) +
                             ", \"SBL-LCT\": " + method(0.29, 16.4, 2.0, 8, 3.3, 0.9) + ", \"RL-LCT\": " + method(0.28, 16, 1.8, 2.3, 2.4, 0.88) +
                             ", \"TK-LCT\": " + method(0.27, 15.9, 2.5, 2.1, 2.6, 0.83) +
                             ", \"ideal-LCT\": {\"ssim\": 0.29, \"psnr_db\": 16.3}, \"gated-LCT\": {\"ssim\": 0.28, \"psnr_db\": 16.2}, "
@@ -545,6 +547,17 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
                           "| behind the measured IRF | 1 | 0 | 1 | 0 | 0 | 0 | 0 | 0 | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 0 |",
                           "| behind other IRFs | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 0 | 2 | 2 | 2 | 2 | 2 | 2 |"})
     EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
+  EXPECT_EQ(r.out.find("| regime |"), std::string::npos) << "the regime table only with --by-regime";
+  // By regime, every run's scenes together: the letter of both runs is one flat object behind a
+  // broad IRF (margin 0.26 - 0.20, half of ideal-LCT's room of 0.12), the 6 behind the measured IRF
+  // at 0.01 background (below LCT by 0.01, above gated-LCT by 0.01, no room to share); regimes
+  // without scenes are left out.
+  const auto regimes = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {"--by-regime", dir + "/setA", dir + "/setB"});
+  ASSERT_EQ(regimes.exit_code, 0) << regimes.err;
+  for (const char* row : {"| broad or EMG IRF, one flat object | 2 | 2 | +0.060 ... +0.060 | 2 (2) | +0.060 ... +0.060 | 0 | 2 | 2 | 50% ... 50% |",
+                          "| measured IRF, background <= 0.1 counts per bin | 1 | 0 | -0.010 ... -0.010 | 0 (0) | +0.010 ... +0.010 | 0 | 0 | 0 | - |"})
+    EXPECT_NE(regimes.out.find(row), std::string::npos) << row << "\n" << regimes.out;
+  EXPECT_EQ(regimes.out.find("tilted surface"), std::string::npos) << regimes.out;
 
   std::ofstream(dir + "/broken.json") << "[" << won << ", {\"name\": \"x\"";
   std::ofstream(dir + "/short.json") << "[{\"name\": \"x\", \"irf\": \"measured\"}]";
@@ -559,6 +572,14 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
     EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << "nothing printed before every run was read: " << bad.out;
   }
+  // A scene without the fields the regimes need (an older scenes.json) is named under --by-regime.
+  std::string old_scene = bound;
+  old_scene.erase(old_scene.find("\"scene\""), old_scene.find("\"irf\"") - old_scene.find("\"scene\""));
+  std::ofstream(dir + "/old.json") << "[" << old_scene << "]";
+  EXPECT_EQ(test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/old.json"}).exit_code, 0) << "the counts need no regime";
+  const auto old = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {"--by-regime", dir + "/old.json"});
+  EXPECT_EQ(old.exit_code, 2);
+  EXPECT_NE(old.err.find("scene 1: --by-regime needs"), std::string::npos) << old.err;
   EXPECT_EQ(test::run_program(NLOS_SUMMARISE_SCENES_EXE, {}).exit_code, 2);
 }
 

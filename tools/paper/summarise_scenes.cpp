@@ -2,9 +2,13 @@
 // nlos_evaluate_scenes --out DIR wrote) and prints one Markdown row per run and the totals,
 // split by IRF (the measured one, the others), with the verdicts decided again from the
 // figures (scene_score.hpp), so runs written before a count was added are counted alike.
-// The README's tables of the hold-out sets are its output.
+// With --by-regime it also prints the scenes of every run together by regime (the IRF, then
+// the kind of scene, from each scene's spec, photons and background). The README's tables of
+// the hold-out sets are its output.
 //
-//   nlos_summarise_scenes RUN [RUN ...]     (RUN: a folder holding scenes.json, or the file)
+//   nlos_summarise_scenes [--by-regime] RUN [RUN ...]     (RUN: a folder holding scenes.json, or the file)
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -18,12 +22,52 @@
 namespace {
 using namespace nlos;
 
+// The regimes of the README's regime table, in its order. Behind the measured IRF the photons
+// and then the background decide; behind the others the photons, then points, tilts and
+// several objects in the scene spec. A scene behind the measured IRF at a background between
+// the classes joins the class above it (0.1-0.3 the 0.3-0.5 one, 0.5-1 the 1-2 one).
+constexpr std::array<const char*, 9> kRegimes = {
+    "broad or EMG IRF, one flat object",
+    "broad or EMG IRF, objects at several depths",
+    "broad or EMG IRF, tilted surface",
+    "broad or EMG IRF, points (alone, or beside a plane or a letter)",
+    "broad or EMG IRF, photon-starved (<= 2e4 photons)",
+    "measured IRF, background <= 0.1 counts per bin",
+    "measured IRF, photon-starved (<= 5e4 photons)",
+    "measured IRF, background 0.3-0.5",
+    "measured IRF, background 1-2",
+};
+
+std::size_t regime_of(const Json& scene, bool measured_irf, const std::string& where) {
+  const double* photons = scene.find("photons") ? scene.find("photons")->number() : nullptr;
+  const double* background = scene.find("background_per_bin") ? scene.find("background_per_bin")->number() : nullptr;
+  const std::string* spec = scene.find("scene") ? scene.find("scene")->text() : nullptr;
+  if (!photons || !background || !spec) throw InputError(where + ": --by-regime needs \"photons\", \"background_per_bin\" and \"scene\"");
+  if (measured_irf) {
+    if (*photons <= 5e4) return 6;
+    if (*background <= 0.1) return 5;
+    return *background <= 0.5 ? 7 : 8;
+  }
+  if (*photons <= 2e4) return 4;
+  if (spec->find("point") != std::string::npos) return 3;
+  if (spec->find("tilt") != std::string::npos) return 2;
+  if (spec->find('+') != std::string::npos) return 1;
+  return 0;
+}
+
+// A regime's scenes: the counts, and the ranges of the SSIM margins and of the share of the room.
+struct RegimeRows {
+  SceneTally tally;
+  std::vector<double> margin_over_lct, margin_over_gated, share_of_room;
+};
+
 struct Run {
   std::string label;
   SceneTally all, measured, other;  // every scene, those behind the measured IRF, the rest
+  std::array<RegimeRows, kRegimes.size()> regimes;
 };
 
-Run read_run(const std::string& arg) {
+Run read_run(const std::string& arg, bool by_regime) {
   namespace fs = std::filesystem;
   const fs::path given(arg);
   const bool is_folder = fs::is_directory(given);
@@ -39,9 +83,19 @@ Run read_run(const std::string& arg) {
   run.label = fs::absolute(folder).lexically_normal().filename().string();
   if (run.label.empty()) run.label = fs::absolute(folder).lexically_normal().parent_path().filename().string();
   for (std::size_t i = 0; i < scenes->size(); ++i) {
-    const SceneScore s = scene_score_from_json((*scenes)[i], file.string() + ": scene " + std::to_string(i + 1));
+    const std::string where = file.string() + ": scene " + std::to_string(i + 1);
+    const SceneScore s = scene_score_from_json((*scenes)[i], where);
     run.all.add(s);
     (s.measured_irf ? run.measured : run.other).add(s);
+    if (!by_regime) continue;
+    RegimeRows& r = run.regimes[regime_of((*scenes)[i], s.measured_irf, where)];
+    r.tally.add(s);
+    r.margin_over_lct.push_back(s.ssim_margin_over_lct());
+    r.margin_over_gated.push_back(s.methods[1].ssim - s.gated_ssim);
+    // "Share of the room": what SBL-LCT gains of all a perfect restoration would, where that is
+    // more than 0.02 SSIM (below it the ratio is noise).
+    const double room = s.ideal_ssim - s.methods[0].ssim;
+    if (room > 0.02) r.share_of_room.push_back(s.ssim_margin_over_lct() / room);
   }
   return run;
 }
@@ -56,6 +110,40 @@ void print_row(const std::string& label, const SceneTally& t) {
   std::printf("\n");
 }
 
+std::string range_text(std::vector<double> v, double scale, const char* format, const char* unit) {
+  if (v.empty()) return "-";
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  char b[64];
+  char lo_text[24], hi_text[24];
+  std::snprintf(lo_text, sizeof lo_text, format, *lo * scale);
+  std::snprintf(hi_text, sizeof hi_text, format, *hi * scale);
+  std::snprintf(b, sizeof b, "%s%s ... %s%s", lo_text, unit, hi_text, unit);
+  return b;
+}
+
+void print_regimes(const std::vector<Run>& runs) {
+  std::printf(
+      "\n| regime | scenes | SBL-LCT above LCT | SSIM margin over LCT | margin at least the paper's (scenes leaving that room) | "
+      "over gated-LCT | RL-LCT or TK-LCT above SBL-LCT | SBL closest | SBL narrowest | share of the room |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t k = 0; k < kRegimes.size(); ++k) {
+    RegimeRows all;
+    for (const Run& run : runs) {
+      const RegimeRows& r = run.regimes[k];
+      all.tally.add(r.tally);
+      all.margin_over_lct.insert(all.margin_over_lct.end(), r.margin_over_lct.begin(), r.margin_over_lct.end());
+      all.margin_over_gated.insert(all.margin_over_gated.end(), r.margin_over_gated.begin(), r.margin_over_gated.end());
+      all.share_of_room.insert(all.share_of_room.end(), r.share_of_room.begin(), r.share_of_room.end());
+    }
+    if (all.tally.scenes == 0) continue;
+    const SceneTally& t = all.tally;
+    std::printf("| %s | %d | %d | %s | %d (%d) | %s | %d | %d | %d | %s |\n", kRegimes[k], t.scenes, t.image_wins,
+                range_text(all.margin_over_lct, 1, "%+.3f", "").c_str(), t.margin_wins_there, t.ideal_margin_room,
+                range_text(all.margin_over_gated, 1, "%+.3f", "").c_str(), t.baseline_picture_higher, t.closest_wins,
+                t.narrowest_wins, range_text(all.share_of_room, 100, "%.0f", "%").c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,12 +151,13 @@ int main(int argc, char** argv) {
     const auto parsed = cli::Arguments::for_program(
         "Usage: nlos_summarise_scenes RUN [RUN ...]\n\nSums up runs of nlos_evaluate_scenes: RUN is a folder holding its "
         "scenes.json, or the file.",
-        {}, argc, argv, 10000);
+        {{"by-regime", "", "also print every run's scenes together by regime (the README's regime table)"}}, argc, argv, 10000);
     if (!parsed) return 0;
     const std::vector<std::string>& args = parsed->positional();
     if (args.empty()) throw InputError("give at least one run: a folder nlos_evaluate_scenes wrote, or its scenes.json");
     std::vector<Run> runs;
-    for (const std::string& a : args) runs.push_back(read_run(a));  // every run read before anything prints
+    const bool by_regime = parsed->flag("by-regime");
+    for (const std::string& a : args) runs.push_back(read_run(a, by_regime));  // every run read before anything prints
     std::printf(
         "| run | scenes | SBL-LCT above LCT (SSIM and PSNR) | above gated-LCT | by the paper's margin (+%.4f SSIM) | SBL closest | "
         "SBL narrowest | both | SBL's width nearest the truth's | SBL's shape most like the truth's | RL-LCT or TK-LCT above "
@@ -87,6 +176,7 @@ int main(int argc, char** argv) {
     if (runs.size() > 1) print_row("all " + std::to_string(runs.size()) + " runs", all);
     print_row("behind the measured IRF", measured);
     print_row("behind other IRFs", other);
+    if (by_regime) print_regimes(runs);
     std::printf(
         "\nideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect restoration would "
         "score; a perfect restoration is always closest (its shift is 0).\n");
