@@ -82,6 +82,7 @@ void SceneTally::add(const SceneScore& s) {
   narrowest_wins_there += s.truth_narrower_than_baselines() && s.narrowest;
 }
 
+// Every count of the tally, summed: a count added to SceneTally belongs here as well.
 void SceneTally::add(const SceneTally& t) {
   const std::array<std::pair<int*, int>, 16> sums = {{{&scenes, t.scenes},
                                                       {&image_wins, t.image_wins},
