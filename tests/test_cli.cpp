@@ -1,6 +1,7 @@
 // The nlos program as a user meets it: help, info, a small reconstruction, and every kind of
 // bad input giving one line on stderr, exit status 2 and no output files.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -520,18 +521,27 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
                   ssim, psnr, shift, fwhm, fwhm_error, transient_ssim);
     return std::string(b);
   };
-  const std::string won = "{\"name\": \"letter\", \"scene\": \"letter:L,depth=0.6\", \"photons\": 2e5, \"background_per_bin\": 0.01, "
-                          "\"irf\": \"gauss:500\", \"LCT\": " + method(0.20, 12, 9, 4, 3, 0.6) +
-                          ", \"SBL-LCT\": " + method(0.26, 13, 3, 8, 2, 0.9) + ", \"RL-LCT\": " + method(0.25, 12.8, 4, 12, 6, 0.8) +
-                          ", \"TK-LCT\": " + method(0.22, 12.5, 5, 20, 14, 0.7) +
-                          ", \"ideal-LCT\": {\"ssim\": 0.32, \"psnr_db\": 14}, \"gated-LCT\": {\"ssim\": 0.2, \"psnr_db\": 12}, "
-                          "\"truth_mean_fwhm_bins\": 6, \"sbl_cpu_seconds_per_pixel\": 0.007}";
-  const std::string bound = "{\"name\": \"near 6\", \"scene\": \"letter:6,depth=0.3\", \"photons\": 2e5, \"background_per_bin\": 0.01, "
-                            "\"irf\": \"measured\", \"LCT\": " + method(0.30, 16.5, 3, 8, 3, 0.88) +
-                            ", \"SBL-LCT\": " + method(0.29, 16.4, 2.0, 8, 3.3, 0.9) + ", \"RL-LCT\": " + method(0.28, 16, 1.8, 2.3, 2.4, 0.88) +
-                            ", \"TK-LCT\": " + method(0.27, 15.9, 2.5, 2.1, 2.6, 0.83) +
-                            ", \"ideal-LCT\": {\"ssim\": 0.29, \"psnr_db\": 16.3}, \"gated-LCT\": {\"ssim\": 0.28, \"psnr_db\": 16.2}, "
-                            "\"truth_mean_fwhm_bins\": 4.7, \"sbl_cpu_seconds_per_pixel\": 0.001}";
+  // One scene of a scenes.json: its spec, IRF, the four methods' figures, ideal-LCT, gated-LCT, the truth's FWHM.
+  auto scene = [](const std::string& spec, const std::string& irf, const std::array<std::string, 4>& methods, double ideal_ssim,
+                  double ideal_psnr, double gated_ssim, double gated_psnr, double truth_fwhm) {
+    std::string j = "{\"name\": \"" + spec + "\", \"scene\": \"" + spec + "\", \"photons\": 2e5, \"background_per_bin\": 0.01, \"irf\": \"" + irf + "\"";
+    const char* names[] = {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT"};
+    for (int k = 0; k < 4; ++k) j += ", \"" + std::string(names[k]) + "\": " + methods[k];
+    char tail[256];
+    std::snprintf(tail, sizeof tail,
+                  ", \"ideal-LCT\": {\"ssim\": %g, \"psnr_db\": %g}, \"gated-LCT\": {\"ssim\": %g, \"psnr_db\": %g}, "
+                  "\"truth_mean_fwhm_bins\": %g, \"sbl_cpu_seconds_per_pixel\": 0.005}",
+                  ideal_ssim, ideal_psnr, gated_ssim, gated_psnr, truth_fwhm);
+    return j + tail;
+  };
+  const std::string won = scene("letter:L,depth=0.6", "gauss:500",
+                                {method(0.20, 12, 9, 4, 3, 0.6), method(0.26, 13, 3, 8, 2, 0.9), method(0.25, 12.8, 4, 12, 6, 0.8),
+                                 method(0.22, 12.5, 5, 20, 14, 0.7)},
+                                0.32, 14, 0.2, 12, 6);
+  const std::string bound = scene("letter:6,depth=0.3", "measured",
+                                  {method(0.30, 16.5, 3, 8, 3, 0.88), method(0.29, 16.4, 2.0, 8, 3.3, 0.9),
+                                   method(0.28, 16, 1.8, 2.3, 2.4, 0.88), method(0.27, 15.9, 2.5, 2.1, 2.6, 0.83)},
+                                  0.29, 16.3, 0.28, 16.2, 4.7);
   fs::create_directories(dir + "/setA");
   fs::create_directories(dir + "/setB");
   std::ofstream(dir + "/setA/scenes.json") << "[" << won << ", " << bound << "]\n";
