@@ -613,6 +613,20 @@ TEST(Cli, EvaluateScenesSimulatesTheCaptureAScenesLineAsks) {
   const int deconvolved = std::stoi(json.substr(k + 27));
   EXPECT_GT(deconvolved, 0);
   EXPECT_LE(deconvolved, 16 * 16) << "the 16 x 16 grid, not the default 32 x 32";
+  // --seed-offset draws the same scenes again with every seed moved: another capture.
+  const auto again = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/again", "--seed-offset", "2"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  std::ifstream js2(dir + "/again/scenes.json");
+  const std::string json2((std::istreambuf_iterator<char>(js2)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"seed\": 3,"), std::string::npos) << json;
+  EXPECT_NE(json2.find("\"seed\": 5,"), std::string::npos) << json2;
+  const std::size_t lct = json.find("\"LCT\": {"), lct2 = json2.find("\"LCT\": {");
+  ASSERT_NE(lct2, std::string::npos);
+  EXPECT_NE(json.substr(lct, 60), json2.substr(lct2, 60)) << "another Poisson draw scores otherwise";
+  const auto refused = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/bad", "--seed-offset", "-1"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--seed-offset"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
 }
 
 TEST(Cli, EvaluateScenesRejectsABadScenesFile) {

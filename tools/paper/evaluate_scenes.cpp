@@ -8,7 +8,7 @@
 // restorations: ideal-LCT (LCT of the noise-free transients before the IRF) above, and
 // gated-LCT (the capture gated and background-subtracted, their common input) beside them.
 //
-//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--check] [the --sbl-* flags of nlos deconv]
+//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--seed-offset N] [--check] [the --sbl-* flags of nlos deconv]
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (truth, LCT, SBL-LCT and RL-LCT front
 // views; default DIR: out/scenes).
@@ -259,6 +259,7 @@ int main(int argc, char** argv) {
         {"scenes", "FILE", "scene file, one scene per line (default assets/scenes/evaluation_scenes.txt)"},
         {"out", "DIR", "output folder (default out/scenes)"},
         {"first", "N", "only the first N scenes"},
+        {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
@@ -275,6 +276,8 @@ int main(int argc, char** argv) {
     }
     cli::apply_sbl_flags(a, sbl);
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
+    if (auto offset = a.integer_between("seed-offset", 0, 1000000))
+      for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
     if (a.flag("check")) {
       std::printf("%s: %zu scene%s, every line valid\n", scenes_path.c_str(), cases.size(), cases.size() == 1 ? "" : "s");
       return 0;
