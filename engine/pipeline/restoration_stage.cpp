@@ -59,8 +59,8 @@ PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const Deconvolu
     msg << deconv_method_name(o.settings.method) << ": IRF " << spec << " -> " << irf.length() << " bins of "
         << cube.bin_width_s * 1e12 << " ps, FWHM " << irf.fwhm_bins << " bins";
     progress(msg.str());
-    const double coarser_s = suggested_bin_width_s(irf, cube.bin_width_s);
-    if (o.settings.method == DeconvMethod::Sbl && coarser_s > cube.bin_width_s) {
+    const double coarser_s = o.settings.method == DeconvMethod::Sbl ? suggested_bin_width_s(irf, cube.bin_width_s) : cube.bin_width_s;
+    if (coarser_s > cube.bin_width_s) {
       std::ostringstream hint;
       hint.precision(3);
       hint << "sbl: hint: the IRF spans " << irf.fwhm_bins << " bins at half maximum; at " << coarser_s * 1e12
