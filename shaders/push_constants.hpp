@@ -65,7 +65,9 @@ struct RestorationPush {
   // rendered with, 0 = none (SblSettings::restoring_beam_bins, as applied).
   // 128 bytes: every device's push-constant minimum.
   float residual_sigma, beam_sigma;
-  std::uint32_t coupling_range;  // sbl_update: bins on each side that share prior variance (SblSettings::coupling_range)
+  // sbl_update: the bins earlier | the bins later << 16 that share a bin's prior variance
+  // (SblSettings::coupling_range, coupling_later()).
+  std::uint32_t coupling_range;
   // SBL's NoiseModel::Poisson: the floor of a bin's variance as a fraction of the window's
   // (SblSettings::bin_variance_floor); 0 = one variance for the window.
   float bin_variance_floor;

@@ -81,14 +81,16 @@ void main() {
     sync();
     float gmax = 0.0;
     const float beta = pc.coupling;
-    const int R = int(pc.coupling_range), n = int(T);
+    // The bins earlier and later than a bin that share its variance (SblSettings::coupling_range,
+    // coupling_later()), packed as earlier | later << 16.
+    const int earlier = int(pc.coupling_range & 0xffffu), later = int(pc.coupling_range >> 16), n = int(T);
     for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
       float side = 0.0;
-      for (int d = 1; d <= R; ++d) {
-        if (int(i) - d >= 0) side += MU_PREV(i - uint(d));
-        if (int(i) + d < n) side += MU_PREV(i + uint(d));
+      for (int d = 1; d <= max(earlier, later); ++d) {
+        if (d <= earlier && int(i) - d >= 0) side += MU_PREV(i - uint(d));
+        if (d <= later && int(i) + d < n) side += MU_PREV(i + uint(d));
       }
-      const float g = (MU_PREV(i) + beta * side) / (1.0 + 2.0 * float(R) * beta);
+      const float g = (MU_PREV(i) + beta * side) / (1.0 + float(earlier + later) * beta);
       GAMMA(i) = g;
       gmax = max(gmax, g);
     }

@@ -16,6 +16,7 @@ set(NLOS_TESTS
   test_irf_model
   test_deconv
   test_decay_atoms
+  test_sbl_coupling
   test_poisson_noise
   test_simulator
   test_metrics

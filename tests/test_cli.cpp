@@ -170,6 +170,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_NE(report.find(key), std::string::npos) << key;
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"coupling_range\": 2"), std::string::npos) << "the default coupling range is reported";
+  EXPECT_NE(report.find("\"coupling_range_later\": 2"), std::string::npos) << "as many bins later as earlier";
   EXPECT_NE(report.find("\"noise\": \"poisson\""), std::string::npos) << "per-bin noise by default";
   EXPECT_NE(report.find("\"bin_variance_floor\": 0.03"), std::string::npos) << report;
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
@@ -201,7 +202,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_EQ(std::count(bad_floor.err.begin(), bad_floor.err.end(), '\n'), 1) << bad_floor.err;
   }
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
-                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--sbl-coupling-range", "3",
+                               "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--sbl-coupling-range", "3,1",
                                "--sbl-noise", "fixed", "--sbl-model-error", "0.02",
                                "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
@@ -209,6 +210,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   const std::string report_alone((std::istreambuf_iterator<char>(rep_alone)), std::istreambuf_iterator<char>());
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
   EXPECT_NE(report_alone.find("\"coupling_range\": 3"), std::string::npos) << report_alone;
+  EXPECT_NE(report_alone.find("\"coupling_range_later\": 1"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"noise\": \"fixed\""), std::string::npos) << report_alone;
   EXPECT_EQ(report_alone.find("bin_variance_floor"), std::string::npos) << "one variance per window: no floor";
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
@@ -222,7 +224,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_NE(bad_prune.err.find("sbl-prune"), std::string::npos) << bad_prune.err;
     EXPECT_EQ(std::count(bad_prune.err.begin(), bad_prune.err.end(), '\n'), 1) << bad_prune.err;
   }
-  for (const char* range : {"0", "two"}) {
+  for (const char* range : {"0", "two", "2,0", "2,", ",1", "2,1,1", "2,x", "1025"}) {
     const auto bad_range = run_nlos({"deconv", capture, "--sbl-coupling-range", range, "--out", dir + "/dec_bad"});
     EXPECT_EQ(bad_range.exit_code, 2) << range;
     EXPECT_NE(bad_range.err.find("--sbl-coupling-range"), std::string::npos) << bad_range.err;

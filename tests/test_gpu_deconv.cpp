@@ -193,20 +193,27 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
 
 // The default shares each pixel's sparsity profile with its 4 grid neighbours and couples
 // each bin's prior with 2 bins on each side (the tests above); the paper's lone pixels with a
-// +-1 coupling, and a wider profile (12 neighbours) with a +-3 coupling, must match as well.
+// +-1 coupling, a wider profile (12 neighbours) with a +-3 coupling, and a prior reaching 3
+// bins earlier and 1 later (SblSettings::coupling_range_later) must match as well.
 TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
   sim_settings.scan.n = 10;
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:T,depth=0.6,size=0.5"), sim_settings);
-  for (auto [radius, range] : {std::pair{0, 1}, std::pair{2, 3}}) {
+  struct Case {
+    int radius, earlier, later;
+  };
+  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 3, 1}}) {
     RestorationSettings s;
     s.method = DeconvMethod::Sbl;
-    s.sbl.neighbourhood = radius;
-    s.sbl.coupling_range = range;
+    s.sbl.neighbourhood = c.radius;
+    s.sbl.coupling_range = c.earlier;
+    s.sbl.coupling_range_later = c.later;
     s.sbl.max_iterations = 40;
-    const RestorationResult cpu =
-        expect_sbl_matches_cpu(sim, s, "radius " + std::to_string(radius) + ", coupling range " + std::to_string(range));
+    const RestorationResult cpu = expect_sbl_matches_cpu(
+        sim, s,
+        "radius " + std::to_string(c.radius) + ", coupling " + std::to_string(c.earlier) + " bins earlier, " +
+            std::to_string(s.sbl.coupling_later()) + " later");
     EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
         << "the scene must give SBL work to do";
   }

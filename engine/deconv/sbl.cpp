@@ -107,8 +107,11 @@ SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& k
 SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
   if (!(bin_width_s > 0) || !std::isfinite(bin_width_s)) throw InputError("SBL settings: the bin width must be positive");
   const double per_reference_bin = kSblReferenceBinSeconds / bin_width_s;
-  if (s.coupling_range_in_16ps_bins)
+  if (s.coupling_range_in_16ps_bins) {
     s.coupling_range = std::max(1, static_cast<int>(std::lround(s.coupling_range * per_reference_bin)));
+    if (s.coupling_range_later >= 0)
+      s.coupling_range_later = std::max(1, static_cast<int>(std::lround(s.coupling_range_later * per_reference_bin)));
+  }
   if (s.restoring_beam_in_16ps_bins) s.restoring_beam_bins *= per_reference_bin;
   s.coupling_range_in_16ps_bins = s.restoring_beam_in_16ps_bins = false;
   return s;
@@ -122,6 +125,8 @@ bool parse_residual_switch(const std::string& text) {
 
 SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings)
     : model_(model), s_(settings) {
+  if (s_.coupling_range_later == 0 || s_.coupling_range_later < -1)
+    throw InputError("SBL coupling: a prior shared with no bin later than it drifts later each iteration; give at least 1 bin later");
   if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
   beam_taps_ = residual_smoothing_taps(restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins()));
   if (s_.decay_atom_bins > 0) {
@@ -305,19 +310,20 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     std::vector<int> kept;
     const double beta = s_.coupling;
     if (beta > 0) {
-      // Bins within coupling_range of each other share prior variance, so a surface that
-      // returns light over a run of bins is kept as a run instead of being thinned into
-      // isolated spikes; bins that near the active set may rejoin it.
+      // A bin shares prior variance with the coupling_range bins earlier than it and the
+      // coupling_later() bins later, so a surface that returns light over a run of bins is
+      // kept as a run instead of being thinned into isolated spikes; bins that near the
+      // active set may rejoin it.
       // With decay atoms a spike shares with the spikes beside it, a decay with the decays.
       std::vector<double> fresh(n, 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
       gmax = 0;
-      const int range = s_.coupling_range;
+      const int earlier = s_.coupling_range, later = s_.coupling_later();
       for (int i = 0; i < n; ++i) {
         double side = 0;
-        for (int d = stride; d <= range * stride; d += stride)
-          side += (i - d >= 0 ? fresh[i - d] : 0) + (i + d < n ? fresh[i + d] : 0);
-        gamma_all[i] = (fresh[i] + beta * side) / (1 + 2 * range * beta);
+        for (int d = stride; d <= earlier * stride; d += stride) side += i - d >= 0 ? fresh[i - d] : 0;
+        for (int d = stride; d <= later * stride; d += stride) side += i + d < n ? fresh[i + d] : 0;
+        gamma_all[i] = (fresh[i] + beta * side) / (1 + (earlier + later) * beta);
         gmax = std::max(gmax, gamma_all[i]);
       }
       for (int i = 0; i < n; ++i) {

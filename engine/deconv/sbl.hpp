@@ -67,6 +67,15 @@ struct SblSettings {
   // focuses those into a bright spot where there is no object (README: the third hold-out's
   // 3 and 8). The default was chosen there and checked on every scene set (README).
   int coupling_range = 2;
+  // Bins later than a bin that share its prior variance, where they differ from the bins
+  // earlier (coupling_range); -1 keeps them equal. Fewer bins later than earlier (2 earlier,
+  // 1 later) let a return's prior reach further into the time after it than before it: the
+  // light of an extended or tilted surface keeps arriving after its nearest point's, never
+  // before, and a prior reaching as far ahead as behind gathers that tail into lumps of its
+  // own, the tallest often well after the onset (README: item 11 of Transient restoration).
+  // At least 1: a prior that reaches one way only drifts further each iteration.
+  int coupling_range_later = -1;
+  int coupling_later() const { return coupling_range_later >= 0 ? coupling_range_later : coupling_range; }
   // Each pixel's prior variances are learned together with the transients of the scan points
   // within this many grid steps, |dx| + |dy| <= r (restore_cube passes them as a
   // SharedProfile): one sparsity profile for the neighbourhood (at r = 1 the pixel and its 4

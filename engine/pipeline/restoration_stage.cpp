@@ -132,7 +132,8 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
       settings["variance_half_width_bins"] = variance_half_width(irf.fwhm_bins);
     }
     settings["coupling"] = s.sbl.coupling;
-    settings["coupling_range"] = s.sbl.coupling_range;
+    settings["coupling_range"] = s.sbl.coupling_range;  // bins earlier than a bin sharing its prior
+    settings["coupling_range_later"] = s.sbl.coupling_later();
     // Which bin counts were defaults given at 16 ps and rescaled to this capture's bin width.
     Json scaled = Json::array();
     if (o.settings.sbl.coupling_range_in_16ps_bins) scaled.push_back("coupling_range");

@@ -58,7 +58,7 @@ std::size_t finish_half_widths(const RestorationSettings& s, const PreparedIrf& 
 
 // Upper bounds of the loop iterations one thread runs in sbl_init (with `neighbours` shared-
 // profile transients), sbl_posterior, sbl_shared, sbl_update (its prior coupled over
-// `coupling_range` bins each side) and sbl_finish (its residual Gaussian and restoring beam
+// `coupling_range` bins on its longer side) and sbl_finish (its residual Gaussian and restoring beam
 // `half_widths` taps each side together) for a window of t bins,
 // band p and work groups of wg threads (every loop counted, as lavapipe's limiter counts them).
 // `variance_half_width` > 0: per-bin (Poisson) noise, whose averages and K^T W K sbl_init adds.
@@ -179,7 +179,9 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   grid_ny_ = cube.ny;
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   const std::size_t half_width = finish_half_widths(s, irf);
-  const std::size_t coupling_range = s.sbl.coupling > 0 ? static_cast<std::size_t>(s.sbl.coupling_range) : 0;
+  // sbl_update's coupling loop runs over the larger of the two sides.
+  const std::size_t coupling_range =
+      s.sbl.coupling > 0 ? static_cast<std::size_t>(std::max(s.sbl.coupling_range, s.sbl.coupling_later())) : 0;
   const bool per_bin_noise = s.sbl.noise == NoiseModel::Poisson;
   const std::size_t variance_half = per_bin_noise ? static_cast<std::size_t>(variance_half_width(irf.fwhm_bins)) : 0;
   if (is_lavapipe(ctx_.info()))
@@ -298,7 +300,8 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.tolerance = static_cast<float>(settings_.sbl.tolerance);
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
-      p.coupling_range = static_cast<std::uint32_t>(settings_.sbl.coupling_range);
+      const auto sixteen_bits = [](int bins) { return static_cast<std::uint32_t>(std::clamp(bins, 0, 0xffff)); };
+      p.coupling_range = sixteen_bits(settings_.sbl.coupling_range) | sixteen_bits(settings_.sbl.coupling_later()) << 16;
       p.bin_variance_floor =
           settings_.sbl.noise == NoiseModel::Poisson ? static_cast<float>(settings_.sbl.bin_variance_floor) : 0.0f;
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor());

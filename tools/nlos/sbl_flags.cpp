@@ -10,7 +10,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-noise", "poisson|fixed|learned", "SBL noise variance: per bin from the counts around it (default), one per window from the counts, or one learned with a floor"},
       {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance, nor below one photon in the bins it averages (default 0.03)"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
-      {"sbl-coupling-range", "R", "bins on each side that share a bin's SBL prior variance (default: the bins within 32 ps, 2 at 16 ps)"},
+      {"sbl-coupling-range", "R[,L]", "bins earlier (R) and later (L, default R) than a bin that share its SBL prior variance (default: the bins within 32 ps, 2 at 16 ps, on both sides; 2,1 lets a return's prior reach further after it than before it, for extended and tilted surfaces)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps; 0 = as it is, the paper's output with --sbl-residual off)"},
@@ -22,13 +22,33 @@ std::vector<FlagSpec> sbl_flag_specs() {
   };
 }
 
+std::pair<int, int> parse_coupling_range(const std::string& text) {
+  const auto bins = [&](const std::string& part) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(part, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || v < 1 || v > 1024)
+      throw InputError("--sbl-coupling-range expects R or R,L, whole numbers of bins from 1 to 1024, got '" + text + "'");
+    return v;
+  };
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) return {bins(text), -1};
+  return {bins(text.substr(0, comma)), bins(text.substr(comma + 1))};
+}
+
 void apply_sbl_flags(const Arguments& a, SblSettings& s) {
   if (auto u = a.text("sbl-update")) s.update = parse_sbl_update(*u);
   if (auto n = a.text("sbl-noise")) s.noise = parse_noise_model(*n);
   if (auto f = a.number_above("sbl-bin-variance-floor", 0)) s.bin_variance_floor = *f;
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.coupling = *c;
-  if (auto r = a.integer_at_least("sbl-coupling-range", 1)) {
-    s.coupling_range = *r;
+  if (auto r = a.text("sbl-coupling-range")) {
+    const auto [earlier, later] = parse_coupling_range(*r);
+    s.coupling_range = earlier;
+    s.coupling_range_later = later;
     s.coupling_range_in_16ps_bins = false;  // the user's bins, not rescaled
   }
   if (auto r = a.integer("sbl-neighbours")) {

@@ -2,6 +2,8 @@
 // evaluation, so that every program names, describes and checks them alike.
 #pragma once
 
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "arguments.hpp"
@@ -12,5 +14,7 @@ namespace nlos::cli {
 std::vector<FlagSpec> sbl_flag_specs();
 // Applies the --sbl-* flags given to `s`; throws InputError (one line) on a bad value.
 void apply_sbl_flags(const Arguments& a, SblSettings& s);
+// --sbl-coupling-range's value "R" or "R,L" as (bins earlier, bins later; -1: as many as earlier).
+std::pair<int, int> parse_coupling_range(const std::string& text);
 
 }  // namespace nlos::cli

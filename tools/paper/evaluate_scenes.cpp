@@ -390,7 +390,7 @@ int main(int argc, char** argv) {
     {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08 (retroreflective captures: t^2, snr 0.8). "
-        << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << " over +-" << sbl.coupling_range << " bins" << (sbl.coupling_range_in_16ps_bins ? " of 16 ps (rescaled to each capture's bins)" : "")
+        << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << (sbl.coupling_later() == sbl.coupling_range ? " over +-" + std::to_string(sbl.coupling_range) : " over " + std::to_string(sbl.coupling_range) + " bins earlier and " + std::to_string(sbl.coupling_later()) + " later") << " bins" << (sbl.coupling_range_in_16ps_bins ? " of 16 ps (rescaled to each capture's bins)" : "")
         << ", neighbourhood " << sbl.neighbourhood << ", prune " << sbl.prune_threshold << ", model error " << sbl.model_error << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << (sbl.restoring_beam_in_16ps_bins ? " bins of 16 ps" : " bins") << ", decay atoms " << (sbl.decay_atom_bins > 0 ? std::to_string(sbl.decay_atom_bins) + " bins" : std::string("off")) << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();
     }
