@@ -73,7 +73,9 @@ struct SblSettings {
   // light of an extended or tilted surface keeps arriving after its nearest point's, never
   // before, and a prior reaching as far ahead as behind gathers that tail into lumps of its
   // own, the tallest often well after the onset (README: item 11 of Transient restoration).
-  // At least 1: a prior that reaches one way only drifts further each iteration.
+  // At least 1: a prior that reaches one way only drifts further each iteration. Even 2,1
+  // settles slowly (most pixels of a broad-IRF scene at the iteration cap), so it is an
+  // option, not the default.
   int coupling_range_later = -1;
   int coupling_later() const { return coupling_range_later >= 0 ? coupling_range_later : coupling_range; }
   // Each pixel's prior variances are learned together with the transients of the scan points
