@@ -61,7 +61,8 @@ struct SblSettings {
   // pattern-coupled prior for returns that span runs of bins; 0 gives independent bins, the
   // paper's model. The default was chosen on simulated letters (see README).
   double coupling = 8.0;
-  // How many bins on each side share a bin's prior variance (each with weight `coupling`).
+  // How many bins earlier than a bin share its prior variance (each with weight `coupling`),
+  // and as many later unless coupling_range_later says otherwise.
   // Over +-1 the sparse prior still gathers a long, weak run (a far or tilted surface) into a
   // few spikes a few IRF widths apart, at the same bins in neighbouring pixels, and LCT
   // focuses those into a bright spot where there is no object (README: the third hold-out's
