@@ -104,8 +104,18 @@ SblPosterior sbl_posterior(const Eigen::MatrixXd& gram, const Eigen::VectorXd& k
   return p;
 }
 
+namespace {
+// Both backends' restorations pass their settings through sbl_settings_for_bin_width, and the
+// CPU's deconvolver is also built alone (tests, benchmarks): both check here.
+void check_coupling_sides(const SblSettings& s) {
+  if (s.coupling_range_later == 0 || s.coupling_range_later < -1)
+    throw InputError("SBL coupling: a prior shared with no bin later than it drifts later each iteration; give at least 1 bin later");
+}
+}  // namespace
+
 SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
   if (!(bin_width_s > 0) || !std::isfinite(bin_width_s)) throw InputError("SBL settings: the bin width must be positive");
+  check_coupling_sides(s);
   const double per_reference_bin = kSblReferenceBinSeconds / bin_width_s;
   if (s.coupling_range_in_16ps_bins) {
     s.coupling_range = std::max(1, static_cast<int>(std::lround(s.coupling_range * per_reference_bin)));
@@ -125,8 +135,7 @@ bool parse_residual_switch(const std::string& text) {
 
 SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings& settings)
     : model_(model), s_(settings) {
-  if (s_.coupling_range_later == 0 || s_.coupling_range_later < -1)
-    throw InputError("SBL coupling: a prior shared with no bin later than it drifts later each iteration; give at least 1 bin later");
+  check_coupling_sides(s_);
   if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
   beam_taps_ = residual_smoothing_taps(restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins()));
   if (s_.decay_atom_bins > 0) {
