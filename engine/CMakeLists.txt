@@ -6,6 +6,7 @@ add_library(nlos_engine STATIC
   deconv/convolution_model.cpp
   deconv/irf_model.cpp
   deconv/photon_noise.cpp
+  deconv/prior_coupling.cpp
   deconv/restoration.cpp
   deconv/temporal_gating.cpp
   deconv/banded_posterior.cpp

@@ -66,7 +66,8 @@ struct RestorationPush {
   // 128 bytes: every device's push-constant minimum.
   float residual_sigma, beam_sigma;
   // sbl_update: the bins earlier | the bins later << 16 that share a bin's prior variance
-  // (SblSettings::coupling_range, coupling_later()).
+  // (SblSettings::coupling_range, coupling_later(), 15 bits each), | 1 << 31 where they
+  // average precisions (SblSettings::coupling_average).
   std::uint32_t coupling_range;
   // SBL's NoiseModel::Poisson: the floor of a bin's variance as a fraction of the window's
   // (SblSettings::bin_variance_floor); 0 = one variance for the window.

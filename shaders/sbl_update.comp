@@ -82,15 +82,45 @@ void main() {
     float gmax = 0.0;
     const float beta = pc.coupling;
     // The bins earlier and later than a bin that share its variance (SblSettings::coupling_range,
-    // coupling_later()), packed as earlier | later << 16.
-    const int earlier = int(pc.coupling_range & 0xffffu), later = int(pc.coupling_range >> 16), n = int(T);
-    for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
-      float side = 0.0;
-      for (int d = 1; d <= max(earlier, later); ++d) {
-        if (d <= earlier && int(i) - d >= 0) side += MU_PREV(i - uint(d));
-        if (d <= later && int(i) + d < n) side += MU_PREV(i + uint(d));
+    // coupling_later()), packed as earlier | later << 16, and whether they average precisions
+    // (bit 31, SblSettings::coupling_average; prior_coupling.cpp is the CPU twin).
+    const int earlier = int(pc.coupling_range & 0x7fffu), later = int((pc.coupling_range >> 16) & 0x7fffu), n = int(T);
+    const bool precisions = (pc.coupling_range >> 31) != 0u;
+    const float norm = 1.0 + float(earlier + later) * beta;
+    if (precisions) {
+      // alpha = 1 / (C^T fresh) into WORK (free once fresh is in MU_PREV), -1 where no fresh
+      // variance reaches: C^T swaps the sides.
+      for (uint j = tid; j < T; j += gl_WorkGroupSize.x) {
+        float side = 0.0;
+        for (int d = 1; d <= max(earlier, later); ++d) {
+          if (d <= later && int(j) - d >= 0) side += MU_PREV(j - uint(d));
+          if (d <= earlier && int(j) + d < n) side += MU_PREV(j + uint(d));
+        }
+        const float w = (MU_PREV(j) + beta * side) / norm;
+        WORK(j) = w > 0.0 ? 1.0 / w : -1.0;
       }
-      const float g = (MU_PREV(i) + beta * side) / (1.0 + float(earlier + later) * beta);
+      sync();
+    }
+    for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+      float g;
+      if (precisions) {
+        // gamma = 1 / (C alpha), 0 where any bin it shares with has no support.
+        bool unsupported = WORK(i) < 0.0;
+        float side = 0.0;
+        for (int d = 1; d <= max(earlier, later); ++d) {
+          if (d <= earlier && int(i) - d >= 0) { side += WORK(i - uint(d)); unsupported = unsupported || WORK(i - uint(d)) < 0.0; }
+          if (d <= later && int(i) + d < n) { side += WORK(i + uint(d)); unsupported = unsupported || WORK(i + uint(d)) < 0.0; }
+        }
+        const float mean_precision = (WORK(i) + beta * side) / norm;
+        g = unsupported || !(mean_precision > 0.0) || isinf(mean_precision) ? 0.0 : 1.0 / mean_precision;
+      } else {
+        float side = 0.0;
+        for (int d = 1; d <= max(earlier, later); ++d) {
+          if (d <= earlier && int(i) - d >= 0) side += MU_PREV(i - uint(d));
+          if (d <= later && int(i) + d < n) side += MU_PREV(i + uint(d));
+        }
+        g = (MU_PREV(i) + beta * side) / norm;
+      }
       GAMMA(i) = g;
       gmax = max(gmax, g);
     }

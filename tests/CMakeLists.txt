@@ -17,6 +17,7 @@ set(NLOS_TESTS
   test_deconv
   test_decay_atoms
   test_sbl_coupling
+  test_prior_coupling
   test_poisson_noise
   test_simulator
   test_metrics

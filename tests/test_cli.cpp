@@ -171,6 +171,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report.find("\"neighbourhood\": 1"), std::string::npos) << "the default shared profile is reported";
   EXPECT_NE(report.find("\"coupling_range\": 2"), std::string::npos) << "the default coupling range is reported";
   EXPECT_NE(report.find("\"coupling_range_later\": 2"), std::string::npos) << "as many bins later as earlier";
+  EXPECT_NE(report.find("\"coupling_average\": \"variances\""), std::string::npos) << report;
   EXPECT_NE(report.find("\"noise\": \"poisson\""), std::string::npos) << "per-bin noise by default";
   EXPECT_NE(report.find("\"bin_variance_floor\": 0.03"), std::string::npos) << report;
   EXPECT_NE(report.find("\"keep_residual\": true"), std::string::npos) << "the residual is added back by default";
@@ -203,7 +204,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   }
   const auto alone = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
                                "--sbl-residual", "off", "--sbl-prune", "1e-6", "--sbl-beam", "0", "--sbl-coupling-range", "3,1",
-                               "--sbl-noise", "fixed", "--sbl-model-error", "0.02",
+                               "--sbl-coupling-average", "precisions", "--sbl-noise", "fixed", "--sbl-model-error", "0.02",
                                "--out", dir + "/dec_alone", "--quiet"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   std::ifstream rep_alone(dir + "/dec_alone/report.json");
@@ -211,6 +212,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report_alone.find("\"neighbourhood\": 0"), std::string::npos);
   EXPECT_NE(report_alone.find("\"coupling_range\": 3"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"coupling_range_later\": 1"), std::string::npos) << report_alone;
+  EXPECT_NE(report_alone.find("\"coupling_average\": \"precisions\""), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"noise\": \"fixed\""), std::string::npos) << report_alone;
   EXPECT_EQ(report_alone.find("bin_variance_floor"), std::string::npos) << "one variance per window: no floor";
   EXPECT_NE(report_alone.find("\"keep_residual\": false"), std::string::npos);
@@ -230,6 +232,11 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
     EXPECT_NE(bad_range.err.find("--sbl-coupling-range"), std::string::npos) << bad_range.err;
     EXPECT_EQ(std::count(bad_range.err.begin(), bad_range.err.end(), '\n'), 1) << bad_range.err;
   }
+  const auto bad_average = run_nlos({"deconv", capture, "--sbl-coupling-average", "medians", "--out", dir + "/dec_bad"});
+  EXPECT_EQ(bad_average.exit_code, 2);
+  EXPECT_NE(bad_average.err.find("unknown --sbl-coupling-average 'medians' (expected variances or precisions)"), std::string::npos)
+      << bad_average.err;
+  EXPECT_EQ(std::count(bad_average.err.begin(), bad_average.err.end(), '\n'), 1) << bad_average.err;
   const auto bad_residual = run_nlos({"deconv", capture, "--sbl-residual", "maybe", "--out", dir + "/dec_bad"});
   EXPECT_EQ(bad_residual.exit_code, 2);
   EXPECT_NE(bad_residual.err.find("--sbl-residual expects on or off"), std::string::npos) << bad_residual.err;

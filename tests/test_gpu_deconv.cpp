@@ -219,6 +219,35 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   }
 }
 
+// The coupled bins averaging their precisions (SblSettings::coupling_average, the harmonic
+// mean of prior_coupling.hpp): behind a broad IRF, where the prior keeps long runs, and behind
+// the measured one with the shared profile and a prior reaching 2 bins earlier and 1 later,
+// the device's SBL must match the CPU pixel by pixel as the default does.
+TEST_F(GpuRestore, SblAveragingPrecisionsMatchesTheCpu) {
+  SimulationSettings measured = paper_letter_settings();
+  measured.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+  measured.scan.n = 10;
+  struct Case {
+    const char* label;
+    SimulatedCapture sim;
+    int later;
+  };
+  const Case cases[] = {
+      {"gauss:300, +-2", letter_capture("gauss:300", 10, 3), -1},
+      {"measured IRF, 2 earlier and 1 later", simulate_capture(parse_scene("letter:T,depth=0.6,size=0.5"), measured), 1},
+  };
+  for (const Case& c : cases) {
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.coupling_average = CouplingAverage::Precisions;
+    s.sbl.coupling_range_later = c.later;
+    s.sbl.max_iterations = 40;
+    const RestorationResult cpu = expect_sbl_matches_cpu(c.sim, s, c.label);
+    EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
+        << "the scene must give SBL work to do";
+  }
+}
+
 // The residual SBL adds back (deconv/residual_smoothing.hpp), on a photon-starved letter
 // behind the measured IRF where it holds most of the window's light: on and off, both
 // backends agree pixel by pixel and over the whole cube (relative L2 within

@@ -320,21 +320,13 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     const double beta = s_.coupling;
     if (beta > 0) {
       // A bin shares prior variance with the coupling_range bins earlier than it and the
-      // coupling_later() bins later, so a surface that returns light over a run of bins is
-      // kept as a run instead of being thinned into isolated spikes; bins that near the
-      // active set may rejoin it.
-      // With decay atoms a spike shares with the spikes beside it, a decay with the decays.
-      std::vector<double> fresh(n, 0.0);
+      // coupling_later() bins later (prior_coupling.hpp); with decay atoms a spike shares
+      // with the spikes beside it, a decay with the decays.
+      std::vector<double> fresh(n, 0.0), work(n);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
-      gmax = 0;
-      const int earlier = s_.coupling_range, later = s_.coupling_later();
-      for (int i = 0; i < n; ++i) {
-        double side = 0;
-        for (int d = stride; d <= earlier * stride; d += stride) side += i - d >= 0 ? fresh[i - d] : 0;
-        for (int d = stride; d <= later * stride; d += stride) side += i + d < n ? fresh[i + d] : 0;
-        gamma_all[i] = (fresh[i] + beta * side) / (1 + (earlier + later) * beta);
-        gmax = std::max(gmax, gamma_all[i]);
-      }
+      couple_prior(fresh.data(), n, CouplingShape{beta, s_.coupling_range, s_.coupling_later(), stride},
+                   s_.coupling_average, work.data(), gamma_all.data());
+      gmax = *std::max_element(gamma_all.begin(), gamma_all.end());
       for (int i = 0; i < n; ++i) {
         if (gamma_all[i] >= s_.prune_threshold * gmax && gamma_all[i] > 0) kept.push_back(i);
         else gamma_all[i] = 0;

@@ -23,6 +23,7 @@
 
 #include "deconv/convolution_model.hpp"
 #include "deconv/decay_dictionary.hpp"
+#include "deconv/prior_coupling.hpp"
 
 namespace nlos {
 
@@ -79,6 +80,9 @@ struct SblSettings {
   // option, not the default.
   int coupling_range_later = -1;
   int coupling_later() const { return coupling_range_later >= 0 ? coupling_range_later : coupling_range; }
+  // What the coupled bins average (prior_coupling.hpp): their prior variances, or their
+  // precisions (a harmonic mean of the variances, the pattern-coupled prior's EM update).
+  CouplingAverage coupling_average = CouplingAverage::Variances;
   // Each pixel's prior variances are learned together with the transients of the scan points
   // within this many grid steps, |dx| + |dy| <= r (restore_cube passes them as a
   // SharedProfile): one sparsity profile for the neighbourhood (at r = 1 the pixel and its 4

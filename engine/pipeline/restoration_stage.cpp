@@ -134,6 +134,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["coupling"] = s.sbl.coupling;
     settings["coupling_range"] = s.sbl.coupling_range;  // bins earlier than a bin sharing its prior
     settings["coupling_range_later"] = s.sbl.coupling_later();
+    settings["coupling_average"] = coupling_average_name(s.sbl.coupling_average);
     // Which bin counts were defaults given at 16 ps and rescaled to this capture's bin width.
     Json scaled = Json::array();
     if (o.settings.sbl.coupling_range_in_16ps_bins) scaled.push_back("coupling_range");

@@ -179,9 +179,13 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   grid_ny_ = cube.ny;
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   const std::size_t half_width = finish_half_widths(s, irf);
-  // sbl_update's coupling loop runs over the larger of the two sides.
+  // sbl_update's coupling loop runs over the larger of the two sides, twice when it averages
+  // precisions (C^T, then C).
+  const std::size_t coupling_passes = s.sbl.coupling_average == CouplingAverage::Precisions ? 2 : 1;
   const std::size_t coupling_range =
-      s.sbl.coupling > 0 ? static_cast<std::size_t>(std::max(s.sbl.coupling_range, s.sbl.coupling_later())) : 0;
+      s.sbl.coupling > 0
+          ? coupling_passes * static_cast<std::size_t>(std::max(s.sbl.coupling_range, s.sbl.coupling_later()))
+          : 0;
   const bool per_bin_noise = s.sbl.noise == NoiseModel::Poisson;
   const std::size_t variance_half = per_bin_noise ? static_cast<std::size_t>(variance_half_width(irf.fwhm_bins)) : 0;
   if (is_lavapipe(ctx_.info()))
@@ -300,8 +304,9 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.tolerance = static_cast<float>(settings_.sbl.tolerance);
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
-      const auto sixteen_bits = [](int bins) { return static_cast<std::uint32_t>(std::clamp(bins, 0, 0xffff)); };
-      p.coupling_range = sixteen_bits(settings_.sbl.coupling_range) | sixteen_bits(settings_.sbl.coupling_later()) << 16;
+      const auto fifteen_bits = [](int bins) { return static_cast<std::uint32_t>(std::clamp(bins, 0, 0x7fff)); };
+      p.coupling_range = fifteen_bits(settings_.sbl.coupling_range) | fifteen_bits(settings_.sbl.coupling_later()) << 16 |
+                         (settings_.sbl.coupling_average == CouplingAverage::Precisions ? 1u << 31 : 0u);
       p.bin_variance_floor =
           settings_.sbl.noise == NoiseModel::Poisson ? static_cast<float>(settings_.sbl.bin_variance_floor) : 0.0f;
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor());

@@ -10,6 +10,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-noise", "poisson|fixed|learned", "SBL noise variance: per bin from the counts around it (default), one per window from the counts, or one learned with a floor"},
       {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance, nor below one photon in the bins it averages (default 0.03)"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
+      {"sbl-coupling-average", "variances|precisions", "what the coupled bins of the SBL prior average (default variances; precisions, their harmonic mean, keeps returns narrower and the onset of a tilted surface the tallest part of its run)"},
       {"sbl-coupling-range", "R[,L]", "bins earlier (R) and later (L, default R) than a bin that share its SBL prior variance (default: the bins within 32 ps, 2 at 16 ps, on both sides; 2,1 lets a return's prior reach further after it than before it, for extended and tilted surfaces)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
@@ -45,6 +46,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
   if (auto n = a.text("sbl-noise")) s.noise = parse_noise_model(*n);
   if (auto f = a.number_above("sbl-bin-variance-floor", 0)) s.bin_variance_floor = *f;
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.coupling = *c;
+  if (auto v = a.text("sbl-coupling-average")) s.coupling_average = parse_coupling_average(*v);
   if (auto r = a.text("sbl-coupling-range")) {
     const auto [earlier, later] = parse_coupling_range(*r);
     s.coupling_range = earlier;
