@@ -3,7 +3,7 @@
 // SBL iteration, second half: the band of Z = B^-1 from the Cholesky factor (Takahashi's
 // recursion, column by column from the last), Sigma_ii = gamma_i Z_ii, the hyperparameter
 // update (majorise-minimise, MacKay or EM), the learned noise if asked for, the coupled prior
-// and relative pruning into the next active set.
+// (prior_coupling.hpp) and relative pruning into the next active set.
 #include "sbl_common.glsl"
 
 // While the band fits (band_fits_shared), the factor is copied into shared memory and Z's
@@ -72,8 +72,9 @@ void main() {
     }
   }
   sync();
-  // Coupled prior (neighbours share variance; bins next to the active set may rejoin), or
-  // independent bins; then pruning relative to the largest.
+  // Coupled prior (neighbours share variance: averaged, where bins next to the active set may
+  // rejoin it, or their precisions averaged, where they may not), or independent bins; then
+  // pruning relative to the largest.
   if (pc.coupling > 0.0) {
     for (uint i = tid; i < T; i += gl_WorkGroupSize.x) MU_PREV(i) = 0.0;  // "fresh" gamma on all bins
     sync();

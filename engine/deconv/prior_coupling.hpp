@@ -11,7 +11,7 @@
 //   precision is its neighbourhood's mean precision; Jensen's bound on the log of that mean
 //   gives the two steps. A bin keeps a variance only where every bin it shares with has one,
 //   so runs keep their extent without spreading past it: narrower returns, and on tilted
-//   surfaces the onset stays the tallest part of the run (README: item 13 of Transient
+//   surfaces the onset stays the tallest part of the run (README: item 12 of Transient
 //   restoration). No infinity is formed: a bin with no support is marked instead.
 #pragma once
 
