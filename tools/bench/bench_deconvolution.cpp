@@ -4,9 +4,10 @@
 // measured data_s_u capture with the measured IRF. SBL runs five times: with its defaults,
 // with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
-// noise variance per window instead of one per bin (what the per-bin K^T W K costs), and with
+// noise variance per window instead of one per bin (what the per-bin K^T W K costs), with
 // 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
-// recommends).
+// recommends), and with the coupled bins averaging their precisions (what
+// --sbl-coupling-average precisions costs, and how far its cube lies from the default's).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -29,7 +30,7 @@ constexpr double kPaperSblSecondsPerPixel = 0.016231;
 
 void bench_capture(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
   std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
-  std::printf("%-10s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
+  std::printf("%-14s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
   // SBL with its default shared profile, then each pixel alone (the paper's model and the
   // baseline of the shared profile's cost), then the classical baselines.
   struct Row {
@@ -39,11 +40,14 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     double prune_threshold;
     NoiseModel noise;
     double decay_atom_bins = 0;
+    CouplingAverage coupling_average = CouplingAverage::Variances;
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
+  double precisions_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
+  double precisions_change = 0;  // and of the cube coupled on precisions
   const SblSettings defaults;
   const int default_neighbourhood = defaults.neighbourhood;
   const double prune = defaults.prune_threshold;
@@ -53,6 +57,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                          Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6, noise},
                          Row{"sbl-fixed", DeconvMethod::Sbl, default_neighbourhood, prune, NoiseModel::Fixed},
                          Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins},
+                         Row{"sbl-precisions", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
+                             CouplingAverage::Precisions},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
                          Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
@@ -61,16 +67,20 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.prune_threshold = row.prune_threshold;
     s.sbl.noise = row.noise;
     s.sbl.decay_atom_bins = row.decay_atom_bins;
+    s.sbl.coupling_average = row.coupling_average;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
     for (const TemporalWindow& w : r.windows) window_bins += w.length;
-    std::printf("%-10s %8d %8d %10.3f %10.1f %14.6f", row.name, pixels, window_bins, r.seconds, r.mean_iterations,
+    std::printf("%-14s %8d %8d %10.3f %10.1f %14.6f", row.name, pixels, window_bins, r.seconds, r.mean_iterations,
                 r.seconds_per_pixel);
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
     if (row.method != DeconvMethod::Sbl) continue;
-    if (row.decay_atom_bins > 0) {
+    if (row.coupling_average != defaults.coupling_average) {
+      precisions_seconds = r.seconds;
+      precisions_change = relative_l2(r.cube.counts, default_cube);
+    } else if (row.decay_atom_bins > 0) {
       decay_seconds = r.seconds;
     } else if (row.noise != noise) {
       fixed_noise_seconds = r.seconds;
@@ -91,6 +101,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   std::printf("noise %s / fixed (one variance per window): %.2fx the wall time\n", noise_model_name(noise),
               shared_seconds / fixed_noise_seconds);
   std::printf("decay atoms (%g bins) / spikes alone: %.2fx the wall time\n", kDecayBins, decay_seconds / shared_seconds);
+  std::printf("coupling on precisions / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
+              precisions_seconds / shared_seconds, precisions_change);
 }
 
 }  // namespace
