@@ -193,8 +193,10 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
 
 // The default shares each pixel's sparsity profile with its 4 grid neighbours and couples
 // each bin's prior with 2 bins on each side (the tests above); the paper's lone pixels with a
-// +-1 coupling, a wider profile (12 neighbours) with a +-3 coupling, and a prior reaching 3
-// bins earlier and 1 later (SblSettings::coupling_range_later) must match as well.
+// +-1 coupling, a wider profile (12 neighbours) with a +-3 coupling, a prior reaching 3
+// bins earlier and 1 later (SblSettings::coupling_range_later), and one reaching 2 earlier
+// and 1 later whose coupled bins average their precisions (SblSettings::coupling_average)
+// must match as well.
 TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
@@ -202,50 +204,37 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:T,depth=0.6,size=0.5"), sim_settings);
   struct Case {
     int radius, earlier, later;
+    CouplingAverage average = CouplingAverage::Variances;
   };
-  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 3, 1}}) {
+  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 3, 1}, Case{1, 2, 1, CouplingAverage::Precisions}}) {
     RestorationSettings s;
     s.method = DeconvMethod::Sbl;
     s.sbl.neighbourhood = c.radius;
     s.sbl.coupling_range = c.earlier;
     s.sbl.coupling_range_later = c.later;
+    s.sbl.coupling_average = c.average;
     s.sbl.max_iterations = 40;
     const RestorationResult cpu = expect_sbl_matches_cpu(
         sim, s,
         "radius " + std::to_string(c.radius) + ", coupling " + std::to_string(c.earlier) + " bins earlier, " +
-            std::to_string(s.sbl.coupling_later()) + " later");
+            std::to_string(s.sbl.coupling_later()) + " later, averaging " + coupling_average_name(c.average));
     EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
         << "the scene must give SBL work to do";
   }
 }
 
 // The coupled bins averaging their precisions (SblSettings::coupling_average, the harmonic
-// mean of prior_coupling.hpp): behind a broad IRF, where the prior keeps long runs, and behind
-// the measured one with the shared profile and a prior reaching 2 bins earlier and 1 later,
-// the device's SBL must match the CPU pixel by pixel as the default does.
+// mean of prior_coupling.hpp) behind a broad IRF, where the prior keeps long runs: the
+// device's SBL must match the CPU pixel by pixel as the default does (with the measured IRF
+// and 2 bins earlier and 1 later: the test above).
 TEST_F(GpuRestore, SblAveragingPrecisionsMatchesTheCpu) {
-  SimulationSettings measured = paper_letter_settings();
-  measured.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
-  measured.scan.n = 10;
-  struct Case {
-    const char* label;
-    SimulatedCapture sim;
-    int later;
-  };
-  const Case cases[] = {
-      {"gauss:300, +-2", letter_capture("gauss:300", 10, 3), -1},
-      {"measured IRF, 2 earlier and 1 later", simulate_capture(parse_scene("letter:T,depth=0.6,size=0.5"), measured), 1},
-  };
-  for (const Case& c : cases) {
-    RestorationSettings s;
-    s.method = DeconvMethod::Sbl;
-    s.sbl.coupling_average = CouplingAverage::Precisions;
-    s.sbl.coupling_range_later = c.later;
-    s.sbl.max_iterations = 40;
-    const RestorationResult cpu = expect_sbl_matches_cpu(c.sim, s, c.label);
-    EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
-        << "the scene must give SBL work to do";
-  }
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.coupling_average = CouplingAverage::Precisions;
+  s.sbl.max_iterations = 40;
+  const RestorationResult cpu = expect_sbl_matches_cpu(letter_capture("gauss:300", 10, 3), s, "gauss:300, +-2");
+  EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
+      << "the scene must give SBL work to do";
 }
 
 // The residual SBL adds back (deconv/residual_smoothing.hpp), on a photon-starved letter
