@@ -2,7 +2,8 @@
 // variances, the default, and the harmonic one (precisions averaged, the pattern-coupled
 // prior's EM update) — against hand-computed values and a dense C, then what the harmonic
 // one is for: on a tilted surface behind a broad IRF the restored peaks lie nearer the
-// truth's, and unlike a prior reaching further later than earlier it settles.
+// truth's, and unlike a prior reaching further later than earlier most of its pixels settle
+// within the iteration cap.
 #include <Eigen/Dense>
 #include <cstdio>
 #include <random>

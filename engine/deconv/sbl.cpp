@@ -253,6 +253,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   Eigen::VectorXd mu, sdiag;
   std::vector<int> mu_bins;  // the columns mu refers to (the active set it was computed on)
   std::vector<double> mu_full(n, 0.0), mu_prev(n, 0.0);
+  std::vector<double> fresh(n), coupling_work(n);  // the coupled prior's (prior_coupling.hpp), reused each iteration
   for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
     const int m = static_cast<int>(active.size());
     Eigen::MatrixXd kt_a(m, 1 + shared);
@@ -322,10 +323,10 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
       // A bin shares prior variance with the coupling_range bins earlier than it and the
       // coupling_later() bins later (prior_coupling.hpp); with decay atoms a spike shares
       // with the spikes beside it, a decay with the decays.
-      std::vector<double> fresh(n, 0.0), work(n);
+      std::fill(fresh.begin(), fresh.end(), 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
       couple_prior(fresh.data(), n, CouplingShape{beta, s_.coupling_range, s_.coupling_later(), stride},
-                   s_.coupling_average, work.data(), gamma_all.data());
+                   s_.coupling_average, coupling_work.data(), gamma_all.data());
       gmax = *std::max_element(gamma_all.begin(), gamma_all.end());
       for (int i = 0; i < n; ++i) {
         if (gamma_all[i] >= s_.prune_threshold * gmax && gamma_all[i] > 0) kept.push_back(i);
