@@ -83,11 +83,28 @@ void main() {
     float gmax = 0.0;
     const float beta = pc.coupling;
     // The bins earlier and later than a bin that share its variance (SblSettings::coupling_range,
-    // coupling_later()), packed as earlier | later << 16, and whether they average precisions
-    // (bit 31, SblSettings::coupling_average; prior_coupling.cpp is the CPU twin).
+    // coupling_later()), packed as earlier | later << 16, and what they average
+    // (SblSettings::coupling_average; prior_coupling.cpp is the CPU twin): precisions (bit 31),
+    // or with bit 15 as well the two weighted by each bin's certainty.
     const int earlier = int(pc.coupling_range & 0x7fffu), later = int((pc.coupling_range >> 16) & 0x7fffu), n = int(T);
     const bool precisions = (pc.coupling_range >> 31) != 0u;
+    const bool by_certainty = precisions && ((pc.coupling_range >> 15) & 1u) != 0u;
     const float norm = 1.0 + float(earlier + later) * beta;
+    float most_certain = 0.0;
+    if (by_certainty) {
+      // Each bin's 1 - Sigma_ii / gamma_i into MU2, by bin (its mu^2 by active index was read
+      // above; sbl_posterior writes it afresh), 0 where pruned; Z and the old gamma still hold.
+      for (uint i = tid; i < T; i += gl_WorkGroupSize.x) MU2(i) = 0.0;
+      sync();
+      for (uint a = tid; a < m; a += gl_WorkGroupSize.x) {
+        const float z = in_shared ? zb_shared[a * (P + 1u)] : ZB_SCRATCH(a, 0u);
+        const float certainty = clamp(1.0 - z, 1e-12, 1.0);  // Sigma_ii / gamma_i = Z_ii
+        MU2(ACTIVE_BIN(a)) = certainty;
+        most_certain = max(most_certain, certainty);
+      }
+      most_certain = reduce_max(most_certain);
+      sync();
+    }
     if (precisions) {
       // alpha = 1 / (C^T fresh) into WORK (free once fresh is in MU_PREV), -1 where no fresh
       // variance reaches: C^T swaps the sides.
@@ -114,6 +131,15 @@ void main() {
         }
         const float mean_precision = (WORK(i) + beta * side) / norm;
         g = unsupported || !(mean_precision > 0.0) || isinf(mean_precision) ? 0.0 : 1.0 / mean_precision;
+        if (by_certainty) {
+          float variances = 0.0;
+          for (int d = 1; d <= max(earlier, later); ++d) {
+            if (d <= earlier && int(i) - d >= 0) variances += MU_PREV(i - uint(d));
+            if (d <= later && int(i) + d < n) variances += MU_PREV(i + uint(d));
+          }
+          const float weight = most_certain > 0.0 ? MU2(i) / most_certain : 0.0;
+          g = weight * g + (1.0 - weight) * (MU_PREV(i) + beta * variances) / norm;
+        }
       } else {
         float side = 0.0;
         for (int d = 1; d <= max(earlier, later); ++d) {

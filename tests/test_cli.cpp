@@ -234,7 +234,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   }
   const auto bad_average = run_nlos({"deconv", capture, "--sbl-coupling-average", "medians", "--out", dir + "/dec_bad"});
   EXPECT_EQ(bad_average.exit_code, 2);
-  EXPECT_NE(bad_average.err.find("unknown --sbl-coupling-average 'medians' (expected variances or precisions)"), std::string::npos)
+  EXPECT_NE(bad_average.err.find("unknown --sbl-coupling-average 'medians' (expected variances, precisions or certainty)"), std::string::npos)
       << bad_average.err;
   EXPECT_EQ(std::count(bad_average.err.begin(), bad_average.err.end(), '\n'), 1) << bad_average.err;
   const auto bad_residual = run_nlos({"deconv", capture, "--sbl-residual", "maybe", "--out", dir + "/dec_bad"});

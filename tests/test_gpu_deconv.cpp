@@ -194,9 +194,9 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
 // The default shares each pixel's sparsity profile with its 4 grid neighbours and couples
 // each bin's prior with 2 bins on each side (the tests above); the paper's lone pixels with a
 // +-1 coupling, a wider profile (12 neighbours) with a +-3 coupling, a prior reaching 3
-// bins earlier and 1 later (SblSettings::coupling_range_later), and one reaching 2 earlier
-// and 1 later whose coupled bins average their precisions (SblSettings::coupling_average)
-// must match as well.
+// bins earlier and 1 later (SblSettings::coupling_range_later), and two reaching 2 earlier
+// and 1 later whose coupled bins average their precisions or weigh the two means by each
+// bin's certainty (SblSettings::coupling_average) must match as well.
 TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
@@ -206,7 +206,8 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
     int radius, earlier, later;
     CouplingAverage average = CouplingAverage::Variances;
   };
-  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 3, 1}, Case{1, 2, 1, CouplingAverage::Precisions}}) {
+  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 3, 1}, Case{1, 2, 1, CouplingAverage::Precisions},
+                       Case{1, 2, 1, CouplingAverage::Certainty}}) {
     RestorationSettings s;
     s.method = DeconvMethod::Sbl;
     s.sbl.neighbourhood = c.radius;
@@ -223,18 +224,22 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
   }
 }
 
-// The coupled bins averaging their precisions (SblSettings::coupling_average, the harmonic
-// mean of prior_coupling.hpp) behind a broad IRF, where the prior keeps long runs: the
-// device's SBL must match the CPU pixel by pixel as the default does (with the measured IRF
-// and 2 bins earlier and 1 later: the test above).
+// The coupled bins averaging their precisions, and the two means weighed by each bin's
+// certainty (SblSettings::coupling_average, prior_coupling.hpp), behind a broad IRF, where
+// the prior keeps long runs: the device's SBL must match the CPU pixel by pixel as the
+// default does (with the measured IRF and 2 bins earlier and 1 later: the test above).
 TEST_F(GpuRestore, SblAveragingPrecisionsMatchesTheCpu) {
-  RestorationSettings s;
-  s.method = DeconvMethod::Sbl;
-  s.sbl.coupling_average = CouplingAverage::Precisions;
-  s.sbl.max_iterations = 40;
-  const RestorationResult cpu = expect_sbl_matches_cpu(letter_capture("gauss:300", 10, 3), s, "gauss:300, +-2");
-  EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
-      << "the scene must give SBL work to do";
+  const SimulatedCapture capture = letter_capture("gauss:300", 10, 3);
+  for (CouplingAverage average : {CouplingAverage::Precisions, CouplingAverage::Certainty}) {
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.coupling_average = average;
+    s.sbl.max_iterations = 40;
+    const RestorationResult cpu =
+        expect_sbl_matches_cpu(capture, s, std::string("gauss:300, +-2, averaging ") + coupling_average_name(average));
+    EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
+        << "the scene must give SBL work to do";
+  }
 }
 
 // The residual SBL adds back (deconv/residual_smoothing.hpp), on a photon-starved letter

@@ -1,12 +1,13 @@
-// The coupled prior's two averages (prior_coupling.hpp): the arithmetic one of the prior
-// variances, the default, and the harmonic one (precisions averaged, the pattern-coupled
-// prior's EM update) — against hand-computed values and a dense C, then what the harmonic
-// one is for: on a tilted surface behind a broad IRF the restored peaks lie nearer the
-// truth's, and unlike a prior reaching further later than earlier most of its pixels settle
-// within the iteration cap.
+// The coupled prior's averages (prior_coupling.hpp): the arithmetic one of the prior
+// variances, the default, the harmonic one (precisions averaged, the pattern-coupled prior's
+// EM update) and the two weighted by each bin's certainty — against hand-computed values and
+// a dense C, then what the harmonic one is for: on a tilted surface behind a broad IRF the
+// restored peaks lie nearer the truth's, and unlike a prior reaching further later than
+// earlier most of its pixels settle within the iteration cap.
 #include <Eigen/Dense>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,11 @@
 namespace nlos {
 namespace {
 
-std::vector<double> coupled(const std::vector<double>& fresh, const CouplingShape& c, CouplingAverage average) {
+std::vector<double> coupled(const std::vector<double>& fresh, const CouplingShape& c, CouplingAverage average,
+                            const std::vector<double>& certainty = {}) {
   std::vector<double> work(fresh.size()), gamma(fresh.size(), -7.0);
-  couple_prior(fresh.data(), static_cast<int>(fresh.size()), c, average, work.data(), gamma.data());
+  couple_prior(fresh.data(), static_cast<int>(fresh.size()), c, average, work.data(), gamma.data(),
+               certainty.empty() ? nullptr : certainty.data());
   return gamma;
 }
 
@@ -39,6 +42,29 @@ TEST(PriorCoupling, HandComputedRunOfThree) {
   const std::vector<double> harmonic = coupled(fresh, c, CouplingAverage::Precisions);
   const std::vector<double> expected_harmonic = {0, 0, 6 * a / 11, 3 * a / 4, 6 * a / 11, 0, 0};
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(harmonic[i], expected_harmonic[i], 1e-12) << i;
+}
+
+// Weighted by certainty, each bin takes the harmonic mean in proportion to its certainty over
+// the window's largest and the arithmetic mean for the rest: the run of three above with
+// certainties 0.8, 0.4 and 0.2 (weights 1, 1/2, 1/4; the bins beside it, pruned, weigh 0).
+TEST(PriorCoupling, CertaintyWeighsTheTwoMeansBinByBin) {
+  const double a = 6.0;
+  const std::vector<double> fresh = {0, 0, a, a, a, 0, 0};
+  const CouplingShape c{1.0, 1, 1, 1};
+  const std::vector<double> g = coupled(fresh, c, CouplingAverage::Certainty, {0, 0, 0.8, 0.4, 0.2, 0, 0});
+  const std::vector<double> expected = {0, a / 3, 6 * a / 11, 0.5 * 3 * a / 4 + 0.5 * a, 0.25 * 6 * a / 11 + 0.75 * 2 * a / 3,
+                                        a / 3, 0};
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(g[i], expected[i], 1e-12) << i;
+  // Equally certain everywhere it is the harmonic mean; certain nowhere, the arithmetic one.
+  const std::vector<double> harmonic = coupled(fresh, c, CouplingAverage::Precisions);
+  const std::vector<double> arithmetic = coupled(fresh, c, CouplingAverage::Variances);
+  const std::vector<double> all = coupled(fresh, c, CouplingAverage::Certainty, std::vector<double>(7, 0.3));
+  const std::vector<double> none = coupled(fresh, c, CouplingAverage::Certainty, std::vector<double>(7, 0.0));
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_NEAR(all[i], harmonic[i], 1e-12) << i;
+    EXPECT_NEAR(none[i], arithmetic[i], 1e-12) << i;
+  }
+  EXPECT_THROW(coupled(fresh, c, CouplingAverage::Certainty), std::logic_error);
 }
 
 // Equal variances everywhere stay as they are under the harmonic mean two coupling ranges
@@ -104,8 +130,10 @@ TEST(PriorCoupling, HarmonicMeanMatchesADenseCouplingMatrix) {
 TEST(PriorCoupling, AStrideCouplesColumnsOfOneKind) {
   std::vector<double> fresh(24, 0.0);
   for (int i = 1; i < 24; i += 2) fresh[i] = 1.0;  // decays only
-  for (CouplingAverage average : {CouplingAverage::Variances, CouplingAverage::Precisions}) {
-    const std::vector<double> g = coupled(fresh, CouplingShape{8.0, 2, 2, 2}, average);
+  std::vector<double> certainty(24, 0.0);
+  for (int i = 1; i < 24; i += 2) certainty[i] = 0.1 * (i % 5);
+  for (CouplingAverage average : {CouplingAverage::Variances, CouplingAverage::Precisions, CouplingAverage::Certainty}) {
+    const std::vector<double> g = coupled(fresh, CouplingShape{8.0, 2, 2, 2}, average, certainty);
     for (int i = 0; i < 24; i += 2) EXPECT_EQ(g[i], 0.0) << coupling_average_name(average) << " " << i;
     // two coupling ranges (of 2 columns a bin) from the ends
     for (int i = 9; i < 16; i += 2) EXPECT_NEAR(g[i], 1.0, 1e-12) << coupling_average_name(average) << " " << i;
@@ -113,7 +141,7 @@ TEST(PriorCoupling, AStrideCouplesColumnsOfOneKind) {
 }
 
 TEST(PriorCoupling, NamesParseBackAndAnUnknownOneIsRefused) {
-  for (CouplingAverage a : {CouplingAverage::Variances, CouplingAverage::Precisions})
+  for (CouplingAverage a : {CouplingAverage::Variances, CouplingAverage::Precisions, CouplingAverage::Certainty})
     EXPECT_EQ(parse_coupling_average(coupling_average_name(a)), a);
   EXPECT_THROW(parse_coupling_average("geometric"), InputError);
 }
@@ -146,14 +174,21 @@ TiltedRestoration restore_tilted_k(CouplingAverage average) {
 // gathers the plateau after the onset into lumps taller than it (mean |shift| 8.50 bins, RL
 // 6.55); the harmonic mean keeps the run's extent and its onset (6.02 measured), and most
 // pixels still settle before the iteration cap (846 of 1024 converged; with 2 bins earlier
-// and 1 later 608 stopped at the cap).
+// and 1 later 608 stopped at the cap). Weighted by certainty it lies between the two (7.86
+// measured: behind a 31-bin IRF few bins are well determined) and settles like the default.
 TEST(PriorCoupling, PrecisionsPutATiltedSurfacesPeaksNearerTheTruthAndSettle) {
   const TiltedRestoration variances = restore_tilted_k(CouplingAverage::Variances);
   const TiltedRestoration precisions = restore_tilted_k(CouplingAverage::Precisions);
-  std::printf("tilted K: mean |shift| %.2f bins averaging variances, %.2f averaging precisions; at the cap %zu and %zu of 1024\n",
-              variances.mean_abs_shift, precisions.mean_abs_shift, variances.at_cap, precisions.at_cap);
+  const TiltedRestoration certainty = restore_tilted_k(CouplingAverage::Certainty);
+  std::printf("tilted K: mean |shift| %.2f bins averaging variances, %.2f precisions, %.2f by certainty; at the cap %zu, %zu "
+              "and %zu of 1024\n",
+              variances.mean_abs_shift, precisions.mean_abs_shift, certainty.mean_abs_shift, variances.at_cap,
+              precisions.at_cap, certainty.at_cap);
   EXPECT_LT(precisions.mean_abs_shift, 0.8 * variances.mean_abs_shift);
   EXPECT_LT(precisions.at_cap, 1024u / 4);
+  EXPECT_LT(certainty.mean_abs_shift, variances.mean_abs_shift - 0.3);
+  EXPECT_GT(certainty.mean_abs_shift, precisions.mean_abs_shift + 0.3);
+  EXPECT_LT(certainty.at_cap, 1024u / 20);
 }
 
 }  // namespace

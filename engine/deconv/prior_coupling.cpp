@@ -1,6 +1,8 @@
 #include "deconv/prior_coupling.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/errors.hpp"
 
@@ -9,11 +11,17 @@ namespace nlos {
 CouplingAverage parse_coupling_average(const std::string& name) {
   if (name == "variances") return CouplingAverage::Variances;
   if (name == "precisions") return CouplingAverage::Precisions;
-  throw InputError("unknown --sbl-coupling-average '" + name + "' (expected variances or precisions)");
+  if (name == "certainty") return CouplingAverage::Certainty;
+  throw InputError("unknown --sbl-coupling-average '" + name + "' (expected variances, precisions or certainty)");
 }
 
 const char* coupling_average_name(CouplingAverage a) {
-  return a == CouplingAverage::Variances ? "variances" : "precisions";
+  switch (a) {
+    case CouplingAverage::Variances: return "variances";
+    case CouplingAverage::Precisions: return "precisions";
+    case CouplingAverage::Certainty: return "certainty";
+  }
+  return "variances";
 }
 
 namespace {
@@ -41,25 +49,35 @@ bool touches_unsupported(const double* alpha, int n, int i, const CouplingShape&
 }  // namespace
 
 void couple_prior(const double* fresh, int n, const CouplingShape& c, CouplingAverage average,
-                  double* work, double* gamma) {
+                  double* work, double* gamma, const double* certainty) {
   const double norm = 1 + (c.earlier + c.later) * c.beta;
   if (average == CouplingAverage::Variances) {
     for (int i = 0; i < n; ++i) gamma[i] = coupled_sum(fresh, n, i, c, false) / norm;
     return;
   }
+  if (average == CouplingAverage::Certainty && certainty == nullptr)
+    throw std::logic_error("couple_prior: the certainty average needs each bin's certainty");
   // alpha_j = 1 / (C^T fresh)_j; -1 marks a column no fresh variance reaches (infinite precision).
   double* alpha = work;
   for (int j = 0; j < n; ++j) {
     const double w = coupled_sum(fresh, n, j, c, true) / norm;
     alpha[j] = w > 0 ? 1.0 / w : -1.0;
   }
+  double most_certain = 0;
+  if (average == CouplingAverage::Certainty)
+    for (int i = 0; i < n; ++i) most_certain = std::max(most_certain, certainty[i]);
   for (int i = 0; i < n; ++i) {
-    if (touches_unsupported(alpha, n, i, c)) {
-      gamma[i] = 0;
+    double harmonic = 0;
+    if (!touches_unsupported(alpha, n, i, c)) {
+      const double precision = coupled_sum(alpha, n, i, c, false) / norm;
+      harmonic = std::isfinite(precision) && precision > 0 ? 1.0 / precision : 0.0;
+    }
+    if (average == CouplingAverage::Precisions) {
+      gamma[i] = harmonic;
       continue;
     }
-    const double precision = coupled_sum(alpha, n, i, c, false) / norm;
-    gamma[i] = std::isfinite(precision) && precision > 0 ? 1.0 / precision : 0.0;
+    const double weight = most_certain > 0 ? certainty[i] / most_certain : 0.0;
+    gamma[i] = weight * harmonic + (1 - weight) * coupled_sum(fresh, n, i, c, false) / norm;
   }
 }
 

@@ -13,13 +13,21 @@
 //   so runs keep their extent without spreading past it: narrower returns, and on tilted
 //   surfaces the onset stays the tallest part of the run (README: item 12 of Transient
 //   restoration). No infinity is formed: a bin with no support is marked instead.
+// - Certainty: per bin, the harmonic mean weighted by how well the posterior determines the
+//   bin, the arithmetic mean by the rest: gamma_i = w_i H_i + (1 - w_i) A_i, with w_i the
+//   bin's 1 - Sigma_ii / gamma_i (MacKay's well-determinedness) over the window's largest.
+//   Where a return stands well above its noise (the onset of a bright surface) the harmonic
+//   mean keeps the run from spreading; where the fresh variances are mostly posterior
+//   uncertainty (dim or far returns, few photons) one noisy bin would let the harmonic mean
+//   veto its neighbours and narrow the return below the truth's, so the arithmetic mean
+//   decides there (README: item 13 of Transient restoration).
 #pragma once
 
 #include <string>
 
 namespace nlos {
 
-enum class CouplingAverage { Variances, Precisions };
+enum class CouplingAverage { Variances, Precisions, Certainty };
 
 CouplingAverage parse_coupling_average(const std::string& name);
 const char* coupling_average_name(CouplingAverage a);
@@ -32,7 +40,9 @@ struct CouplingShape {
 };
 
 // gamma[i] for i < n from fresh[i] (0 where a column was pruned); `work` holds n doubles.
+// `certainty` (n entries, in [0, 1], 0 where pruned) is read by CouplingAverage::Certainty
+// only, which needs it.
 void couple_prior(const double* fresh, int n, const CouplingShape& shape, CouplingAverage average,
-                  double* work, double* gamma);
+                  double* work, double* gamma, const double* certainty = nullptr);
 
 }  // namespace nlos

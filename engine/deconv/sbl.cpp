@@ -253,7 +253,9 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   Eigen::VectorXd mu, sdiag;
   std::vector<int> mu_bins;  // the columns mu refers to (the active set it was computed on)
   std::vector<double> mu_full(n, 0.0), mu_prev(n, 0.0);
-  std::vector<double> fresh(n), coupling_work(n);  // the coupled prior's (prior_coupling.hpp), reused each iteration
+  // The coupled prior's (prior_coupling.hpp), reused each iteration; `certainty` each bin's
+  // 1 - Sigma_ii / gamma_i, read by CouplingAverage::Certainty.
+  std::vector<double> fresh(n), coupling_work(n), certainty(n);
   for (st.iterations = 1; st.iterations <= s_.max_iterations; ++st.iterations) {
     const int m = static_cast<int>(active.size());
     Eigen::MatrixXd kt_a(m, 1 + shared);
@@ -294,7 +296,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     }
     // gamma update
     double gmax = 0, dmax = 0, sum_g = 0;
-    Eigen::VectorXd next(m);
+    Eigen::VectorXd next(m), certainty_a(m);
     for (int a = 0; a < m; ++a) {
       const double g_old = gamma_a[a];
       const double well_determined = std::clamp(1.0 - sdiag[a] / g_old, 1e-12, 1.0);
@@ -307,6 +309,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
         case SblUpdate::Mm: g_new = std::sqrt(g_old * mackay); break;
       }
       next[a] = g_new;
+      certainty_a[a] = well_determined;
       gmax = std::max(gmax, g_new);
       dmax = std::max(dmax, std::abs(g_new - g_old));
     }
@@ -325,8 +328,12 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
       // with the spikes beside it, a decay with the decays.
       std::fill(fresh.begin(), fresh.end(), 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
+      if (s_.coupling_average == CouplingAverage::Certainty) {
+        std::fill(certainty.begin(), certainty.end(), 0.0);
+        for (int a = 0; a < m; ++a) certainty[active[a]] = certainty_a[a];
+      }
       couple_prior(fresh.data(), n, CouplingShape{beta, s_.coupling_range, s_.coupling_later(), stride},
-                   s_.coupling_average, coupling_work.data(), gamma_all.data());
+                   s_.coupling_average, coupling_work.data(), gamma_all.data(), certainty.data());
       gmax = *std::max_element(gamma_all.begin(), gamma_all.end());
       for (int i = 0; i < n; ++i) {
         if (gamma_all[i] >= s_.prune_threshold * gmax && gamma_all[i] > 0) kept.push_back(i);

@@ -81,7 +81,8 @@ struct SblSettings {
   int coupling_range_later = -1;
   int coupling_later() const { return coupling_range_later >= 0 ? coupling_range_later : coupling_range; }
   // What the coupled bins average (prior_coupling.hpp): their prior variances, or their
-  // precisions (a harmonic mean of the variances, the pattern-coupled prior's EM update).
+  // precisions (a harmonic mean of the variances, the pattern-coupled prior's EM update), or
+  // each bin the two weighted by how well the posterior determines it (certainty).
   CouplingAverage coupling_average = CouplingAverage::Variances;
   // Each pixel's prior variances are learned together with the transients of the scan points
   // within this many grid steps, |dx| + |dy| <= r (restore_cube passes them as a

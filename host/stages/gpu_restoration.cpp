@@ -180,11 +180,15 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
   const std::size_t half_width = finish_half_widths(s, irf);
   // sbl_update's coupling loop runs over the larger of the two sides, twice when it averages
-  // precisions (C^T, then C).
-  const std::size_t coupling_passes = s.sbl.coupling_average == CouplingAverage::Precisions ? 2 : 1;
+  // precisions (C^T, then C); weighted by certainty, the second pass sums both sides' variances
+  // as well, and the certainties take two passes over the bins and a reduction (at most
+  // 2 + 8 per-thread passes: counted as 10 more bins of range).
+  const CouplingAverage average = s.sbl.coupling_average;
+  const std::size_t coupling_passes = average == CouplingAverage::Variances ? 1 : average == CouplingAverage::Precisions ? 2 : 3;
   const std::size_t coupling_range =
       s.sbl.coupling > 0
-          ? coupling_passes * static_cast<std::size_t>(std::max(s.sbl.coupling_range, s.sbl.coupling_later()))
+          ? coupling_passes * static_cast<std::size_t>(std::max(s.sbl.coupling_range, s.sbl.coupling_later())) +
+                (average == CouplingAverage::Certainty ? 10 : 0)
           : 0;
   const bool per_bin_noise = s.sbl.noise == NoiseModel::Poisson;
   const std::size_t variance_half = per_bin_noise ? static_cast<std::size_t>(variance_half_width(irf.fwhm_bins)) : 0;
@@ -305,8 +309,11 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.prune_threshold = static_cast<float>(settings_.sbl.prune_threshold);
       p.coupling = static_cast<float>(settings_.sbl.coupling);
       const auto fifteen_bits = [](int bins) { return static_cast<std::uint32_t>(std::clamp(bins, 0, 0x7fff)); };
+      // What the coupled bins average: bit 31 precisions, with bit 15 weighted by certainty.
+      const CouplingAverage average = settings_.sbl.coupling_average;
       p.coupling_range = fifteen_bits(settings_.sbl.coupling_range) | fifteen_bits(settings_.sbl.coupling_later()) << 16 |
-                         (settings_.sbl.coupling_average == CouplingAverage::Precisions ? 1u << 31 : 0u);
+                         (average != CouplingAverage::Variances ? 1u << 31 : 0u) |
+                         (average == CouplingAverage::Certainty ? 1u << 15 : 0u);
       p.bin_variance_floor =
           settings_.sbl.noise == NoiseModel::Poisson ? static_cast<float>(settings_.sbl.bin_variance_floor) : 0.0f;
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor());

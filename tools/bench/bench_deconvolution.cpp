@@ -1,13 +1,14 @@
 // Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
-// measured data_s_u capture with the measured IRF. SBL runs five times: with its defaults,
+// measured data_s_u capture with the measured IRF. SBL runs seven times: with its defaults,
 // with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
 // noise variance per window instead of one per bin (what the per-bin K^T W K costs), with
 // 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
 // recommends), and with the coupled bins averaging their precisions (what
-// --sbl-coupling-average precisions costs, and how far its cube lies from the default's).
+// --sbl-coupling-average precisions costs, and how far its cube lies from the default's), and
+// with the two means weighed by each bin's certainty (--sbl-coupling-average certainty).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -44,10 +45,11 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
-  double precisions_seconds = 0;
+  double precisions_seconds = 0, certainty_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   double precisions_change = 0;  // and of the cube coupled on precisions
+  double certainty_change = 0;   // and by certainty
   const SblSettings defaults;
   const int default_neighbourhood = defaults.neighbourhood;
   const double prune = defaults.prune_threshold;
@@ -59,6 +61,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                          Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins},
                          Row{"sbl-precisions", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
                              CouplingAverage::Precisions},
+                         Row{"sbl-certainty", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
+                             CouplingAverage::Certainty},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
                          Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
@@ -77,9 +81,12 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
     if (row.method != DeconvMethod::Sbl) continue;
-    if (row.coupling_average != defaults.coupling_average) {
+    if (row.coupling_average == CouplingAverage::Precisions) {
       precisions_seconds = r.seconds;
       precisions_change = relative_l2(r.cube.counts, default_cube);
+    } else if (row.coupling_average == CouplingAverage::Certainty) {
+      certainty_seconds = r.seconds;
+      certainty_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.decay_atom_bins > 0) {
       decay_seconds = r.seconds;
     } else if (row.noise != noise) {
@@ -103,6 +110,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   std::printf("decay atoms (%g bins) / spikes alone: %.2fx the wall time\n", kDecayBins, decay_seconds / shared_seconds);
   std::printf("coupling on precisions / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
               precisions_seconds / shared_seconds, precisions_change);
+  std::printf("coupling by certainty / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
+              certainty_seconds / shared_seconds, certainty_change);
 }
 
 }  // namespace
