@@ -220,6 +220,12 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(report_alone.find("\"model_error\": 0.02"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report_alone;
   EXPECT_NE(report_alone.find("\"echo_from_neighbourhood\": 0,"), std::string::npos) << "no neighbourhood alone";
+  const auto by_certainty = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-neighbours", "0",
+                                      "--sbl-coupling-average", "certainty", "--out", dir + "/dec_certainty", "--quiet"});
+  ASSERT_EQ(by_certainty.exit_code, 0) << by_certainty.err;
+  std::ifstream rep_certainty(dir + "/dec_certainty/report.json");
+  const std::string report_certainty((std::istreambuf_iterator<char>(rep_certainty)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report_certainty.find("\"coupling_average\": \"certainty\""), std::string::npos) << report_certainty;
   for (const char* prune : {"1", "0", "-1e-4", "often"}) {
     const auto bad_prune = run_nlos({"deconv", capture, "--sbl-prune", prune, "--out", dir + "/dec_bad"});
     EXPECT_EQ(bad_prune.exit_code, 2) << prune;
