@@ -92,8 +92,8 @@ void main() {
     const float norm = 1.0 + float(earlier + later) * beta;
     float most_certain = 0.0;
     if (by_certainty) {
-      // Each bin's 1 - Sigma_ii / gamma_i into MU2, by bin (its mu^2 by active index was read
-      // above; sbl_posterior writes it afresh), 0 where pruned; Z and the old gamma still hold.
+      // Each bin's 1 - Sigma_ii / gamma_i = 1 - Z_ii into MU2, by bin (its mu^2 by active index
+      // was read above; sbl_posterior writes it afresh), 0 where pruned; Z still holds.
       for (uint i = tid; i < T; i += gl_WorkGroupSize.x) MU2(i) = 0.0;
       sync();
       for (uint a = tid; a < m; a += gl_WorkGroupSize.x) {

@@ -296,7 +296,9 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     }
     // gamma update
     double gmax = 0, dmax = 0, sum_g = 0;
-    Eigen::VectorXd next(m), certainty_a(m);
+    Eigen::VectorXd next(m);
+    const bool by_certainty = s_.coupling > 0 && s_.coupling_average == CouplingAverage::Certainty;
+    if (by_certainty) std::fill(certainty.begin(), certainty.end(), 0.0);
     for (int a = 0; a < m; ++a) {
       const double g_old = gamma_a[a];
       const double well_determined = std::clamp(1.0 - sdiag[a] / g_old, 1e-12, 1.0);
@@ -309,7 +311,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
         case SblUpdate::Mm: g_new = std::sqrt(g_old * mackay); break;
       }
       next[a] = g_new;
-      certainty_a[a] = well_determined;
+      if (by_certainty) certainty[active[a]] = well_determined;
       gmax = std::max(gmax, g_new);
       dmax = std::max(dmax, std::abs(g_new - g_old));
     }
@@ -328,10 +330,6 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
       // with the spikes beside it, a decay with the decays.
       std::fill(fresh.begin(), fresh.end(), 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
-      if (s_.coupling_average == CouplingAverage::Certainty) {
-        std::fill(certainty.begin(), certainty.end(), 0.0);
-        for (int a = 0; a < m; ++a) certainty[active[a]] = certainty_a[a];
-      }
       couple_prior(fresh.data(), n, CouplingShape{beta, s_.coupling_range, s_.coupling_later(), stride},
                    s_.coupling_average, coupling_work.data(), gamma_all.data(), certainty.data());
       gmax = *std::max_element(gamma_all.begin(), gamma_all.end());
