@@ -228,7 +228,7 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
 // certainty (SblSettings::coupling_average, prior_coupling.hpp), behind a broad IRF, where
 // the prior keeps long runs: the device's SBL must match the CPU pixel by pixel as the
 // default does (with the measured IRF and 2 bins earlier and 1 later: the test above).
-TEST_F(GpuRestore, SblAveragingPrecisionsMatchesTheCpu) {
+TEST_F(GpuRestore, SblCoupledOnPrecisionsOrByCertaintyMatchesTheCpu) {
   const SimulatedCapture capture = letter_capture("gauss:300", 10, 3);
   for (CouplingAverage average : {CouplingAverage::Precisions, CouplingAverage::Certainty}) {
     RestorationSettings s;

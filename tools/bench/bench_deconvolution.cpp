@@ -6,9 +6,9 @@
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
 // noise variance per window instead of one per bin (what the per-bin K^T W K costs), with
 // 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
-// recommends), and with the coupled bins averaging their precisions (what
-// --sbl-coupling-average precisions costs, and how far its cube lies from the default's), and
-// with the two means weighed by each bin's certainty (--sbl-coupling-average certainty).
+// recommends), and with the other two averages of the coupled prior, precisions and
+// certainty (what each --sbl-coupling-average costs, and how far its cube lies from the
+// default's).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -45,11 +45,16 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
-  double precisions_seconds = 0, certainty_seconds = 0;
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
-  double precisions_change = 0;  // and of the cube coupled on precisions
-  double certainty_change = 0;   // and by certainty
+  // The other coupling averages' wall time and their cubes' relative L2 from the default's.
+  struct AverageFigures {
+    CouplingAverage average;
+    const char* label;
+    double seconds = 0, change = 0;
+  };
+  AverageFigures averages[] = {{CouplingAverage::Precisions, "coupling on precisions"},
+                               {CouplingAverage::Certainty, "coupling by certainty"}};
   const SblSettings defaults;
   const int default_neighbourhood = defaults.neighbourhood;
   const double prune = defaults.prune_threshold;
@@ -81,12 +86,12 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
     if (row.method != DeconvMethod::Sbl) continue;
-    if (row.coupling_average == CouplingAverage::Precisions) {
-      precisions_seconds = r.seconds;
-      precisions_change = relative_l2(r.cube.counts, default_cube);
-    } else if (row.coupling_average == CouplingAverage::Certainty) {
-      certainty_seconds = r.seconds;
-      certainty_change = relative_l2(r.cube.counts, default_cube);
+    if (row.coupling_average != defaults.coupling_average) {
+      for (AverageFigures& f : averages)
+        if (f.average == row.coupling_average) {
+          f.seconds = r.seconds;
+          f.change = relative_l2(r.cube.counts, default_cube);
+        }
     } else if (row.decay_atom_bins > 0) {
       decay_seconds = r.seconds;
     } else if (row.noise != noise) {
@@ -108,10 +113,9 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   std::printf("noise %s / fixed (one variance per window): %.2fx the wall time\n", noise_model_name(noise),
               shared_seconds / fixed_noise_seconds);
   std::printf("decay atoms (%g bins) / spikes alone: %.2fx the wall time\n", kDecayBins, decay_seconds / shared_seconds);
-  std::printf("coupling on precisions / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
-              precisions_seconds / shared_seconds, precisions_change);
-  std::printf("coupling by certainty / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
-              certainty_seconds / shared_seconds, certainty_change);
+  for (const AverageFigures& f : averages)
+    std::printf("%s / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", f.label,
+                f.seconds / shared_seconds, f.change);
 }
 
 }  // namespace
