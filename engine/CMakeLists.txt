@@ -13,6 +13,7 @@ add_library(nlos_engine STATIC
   deconv/decay_dictionary.cpp
   deconv/residual_smoothing.cpp
   deconv/sbl.cpp
+  deconv/step_atoms.cpp
   deconv/triangular_inverse.cpp
   core/parallel.cpp
   io/atomic_output.cpp

@@ -7,6 +7,9 @@
 // that many bins. An empty window (restore_facts wrote its gated counts and its status) has
 // mu = 0, so with the residual on it becomes its smoothed counts; a fallback pixel keeps its
 // gated input. Pixels still running reached the iteration cap.
+// With step atoms (pc.param > 0: their e-folding length in bins, engine/deconv/step_atoms.hpp)
+// mu holds the atoms' coefficients and the irf buffer the IRF convolved with the atom: the
+// residual is tau - K' mu as before, and the window is synthesised as a * mu before the beam.
 #include "sbl_common.glsl"
 
 // sum_j g(j - i) v(j) / sum_j g(j - i) over the window, g a Gaussian of sigma bins with
@@ -34,7 +37,9 @@ void main() {
   if (state == kRunning) state = kNotConverged;
   const float scale = SCALAR(kScale);
   const bool have_mu = !empty && SCALAR(kHaveMu) > 0.0;
-  const bool render = add_residual || add_beam;
+  const float step_bins = pc.param;
+  const bool steps = step_bins > 0.0 && state != kFallback && !empty;
+  const bool render = add_residual || add_beam || steps;
   const uint out_base = pixel * pc.nt + pc.window_start;
   for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
     float v = 0.0;
@@ -46,6 +51,11 @@ void main() {
   if (render) {
     sync();
     const int L = int(pc.irf_length), o = int(pc.irf_origin), n = int(T);
+    // The step atom's taps, as causal_decay_taps: exp(-k / step_bins) / their sum over
+    // ceil(6 step_bins) taps.
+    const int atom_taps = steps ? max(1, int(ceil(6.0 * step_bins))) : 0;
+    float atom_sum = 0.0;
+    for (int k = 0; k < atom_taps; ++k) atom_sum += exp(-float(k) / step_bins);
     for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) {
       const int t = int(ut);
       // WORK = tau - K mu, with (K mu)[t] = sum_k h[k] mu[t - k + o] over the window.
@@ -55,9 +65,22 @@ void main() {
         for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * MU_PREV(uint(t - k + o));
         WORK(ut) = tau_in[pixel * T + ut] - acc;
       }
-      // MU = the beam's rendering of mu (the scaled mu is no longer needed).
+      // MU = the steps' synthesis a * mu (the scaled mu is no longer needed).
+      if (steps) {
+        float acc = 0.0;
+        for (int k = 0; k < min(atom_taps, t + 1); ++k) acc += exp(-float(k) / step_bins) * MU_PREV(uint(t - k));
+        MU(ut) = acc / atom_sum;
+      }
+    }
+    if (steps) {  // the synthesis becomes what the beam renders
+      sync();
+      for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) MU_PREV(ut) = MU(ut);
+    }
+    sync();
+    // MU = the beam's rendering of the window.
+    for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) {
       float rendered = MU_PREV(ut);
-      if (add_beam) SMOOTHED(rendered, MU_PREV, t, pc.beam_sigma);
+      if (add_beam) SMOOTHED(rendered, MU_PREV, int(ut), pc.beam_sigma);
       MU(ut) = rendered;
     }
     sync();

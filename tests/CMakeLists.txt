@@ -16,6 +16,7 @@ set(NLOS_TESTS
   test_irf_model
   test_deconv
   test_decay_atoms
+  test_step_atoms
   test_sbl_coupling
   test_prior_coupling
   test_poisson_noise

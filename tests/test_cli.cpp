@@ -367,6 +367,39 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   }
 }
 
+// Step atoms: in the report, on the device as on the CPU (the GPU test compares the cubes),
+// and refused beside the decay atoms or with a bad length, with one line and nothing written.
+TEST(Cli, SblStepAtomsAreReportedAndBadSettingsRefused) {
+  const std::string dir = test::scratch_dir("step_atoms");
+  const std::string capture = simulated_capture(dir);
+  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/spikes", "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-step-atoms", "4", "--out",
+                              dir + "/steps", "--quiet"});
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  auto report_of = [&](const std::string& run) {
+    std::ifstream f(dir + "/" + run + "/report.json");
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(report_of("spikes").find("\"step_atom_bins\": 0"), std::string::npos) << "spikes by default";
+  EXPECT_NE(report_of("steps").find("\"step_atom_bins\": 4"), std::string::npos) << report_of("steps");
+  EXPECT_NE(read_npy(dir + "/steps/restored.npy").values, read_npy(dir + "/spikes/restored.npy").values)
+      << "the atoms change the restoration of a letter behind a broad IRF";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refusals = {
+      {{"--sbl-step-atoms", "-2"}, "sbl-step-atoms"},
+      {{"--sbl-step-atoms", "long"}, "sbl-step-atoms"},
+      {{"--sbl-step-atoms", "4", "--sbl-decay-atoms", "4"}, "give one of them"}};
+  for (const auto& [flags, message] : refusals) {
+    std::vector<std::string> args = {"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/bad"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto refused = run_nlos(args);
+    EXPECT_EQ(refused.exit_code, 2) << flags.back();
+    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
 // The scene evaluation (tools/paper/evaluate_scenes.cpp) on a scene file of one broad-IRF
 // letter: its table, JSON and picture, and the verdict the restoration is judged by.
 TEST(Cli, EvaluateScenesScoresAScenesFile) {

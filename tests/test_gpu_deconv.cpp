@@ -12,8 +12,9 @@
 //   within relative L2 1e-4 as well.
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
 // (the default) and 2, its prior coupled over 1, 2 (the default) and 3 bins, and with a noise
-// variance per bin (the default) and one per window. With decay atoms, which have no device
-// kernel, SBL runs on the CPU: the cube exactly the CPU's, and the report says why.
+// variance per bin (the default) and one per window, and with step atoms in place of the
+// spikes. With decay atoms, which have no device kernel, SBL runs on the CPU: the cube
+// exactly the CPU's, and the report says why.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -51,6 +52,10 @@ constexpr double kNothingRestored = 1e-3;
 // The whole restored cube, relative L2, where SBL renders its windows (measured on the starved
 // M: 3e-6 - 6e-6).
 constexpr double kRenderedCubeTolerance = 1e-4;
+// The same behind a broad IRF, where B's conditioning leaves float32 further from double:
+// 3.3e-4 and 3.7e-4 with spikes behind gauss:300 (the default rendering and the posterior
+// mean alone), 1.6e-4 and 1.7e-4 with step atoms.
+constexpr double kBroadIrfRenderedCubeTolerance = 1e-3;
 
 // Per-pixel comparison of two restorations of one cube, over their windows.
 // States must agree, with one exception: a pixel that converges within the last
@@ -130,10 +135,10 @@ class GpuRestore : public test::GpuTest {
 
   // Where SBL's window is rendered (residual, restoring beam, empty windows: deconv/
   // residual_smoothing.hpp): the same state and peak amplitude on every pixel and the whole
-  // cube within kRenderedCubeTolerance. Returns both restorations.
-  std::pair<RestorationResult, RestorationResult> expect_rendered_cube_matches_cpu(const SimulatedCapture& sim,
-                                                                                   const RestorationSettings& s,
-                                                                                   const std::string& label) {
+  // cube within `tolerance`. Returns both restorations.
+  std::pair<RestorationResult, RestorationResult> expect_rendered_cube_matches_cpu(
+      const SimulatedCapture& sim, const RestorationSettings& s, const std::string& label,
+      double tolerance = kRenderedCubeTolerance) {
     RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
     RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
     const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
@@ -141,7 +146,7 @@ class GpuRestore : public test::GpuTest {
     EXPECT_EQ(c.same_state, c.pixels) << label;
     EXPECT_EQ(c.close_amplitude, c.pixels) << label;
     const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
-    EXPECT_LE(relative_l2(g.cube.counts, ref), kRenderedCubeTolerance) << label;
+    EXPECT_LE(relative_l2(g.cube.counts, ref), tolerance) << label;
     return {std::move(cpu), std::move(g)};
   }
 };
@@ -411,6 +416,39 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   EXPECT_NE(report.find("SBL's decay atoms (--sbl-decay-atoms) have no device kernel"), std::string::npos) << report;
   EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
   EXPECT_EQ(g.converged, cpu.converged);
+}
+
+// Step atoms in place of the spikes (deconv/step_atoms.hpp), which the device runs as the
+// CPU does: its kernels fit with the IRF convolved with the atom and sbl_finish synthesises
+// the window from the atoms' coefficients. Behind gauss:300 and the measured IRF, with the
+// default rendering (residual and beam) and with the synthesis alone (residual off, no beam):
+// the two backends agree pixel by pixel and over the whole cube (within
+// kBroadIrfRenderedCubeTolerance behind gauss:300, kRenderedCubeTolerance behind the measured
+// IRF), the restoration ran on the device, and the cube differs from the spikes' by far more
+// than that tolerance (so a device that ignored the atoms would fail).
+TEST_F(GpuRestore, SblWithStepAtomsMatchesTheCpu) {
+  for (const std::string irf : {std::string("gauss:300"), std::string(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat")}) {
+    const SimulatedCapture capture = letter_capture(irf, 10, 3);
+    const double tolerance = irf == "gauss:300" ? kBroadIrfRenderedCubeTolerance : kRenderedCubeTolerance;
+    for (bool rendered : {true, false}) {
+      const std::string label = irf + (rendered ? ", residual and beam" : ", synthesis alone");
+      RestorationSettings s;
+      s.method = DeconvMethod::Sbl;
+      s.sbl.max_iterations = 40;
+      if (!rendered) {
+        s.sbl.keep_residual = false;
+        s.sbl.restoring_beam_bins = 0;
+      }
+      const RestorationResult spikes = restore_cube(capture.noisy, 0, capture.irf, s);
+      s.sbl.step_atom_bins = 4;
+      const auto [cpu, g] = expect_rendered_cube_matches_cpu(capture, s, label, tolerance);
+      EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << label << ": SBL ran on the device";
+      const std::vector<double> spike_cube(spikes.cube.counts.begin(), spikes.cube.counts.end());
+      EXPECT_GT(relative_l2(g.cube.counts, spike_cube), 10 * tolerance) << label;
+      EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
+          << "the scene must give SBL work to do";
+    }
+  }
 }
 
 // Numerical stress in float32 (the CPU twin: Sbl.StaysFiniteAndPlacesReturnsAcrossNine-

@@ -3,21 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.hpp"
+#include "deconv/step_atoms.hpp"
 
 namespace nlos {
 
 DecayDictionary::DecayDictionary(int window_bins, double decay_bins, int gram_half_bandwidth)
-    : t_(window_bins), p_(gram_half_bandwidth) {
-  if (!(decay_bins > 0) || !std::isfinite(decay_bins))
-    throw InputError("SBL decay atoms need a decay length above 0 bins");
-  // exp(-6) = 0.25 %: the rest of the tail is below what any count resolves.
-  const int len = std::max(1, std::min(t_, static_cast<int>(std::ceil(6 * decay_bins))));
-  atom_.resize(len);
-  double sum = 0;
-  for (int k = 0; k < len; ++k) sum += atom_[k] = std::exp(-k / decay_bins);
-  for (double& a : atom_) a /= sum;  // a unit of coefficient is a unit of counts, as a spike's
-}
+    : t_(window_bins), p_(gram_half_bandwidth), atom_(causal_decay_taps(decay_bins, window_bins)) {}
 
 Eigen::MatrixXd DecayDictionary::gram(const Eigen::MatrixXd& m) const {
   const int t = t_, p = p_, len = static_cast<int>(atom_.size());

@@ -7,6 +7,7 @@
 #include "deconv/banded_posterior.hpp"
 #include "deconv/photon_noise.hpp"
 #include "deconv/residual_smoothing.hpp"
+#include "deconv/step_atoms.hpp"
 #include "deconv/triangular_inverse.hpp"
 
 namespace nlos {
@@ -110,6 +111,10 @@ namespace {
 void check_coupling_sides(const SblSettings& s) {
   if (s.coupling_range_later == 0 || s.coupling_range_later < -1)
     throw InputError("SBL coupling: a prior shared with no bin later than it drifts later each iteration; give at least 1 bin later");
+  if (s.step_atom_bins > 0 && s.decay_atom_bins > 0)
+    throw InputError("SBL's step atoms (--sbl-step-atoms) replace the spikes that the decay atoms (--sbl-decay-atoms) sit beside; give one of them");
+  if (!(s.step_atom_bins >= 0) || !std::isfinite(s.step_atom_bins))
+    throw InputError("SBL's step atoms need a decay length of 0 bins (spikes) or more");
 }
 }  // namespace
 
@@ -138,6 +143,14 @@ SblDeconvolver::SblDeconvolver(const ConvolutionModel& model, const SblSettings&
   check_coupling_sides(s_);
   if (s_.keep_residual) residual_taps_ = residual_smoothing_taps(residual_smoothing_bins(model_.irf_fwhm_bins()));
   beam_taps_ = residual_smoothing_taps(restoring_beam_bins(s_.restoring_beam_bins, model_.irf_fwhm_bins()));
+  if (s_.step_atom_bins > 0) {
+    step_atom_ = causal_decay_taps(s_.step_atom_bins);
+    PreparedIrf irf;
+    irf.h = model_.kernel();
+    irf.origin = model_.origin();
+    irf.fwhm_bins = model_.irf_fwhm_bins();
+    step_model_ = std::make_unique<ConvolutionModel>(irf_convolved_with_atom(irf, step_atom_), model_.bins());
+  }
   if (s_.decay_atom_bins > 0) {
     decays_ = DecayDictionary(model_.bins(), s_.decay_atom_bins, spike_gram_half_bandwidth());
     if (s_.noise != NoiseModel::Poisson) decay_gram_ = decays_.gram(model_.gram());
@@ -171,7 +184,7 @@ void SblDeconvolver::restore_empty(const double* tau, double* y) const {
 
 SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_variance, double* y,
                                          const SharedProfile& neighbours, const double* bin_variance) const {
-  const int t = model_.bins();
+  const int t = fit_model().bins();
   // The model's columns: a spike per bin, or with decay atoms a spike and a decay per bin,
   // interleaved (decay_dictionary.hpp). Everything below works on columns; y is synthesised
   // from them at the end.
@@ -205,15 +218,15 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
   if (bin_variance) {
     bin_weight.resize(t);
     for (int i = 0; i < t; ++i) bin_weight[i] = noise_variance / bin_variance[i];
-    weighted_gram = model_.weighted_gram(bin_weight.data());
+    weighted_gram = fit_model().weighted_gram(bin_weight.data());
     if (with_decays) weighted_gram = decays_.gram(weighted_gram);
   }
-  const Eigen::MatrixXd& gram = bin_variance ? weighted_gram : with_decays ? decay_gram_ : model_.gram();
+  const Eigen::MatrixXd& gram = bin_variance ? weighted_gram : with_decays ? decay_gram_ : fit_model().gram();
   std::vector<double> kt_bins(with_decays ? t : 0);
   auto adjoint = [&](Eigen::VectorXd v, double* out) {
     if (bin_variance) v.array() *= bin_weight.array();
-    if (!with_decays) return model_.adjoint(v.data(), out);
-    model_.adjoint(v.data(), kt_bins.data());
+    if (!with_decays) return fit_model().adjoint(v.data(), out);
+    fit_model().adjoint(v.data(), kt_bins.data());
     decays_.adjoint(kt_bins.data(), out);
   };
   adjoint(tau, kt_all.col(0).data());
@@ -373,6 +386,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     const double v = mu[a] * scale;
     y[mu_bins[a]] = s_.nonnegative ? std::max(0.0, v) : v;
   }
+  if (!step_atom_.empty()) synthesise_steps(step_atom_, y, t);
   return st;
 }
 

@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <string>
+#include <memory>
 #include <vector>
 
 #include "deconv/convolution_model.hpp"
@@ -127,6 +128,12 @@ struct SblSettings {
   // spikes alone; a GPU run with it restores on the CPU and says so). Measured on the tilted
   // surfaces and the other scene sets (README: item 9 of Transient restoration).
   double decay_atom_bins = 0;
+  // Step atoms in place of the spikes (step_atoms.hpp): every atom is a causal exponential of
+  // this e-folding length in bins, so SBL fits with the IRF convolved with it and synthesises
+  // the restored window from such steps; 0 keeps spikes, the paper's. On the device as on the
+  // CPU, at the spikes' cost. Not combined with decay_atom_bins. Measured on every scene set
+  // (README: item 15 of Transient restoration).
+  double step_atom_bins = 0;
   // coupling_range and restoring_beam_bins count bins, and their defaults were chosen on
   // captures of 16 ps bins (every evaluated scene set). While these are set, the value counts
   // bins of 16 ps and the restoration rescales it to the capture's bin width
@@ -197,8 +204,10 @@ class SblDeconvolver {
                            const double* bin_variance) const;
   // K^T K's half-bandwidth: the IRF's length - 1, at most the window's T - 1.
   int spike_gram_half_bandwidth() const {
-    return std::min(static_cast<int>(model_.kernel().size()) - 1, model_.bins() - 1);
+    return std::min(static_cast<int>(fit_model().kernel().size()) - 1, fit_model().bins() - 1);
   }
+  // The model SBL fits with: the IRF's, or with step atoms the IRF convolved with the atom.
+  const ConvolutionModel& fit_model() const { return step_model_ ? *step_model_ : model_; }
 
   const ConvolutionModel& model_;
   SblSettings s_;
@@ -206,6 +215,8 @@ class SblDeconvolver {
   std::vector<double> beam_taps_;      // the restoring beam (empty when its width is 0)
   DecayDictionary decays_;             // empty unless decay_atom_bins > 0
   Eigen::MatrixXd decay_gram_;         // its gram from K^T K, for the noise models without per-bin weights
+  std::vector<double> step_atom_;      // empty unless step_atom_bins > 0
+  std::unique_ptr<ConvolutionModel> step_model_;  // K A: the IRF convolved with step_atom_
 };
 
 }  // namespace nlos

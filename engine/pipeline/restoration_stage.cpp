@@ -150,6 +150,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["prune_threshold"] = s.sbl.prune_threshold;
     settings["model_error"] = s.sbl.model_error;  // sigma >= this x the window's largest count
     settings["decay_atom_bins"] = s.sbl.decay_atom_bins;  // 0: spikes alone
+    settings["step_atom_bins"] = s.sbl.step_atom_bins;    // 0: spikes
   } else if (s.method == DeconvMethod::RichardsonLucy) {
     settings["iterations"] = s.rl.iterations;
   } else if (s.method == DeconvMethod::Tikhonov) {

@@ -10,6 +10,7 @@
 #include "context.hpp"
 #include "deconv/convolution_model.hpp"
 #include "deconv/residual_smoothing.hpp"
+#include "deconv/step_atoms.hpp"
 #include "push_constants.hpp"
 #include "stages/kernels.hpp"
 #include "vk_error.hpp"
@@ -49,10 +50,14 @@ float sbl_residual_sigma(const RestorationSettings& s, const PreparedIrf& irf) {
 float sbl_beam_sigma(const RestorationSettings& s, const PreparedIrf& irf) {
   return static_cast<float>(restoring_beam_bins(s.sbl.restoring_beam_bins, irf.fwhm_bins));
 }
+// With step atoms sbl_finish also sums the atom's taps (twice: their sum and the synthesis),
+// counted here as that many taps each side.
 std::size_t finish_half_widths(const RestorationSettings& s, const PreparedIrf& irf) {
   std::size_t taps = 0;
   for (float sigma : {sbl_residual_sigma(s, irf), sbl_beam_sigma(s, irf)})
     if (sigma > 0) taps += static_cast<std::size_t>(residual_smoothing_half_width(sigma));
+  if (s.method == DeconvMethod::Sbl && s.sbl.step_atom_bins > 0)
+    taps += causal_decay_taps(s.sbl.step_atom_bins).size();
   return taps;
 }
 
@@ -165,6 +170,9 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   }
   settings_ = s;
   irf_ = irf;
+  kernel_irf_ = irf;
+  if (s.method == DeconvMethod::Sbl && s.sbl.step_atom_bins > 0)
+    kernel_irf_ = irf_convolved_with_atom(irf, causal_decay_taps(s.sbl.step_atom_bins));
   nt_ = cube.nt;
   pixels_ = cube.pixel_count();
   windows_ = choose_windows(cube, first_valid_bin, irf, s.windows, s.default_window_bins, &chosen_by_);
@@ -208,17 +216,17 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
                      " neighbours exceeds lavapipe's 65535 loop iterations per invocation";
         return false;
       }
-      const int p = std::min(irf.length() - 1, w.length - 1);
+      const int p = std::min(kernel_irf_.length() - 1, w.length - 1);
       const std::uint32_t wg = sbl_workgroup(ctx_.info(), w.length, p, neighbours, half_width, coupling_range, variance_half);
       if (sbl_loop_budget(w.length, p, wg, neighbours, half_width, coupling_range, variance_half) > kLavapipeLoopLimit) {
         if (why_not)
-          *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(irf.length()) +
+          *why_not = "SBL on a " + std::to_string(w.length) + "-bin window with a " + std::to_string(kernel_irf_.length()) +
                      "-bin IRF exceeds lavapipe's 65535 loop iterations per invocation";
         return false;
       }
     }
 
-  std::vector<float> h(irf.h.begin(), irf.h.end());
+  std::vector<float> h(kernel_irf_.h.begin(), kernel_irf_.h.end());
   irf_buffer_ = DeviceBuffer(ctx_, h.size() * 4, "the IRF");
   irf_buffer_.upload(h.data(), h.size() * 4);
   status_ = DeviceBuffer(ctx_, windows_.size() * pixels_ * shaders::kRestorationStatusWords * 4, "the restoration status");
@@ -233,8 +241,8 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     std::vector<float> filter(1, 0.0f);
     if (s.method == DeconvMethod::Tikhonov) filter = tikhonov_response(irf, w.length, s.tikhonov.lambda, &t->filter_length);
     if (s.method == DeconvMethod::Sbl) {
-      const ConvolutionModel model(irf, w.length);
-      t->band = std::min(irf.length() - 1, w.length - 1);
+      const ConvolutionModel model(kernel_irf_, w.length);
+      t->band = std::min(kernel_irf_.length() - 1, w.length - 1);
       t->workgroup =
           sbl_workgroup(ctx_.info(), w.length, t->band, neighbours, half_width, coupling_range, variance_half);
       sbl_kernels(t->workgroup);  // built here, not while recording
@@ -270,8 +278,8 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.window_bins = static_cast<std::uint32_t>(w.length);
     p.bg_begin = background_.valid ? static_cast<std::uint32_t>(background_.begin) : 0;
     p.bg_end = background_.valid ? static_cast<std::uint32_t>(background_.end) : 0;
-    p.irf_length = static_cast<std::uint32_t>(irf_.length());
-    p.irf_origin = static_cast<std::uint32_t>(irf_.origin);
+    p.irf_length = static_cast<std::uint32_t>(kernel_irf_.length());
+    p.irf_origin = static_cast<std::uint32_t>(kernel_irf_.origin);
     p.pixel_count = static_cast<std::uint32_t>(pixels_);
     p.nonnegative = settings_.nonnegative ? 1 : 0;
     p.status_offset = static_cast<std::uint32_t>(k * pixels_ * shaders::kRestorationStatusWords);
@@ -337,6 +345,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
           rec.dispatch_groups(kernels.update, b, p, p.pixel_count);
           rec.barrier();
         }
+        p.param = static_cast<float>(settings_.sbl.step_atom_bins);  // sbl_finish: the step atoms' length, 0 = spikes
         rec.dispatch_groups(kernels.finish, b, p, p.pixel_count);
         rec.barrier();  // the next batch reuses the scratch
       }

@@ -56,6 +56,10 @@ class GpuRestoration {
   std::vector<std::unique_ptr<SblKernels>> sbl_;
   RestorationSettings settings_;
   PreparedIrf irf_;
+  // What the kernels convolve with (the irf buffer): the instrument's IRF, or under SBL with
+  // step atoms the IRF convolved with the atom (engine/deconv/step_atoms.hpp), whose
+  // coefficients sbl_finish synthesises.
+  PreparedIrf kernel_irf_;
   std::vector<TemporalWindow> windows_;
   std::string chosen_by_;
   std::vector<std::string> notes_;

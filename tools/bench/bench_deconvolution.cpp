@@ -6,9 +6,10 @@
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
 // noise variance per window instead of one per bin (what the per-bin K^T W K costs), with
 // 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
-// recommends), and with the other two averages of the coupled prior, precisions and
-// certainty (what each --sbl-coupling-average costs, and how far its cube lies from the
-// default's).
+// recommends), with the other two averages of the coupled prior, precisions and certainty
+// (what each --sbl-coupling-average costs, and how far its cube lies from the default's), and
+// with 4-bin step atoms in place of the spikes (--sbl-step-atoms: its cost and its cube's
+// distance from the default's).
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -42,9 +43,12 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     NoiseModel noise;
     double decay_atom_bins = 0;
     CouplingAverage coupling_average = CouplingAverage::Variances;
+    double step_atom_bins = 0;
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
+  constexpr double kStepBins = 4;   // the length README item 15 measured (64 ps at 16 ps)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
+  double step_seconds = 0, step_change = 0;  // step atoms: wall time, relative L2 from the default's cube
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   // The other coupling averages' wall time and their cubes' relative L2 from the default's.
@@ -68,6 +72,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                              CouplingAverage::Precisions},
                          Row{"sbl-certainty", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
                              CouplingAverage::Certainty},
+                         Row{"sbl-steps", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
+                             CouplingAverage::Variances, kStepBins},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
                          Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
@@ -77,6 +83,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.noise = row.noise;
     s.sbl.decay_atom_bins = row.decay_atom_bins;
     s.sbl.coupling_average = row.coupling_average;
+    s.sbl.step_atom_bins = row.step_atom_bins;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -92,6 +99,9 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
           f.seconds = r.seconds;
           f.change = relative_l2(r.cube.counts, default_cube);
         }
+    } else if (row.step_atom_bins > 0) {
+      step_seconds = r.seconds;
+      step_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.decay_atom_bins > 0) {
       decay_seconds = r.seconds;
     } else if (row.noise != noise) {
@@ -116,6 +126,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   for (const AverageFigures& f : averages)
     std::printf("%s / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", f.label,
                 f.seconds / shared_seconds, f.change);
+  std::printf("step atoms (%g bins) / spikes: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
+              kStepBins, step_seconds / shared_seconds, step_change);
 }
 
 }  // namespace
