@@ -385,9 +385,25 @@ TEST(Cli, SblStepAtomsAreReportedAndBadSettingsRefused) {
   EXPECT_NE(report_of("steps").find("\"step_atom_bins\": 4"), std::string::npos) << report_of("steps");
   EXPECT_NE(read_npy(dir + "/steps/restored.npy").values, read_npy(dir + "/spikes/restored.npy").values)
       << "the atoms change the restoration of a letter behind a broad IRF";
+  // In picoseconds: 64 ps is these 16 ps bins' 4, and 2 of the bins of 32 ps that --binning 2 makes.
+  const auto in_ps = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-step-atoms", "64ps", "--out",
+                               dir + "/steps_ps", "--quiet"});
+  ASSERT_EQ(in_ps.exit_code, 0) << in_ps.err;
+  EXPECT_EQ(read_npy(dir + "/steps_ps/restored.npy").values, read_npy(dir + "/steps/restored.npy").values);
+  const auto binned = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--binning", "2", "--sbl-step-atoms",
+                                "64ps", "--out", dir + "/steps_binned", "--quiet"});
+  ASSERT_EQ(binned.exit_code, 0) << binned.err;
+  EXPECT_NE(report_of("steps_binned").find("\"step_atom_bins\": 2"), std::string::npos) << report_of("steps_binned");
+  const std::string binned_report = report_of("steps_binned");
+  const std::size_t scaled = binned_report.find("\"scaled_from_16ps_bins\"");
+  ASSERT_NE(scaled, std::string::npos) << binned_report;
+  EXPECT_LT(binned_report.find("\"step_atom_bins\"", scaled), binned_report.find(']', scaled))
+      << "named among the rescaled counts: " << binned_report;
   const std::vector<std::pair<std::vector<std::string>, std::string>> refusals = {
       {{"--sbl-step-atoms", "-2"}, "sbl-step-atoms"},
       {{"--sbl-step-atoms", "long"}, "sbl-step-atoms"},
+      {{"--sbl-step-atoms", "ps"}, "sbl-step-atoms"},
+      {{"--sbl-step-atoms", "-64ps"}, "sbl-step-atoms"},
       {{"--sbl-step-atoms", "4", "--sbl-decay-atoms", "4"}, "give one of them"}};
   for (const auto& [flags, message] : refusals) {
     std::vector<std::string> args = {"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/bad"};

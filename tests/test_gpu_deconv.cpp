@@ -427,7 +427,7 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
 // IRF), the restoration ran on the device, and the cube differs from the spikes' by far more
 // than that tolerance (so a device that ignored the atoms would fail).
 TEST_F(GpuRestore, SblWithStepAtomsMatchesTheCpu) {
-  for (const std::string irf : {std::string("gauss:300"), std::string(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat")}) {
+  for (const std::string& irf : {std::string("gauss:300"), std::string(NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat")}) {
     const SimulatedCapture capture = letter_capture(irf, 10, 3);
     const double tolerance = irf == "gauss:300" ? kBroadIrfRenderedCubeTolerance : kRenderedCubeTolerance;
     for (bool rendered : {true, false}) {

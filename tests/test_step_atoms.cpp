@@ -143,7 +143,7 @@ TEST(StepAtoms, PutTheRestoredPeakOfAStepAndDecayNearerItsOnset) {
 
 // A point return behind the same IRF: the data cannot tell a 4-bin step from a spike there, so
 // the steps place it about a bin early (the atom's light lies after its start) and no further:
-// the price on points that README item 15 measures on the scene sets.
+// the price on points that README item 14 measures on the scene sets.
 TEST(StepAtoms, KeepAPointReturnInPlace) {
   const ConvolutionModel model(gaussian_irf(13.2, 40), 256);
   for (double photons : {300.0, 3000.0}) {

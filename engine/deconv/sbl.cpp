@@ -128,7 +128,8 @@ SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
       s.coupling_range_later = std::max(1, static_cast<int>(std::lround(s.coupling_range_later * per_reference_bin)));
   }
   if (s.restoring_beam_in_16ps_bins) s.restoring_beam_bins *= per_reference_bin;
-  s.coupling_range_in_16ps_bins = s.restoring_beam_in_16ps_bins = false;
+  if (s.step_atom_in_16ps_bins) s.step_atom_bins *= per_reference_bin;
+  s.coupling_range_in_16ps_bins = s.restoring_beam_in_16ps_bins = s.step_atom_in_16ps_bins = false;
   return s;
 }
 

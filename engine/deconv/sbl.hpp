@@ -132,7 +132,8 @@ struct SblSettings {
   // this e-folding length in bins, so SBL fits with the IRF convolved with it and synthesises
   // the restored window from such steps; 0 keeps spikes, the paper's. On the device as on the
   // CPU, at the spikes' cost. Not combined with decay_atom_bins. Measured on every scene set
-  // (README: item 15 of Transient restoration).
+  // (README: item 14 of Transient restoration) at 64 ps, which --sbl-step-atoms 64ps gives as
+  // 4 bins of 16 ps (step_atom_in_16ps_bins, rescaled as the coupling range is).
   double step_atom_bins = 0;
   // coupling_range and restoring_beam_bins count bins, and their defaults were chosen on
   // captures of 16 ps bins (every evaluated scene set). While these are set, the value counts
@@ -143,6 +144,7 @@ struct SblSettings {
   // 196 of a 1024-pixel scan stopped at the iteration cap (README: the eighth hold-out set).
   bool coupling_range_in_16ps_bins = true;
   bool restoring_beam_in_16ps_bins = true;
+  bool step_atom_in_16ps_bins = false;  // a length given in ps, not in the capture's bins
 };
 
 // The bin width coupling_range and restoring_beam_bins were chosen at (see SblSettings).

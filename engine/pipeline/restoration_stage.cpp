@@ -139,6 +139,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     Json scaled = Json::array();
     if (o.settings.sbl.coupling_range_in_16ps_bins) scaled.push_back("coupling_range");
     if (o.settings.sbl.restoring_beam_in_16ps_bins) scaled.push_back("restoring_beam_bins");
+    if (o.settings.sbl.step_atom_in_16ps_bins) scaled.push_back("step_atom_bins");
     settings["scaled_from_16ps_bins"] = scaled;
     settings["neighbourhood"] = s.sbl.neighbourhood;
     settings["keep_residual"] = s.sbl.keep_residual;
@@ -150,7 +151,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["prune_threshold"] = s.sbl.prune_threshold;
     settings["model_error"] = s.sbl.model_error;  // sigma >= this x the window's largest count
     settings["decay_atom_bins"] = s.sbl.decay_atom_bins;  // 0: spikes alone
-    settings["step_atom_bins"] = s.sbl.step_atom_bins;    // 0: spikes
+    settings["step_atom_bins"] = s.sbl.step_atom_bins;    // 0: spikes; as applied, in the capture's bins
   } else if (s.method == DeconvMethod::RichardsonLucy) {
     settings["iterations"] = s.rl.iterations;
   } else if (s.method == DeconvMethod::Tikhonov) {

@@ -8,7 +8,7 @@
 // 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
 // recommends), with the other two averages of the coupled prior, precisions and certainty
 // (what each --sbl-coupling-average costs, and how far its cube lies from the default's), and
-// with 4-bin step atoms in place of the spikes (--sbl-step-atoms: its cost and its cube's
+// with 64 ps step atoms in place of the spikes (--sbl-step-atoms 64ps: its cost and its cube's
 // distance from the default's).
 //
 //   nlos_bench_deconvolution [--threads N]
@@ -46,7 +46,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     double step_atom_bins = 0;
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
-  constexpr double kStepBins = 4;   // the length README item 15 measured (64 ps at 16 ps)
+  constexpr double kStepBins = 4;   // bins of 16 ps: the 64 ps README item 14 measured, rescaled to each capture
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
   double step_seconds = 0, step_change = 0;  // step atoms: wall time, relative L2 from the default's cube
   std::vector<double> default_cube;
@@ -84,6 +84,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.decay_atom_bins = row.decay_atom_bins;
     s.sbl.coupling_average = row.coupling_average;
     s.sbl.step_atom_bins = row.step_atom_bins;
+    s.sbl.step_atom_in_16ps_bins = true;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -126,8 +127,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   for (const AverageFigures& f : averages)
     std::printf("%s / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", f.label,
                 f.seconds / shared_seconds, f.change);
-  std::printf("step atoms (%g bins) / spikes: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
-              kStepBins, step_seconds / shared_seconds, step_change);
+  std::printf("step atoms (%g ps) / spikes: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
+              kStepBins * kSblReferenceBinSeconds * 1e12, step_seconds / shared_seconds, step_change);
 }
 
 }  // namespace

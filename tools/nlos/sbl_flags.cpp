@@ -1,5 +1,7 @@
 #include "sbl_flags.hpp"
 
+#include <cmath>
+
 #include "core/errors.hpp"
 
 namespace nlos::cli {
@@ -16,7 +18,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps; 0 = as it is, the paper's output with --sbl-residual off)"},
       {"sbl-decay-atoms", "BINS", "SBL's dictionary also holds, at every bin, a causal exponential decay of BINS bins (e-folding): the step-and-decay return of an extended or tilted surface; CPU only (default 0: spikes alone, the paper's)"},
-      {"sbl-step-atoms", "BINS", "every atom of SBL's sparse prior is a step that decays over BINS bins (e-folding) instead of a spike: the return of an extended or tilted surface rises at once and then decays, below a broad IRF's resolution; on the device too, at the spikes' cost (default 0: spikes, the paper's; 4 at 16 ps measured in the README)"},
+      {"sbl-step-atoms", "BINS|PSps", "every atom of SBL's sparse prior is a step that decays over BINS of the capture's bins, or PS picoseconds (e.g. 64ps), e-folding, instead of a spike: the return of an extended or tilted surface rises at once and then decays, below a broad IRF's resolution; on the device too, at the spikes' cost (default 0: spikes, the paper's; 64ps measured in the README)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
       {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
@@ -42,6 +44,22 @@ std::pair<int, int> parse_coupling_range(const std::string& text) {
   return {bins(text.substr(0, comma)), bins(text.substr(comma + 1))};
 }
 
+void parse_step_atoms(const std::string& text, SblSettings& s) {
+  const bool in_ps = text.size() > 2 && text.compare(text.size() - 2, 2, "ps") == 0;
+  const std::string number = in_ps ? text.substr(0, text.size() - 2) : text;
+  std::size_t used = 0;
+  double v = -1;
+  try {
+    v = std::stod(number, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (number.empty() || used != number.size() || !(v >= 0) || !std::isfinite(v))
+    throw InputError("--sbl-step-atoms expects a decay length of 0 or more, in the capture's bins (4) or in picoseconds (64ps), got '" + text + "'");
+  s.step_atom_bins = in_ps ? v / (kSblReferenceBinSeconds * 1e12) : v;  // in ps: counted in bins of 16 ps, rescaled
+  s.step_atom_in_16ps_bins = in_ps;
+}
+
 void apply_sbl_flags(const Arguments& a, SblSettings& s) {
   if (auto u = a.text("sbl-update")) s.update = parse_sbl_update(*u);
   if (auto n = a.text("sbl-noise")) s.noise = parse_noise_model(*n);
@@ -64,7 +82,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     s.restoring_beam_in_16ps_bins = false;
   }
   if (auto d = a.number_at_least("sbl-decay-atoms", 0)) s.decay_atom_bins = *d;
-  if (auto d = a.number_at_least("sbl-step-atoms", 0)) s.step_atom_bins = *d;
+  if (auto d = a.text("sbl-step-atoms")) parse_step_atoms(*d, s);
   if (auto i = a.integer_at_least("sbl-iterations", 1)) s.max_iterations = *i;
   if (auto t = a.number_above("sbl-tolerance", 0)) s.tolerance = *t;
   if (auto p = a.number("sbl-prune")) {

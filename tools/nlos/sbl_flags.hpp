@@ -16,5 +16,8 @@ std::vector<FlagSpec> sbl_flag_specs();
 void apply_sbl_flags(const Arguments& a, SblSettings& s);
 // --sbl-coupling-range's value "R" or "R,L" as (bins earlier, bins later; -1: as many as earlier).
 std::pair<int, int> parse_coupling_range(const std::string& text);
+// --sbl-step-atoms's value: a length in the capture's bins ("4") or in picoseconds ("64ps",
+// kept in bins of 16 ps and rescaled to the capture's by sbl_settings_for_bin_width).
+void parse_step_atoms(const std::string& text, SblSettings& s);
 
 }  // namespace nlos::cli
