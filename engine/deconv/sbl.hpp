@@ -18,8 +18,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <string>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "deconv/convolution_model.hpp"
@@ -131,7 +131,7 @@ struct SblSettings {
   // Step atoms in place of the spikes (step_atoms.hpp): every atom is a causal exponential of
   // this e-folding length in bins, so SBL fits with the IRF convolved with it and synthesises
   // the restored window from such steps; 0 keeps spikes, the paper's. On the device as on the
-  // CPU, at the spikes' cost. Not combined with decay_atom_bins. Measured on every scene set
+  // CPU, at about the spikes' cost. Not combined with decay_atom_bins. Measured on every scene set
   // (README: item 14 of Transient restoration) at 64 ps, which --sbl-step-atoms 64ps gives as
   // 4 bins of 16 ps (step_atom_in_16ps_bins, rescaled as the coupling range is).
   double step_atom_bins = 0;
