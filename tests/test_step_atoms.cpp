@@ -4,29 +4,19 @@
 // onset than with spikes, while a point return keeps its place and its light.
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <random>
 
 #include "core/errors.hpp"
 #include "deconv/photon_noise.hpp"
 #include "deconv/sbl.hpp"
 #include "deconv/step_atoms.hpp"
+#include "gaussian_irf.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
 namespace {
 
-PreparedIrf gaussian_irf(double sigma_bins, int half_length) {
-  PreparedIrf irf;
-  irf.h.resize(2 * half_length + 1);
-  for (int i = 0; i <= 2 * half_length; ++i) irf.h[i] = std::exp(-0.5 * std::pow((i - half_length) / sigma_bins, 2));
-  const double s = std::accumulate(irf.h.begin(), irf.h.end(), 0.0);
-  for (double& v : irf.h) v /= s;
-  irf.origin = half_length;
-  irf.bin_width_s = 16e-12;
-  irf.fwhm_bins = 2.3548200450309493 * sigma_bins;
-  return irf;
-}
+using test::gaussian_irf;
 
 TEST(StepAtoms, TheAtomTheFittedIrfAndTheSynthesisMatchHandComputedValues) {
   // 1.5 bins: ceil(9) = 9 taps exp(-k / 1.5) over their sum.
