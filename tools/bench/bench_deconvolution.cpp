@@ -84,7 +84,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.decay_atom_bins = row.decay_atom_bins;
     s.sbl.coupling_average = row.coupling_average;
     s.sbl.step_atom_bins = row.step_atom_bins;
-    s.sbl.step_atom_in_16ps_bins = true;
+    s.sbl.step_atom_in_16ps_bins = row.step_atom_bins > 0;  // 64 ps, whatever the capture's bins
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
