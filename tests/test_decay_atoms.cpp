@@ -13,6 +13,7 @@
 #include "deconv/photon_noise.hpp"
 #include "deconv/sbl.hpp"
 #include "gaussian_irf.hpp"
+#include "restored_peak_error.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -75,27 +76,14 @@ TEST(DecayAtoms, PutTheRestoredPeakOfAStepAndDecayNearerItsOnset) {
   const int t = 256, onset = 100;
   const ConvolutionModel model(irf, t);
   for (double photons : {200.0, 1000.0, 5000.0}) {
-    std::vector<double> y(t, 0.0), clean(t);
+    std::vector<double> y(t, 0.0);
     double total = 0;
     for (int i = onset; i < onset + 70; ++i) total += y[i] = std::pow(1 + (i - onset) / 10.0, -3);
     for (double& v : y) v *= photons / total;
-    model.forward(y.data(), clean.data());
     auto mean_abs_shift = [&](double decay_bins) {
       SblSettings s;  // the defaults, the residual and the beam included
       s.decay_atom_bins = decay_bins;
-      const SblDeconvolver sbl(model, s);
-      std::mt19937_64 rng(3);
-      double shift = 0;
-      const int draws = 20;
-      for (int draw = 0; draw < draws; ++draw) {
-        std::vector<double> tau(t), out(t);
-        for (int i = 0; i < t; ++i)
-          tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + 0.01)(rng)) - 0.01;
-        sbl.run(tau.data(), photon_noise_variance(tau.data(), t, smoothing_half_width(irf.fwhm_bins), 0.0), out.data(),
-                {}, 0.01);
-        shift += std::abs(static_cast<int>(std::max_element(out.begin(), out.end()) - out.begin()) - onset);
-      }
-      return shift / draws;
+      return test::mean_abs_restored_peak_error(model, y, onset, s, 0.01);
     };
     // Measured: spikes alone 4.7, 4.1 and 3.35 bins late; with 8-bin decays 2.75, 3.05, 2.25.
     const double spikes = mean_abs_shift(0), decays = mean_abs_shift(8);

@@ -11,6 +11,7 @@
 #include "deconv/sbl.hpp"
 #include "deconv/step_atoms.hpp"
 #include "gaussian_irf.hpp"
+#include "restored_peak_error.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -89,28 +90,13 @@ TEST(StepAtoms, AreSpikesFittedThroughTheConvolvedIrfAndSynthesised) {
   EXPECT_GT(*std::max_element(steps.begin(), steps.end()), 1.0) << "the return was restored";
 }
 
-// The mean |restored peak - truth's| over 20 Poisson draws of a transient behind `model`,
-// restored with the defaults (residual and beam included) and the given step atoms.
+// The mean |restored peak - truth's| with the defaults (residual and beam included) and the
+// given step atoms.
 double mean_abs_peak_error(const ConvolutionModel& model, const std::vector<double>& truth, int truth_peak,
                            double step_bins, double background) {
-  const int t = model.bins();
-  std::vector<double> clean(t);
-  model.forward(truth.data(), clean.data());
   SblSettings s;
   s.step_atom_bins = step_bins;
-  const SblDeconvolver sbl(model, s);
-  std::mt19937_64 rng(3);
-  double error = 0;
-  const int draws = 20;
-  for (int draw = 0; draw < draws; ++draw) {
-    std::vector<double> tau(t), out(t);
-    for (int i = 0; i < t; ++i)
-      tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + background)(rng)) - background;
-    sbl.run(tau.data(), photon_noise_variance(tau.data(), t, smoothing_half_width(model.irf_fwhm_bins()), 0.0),
-            out.data(), {}, background);
-    error += std::abs(static_cast<int>(std::max_element(out.begin(), out.end()) - out.begin()) - truth_peak);
-  }
-  return error / draws;
+  return test::mean_abs_restored_peak_error(model, truth, truth_peak, s, background);
 }
 
 // A surface's return seen from one wall point (the decay atoms' test case): a step at bin 100
