@@ -8,8 +8,10 @@
 // mu = 0, so with the residual on it becomes its smoothed counts; a fallback pixel keeps its
 // gated input. Pixels still running reached the iteration cap.
 // With step atoms (pc.param > 0: their e-folding length in bins, engine/deconv/step_atoms.hpp)
-// mu holds the atoms' coefficients and the irf buffer the IRF convolved with the atom: the
-// residual is tau - K' mu as before, and the window is synthesised as a * mu before the beam.
+// mu holds the atoms' coefficients and the irf buffer the IRF convolved with the atom (its
+// pc.irf_length taps), then the IRF itself: the window is synthesised as a * mu and clipped
+// there, not before (a point behind a narrow IRF is a step minus a later one), and its
+// residual is tau - K (a * mu) through the IRF itself, as the CPU's SblDeconvolver.
 #include "sbl_common.glsl"
 
 // sum_j g(j - i) v(j) / sum_j g(j - i) over the window, g a Gaussian of sigma bins with
@@ -43,39 +45,45 @@ void main() {
   const uint out_base = pixel * pc.nt + pc.window_start;
   for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
     float v = 0.0;
+    const bool clip = pc.nonnegative != 0u && !steps;  // steps: clipped after the synthesis
     if (state == kFallback) v = max(0.0, tau_in[pixel * T + i]);
-    else if (have_mu) v = pc.nonnegative != 0u ? max(0.0, MU(i) * scale) : MU(i) * scale;
+    else if (have_mu) v = clip ? max(0.0, MU(i) * scale) : MU(i) * scale;
     if (render) MU_PREV(i) = v;  // the posterior mean, in counts
     else restored[out_base + i] = v;
   }
   if (render) {
     sync();
-    const int L = int(pc.irf_length), o = int(pc.irf_origin), n = int(T);
     // The step atom's taps, as causal_decay_taps: exp(-k / step_bins) / their sum over
-    // ceil(6 step_bins) taps.
-    const int atom_taps = steps ? max(1, int(ceil(6.0 * step_bins))) : 0;
-    float atom_sum = 0.0;
-    for (int k = 0; k < atom_taps; ++k) atom_sum += exp(-float(k) / step_bins);
-    for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) {
-      const int t = int(ut);
-      // WORK = tau - K mu, with (K mu)[t] = sum_k h[k] mu[t - k + o] over the window.
-      if (add_residual) {
-        float acc = 0.0;
-        const int k_lo = max(0, t + o - n + 1), k_hi = min(L, t + o + 1);
-        for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * MU_PREV(uint(t - k + o));
-        WORK(ut) = tau_in[pixel * T + ut] - acc;
-      }
-      // MU = the steps' synthesis a * mu (the scaled mu is no longer needed).
-      if (steps) {
+    // ceil(6 step_bins - 1e-3) taps.
+    const int atom_taps = steps ? max(1, int(ceil(6.0 * step_bins - 1e-3))) : 0;
+    if (steps) {  // MU_PREV = the steps' synthesis a * mu, clipped (the scaled mu is no longer needed)
+      float atom_sum = 0.0;
+      for (int k = 0; k < atom_taps; ++k) atom_sum += exp(-float(k) / step_bins);
+      for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) {
+        const int t = int(ut);
         float acc = 0.0;
         for (int k = 0; k < min(atom_taps, t + 1); ++k) acc += exp(-float(k) / step_bins) * MU_PREV(uint(t - k));
         MU(ut) = acc / atom_sum;
       }
-    }
-    if (steps) {  // the synthesis becomes what the beam renders
       sync();
-      for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) MU_PREV(ut) = MU(ut);
+      for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x)
+        MU_PREV(ut) = pc.nonnegative != 0u ? max(0.0, MU(ut)) : MU(ut);
+      sync();
     }
+    // The IRF the window is blurred by: the irf buffer's first taps, or with steps the
+    // instrument's own after the convolved IRF's (one tap longer than it per atom tap but one).
+    const int first_tap = steps ? int(pc.irf_length) : 0;
+    const int L = steps ? int(pc.irf_length) - atom_taps + 1 : int(pc.irf_length);
+    const int o = int(pc.irf_origin), n = int(T);
+    // WORK = tau - K y, with (K y)[t] = sum_k h[k] y[t - k + o] over the window.
+    if (add_residual)
+      for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) {
+        const int t = int(ut);
+        float acc = 0.0;
+        const int k_lo = max(0, t + o - n + 1), k_hi = min(L, t + o + 1);
+        for (int k = k_lo; k < k_hi; ++k) acc += irf[first_tap + k] * MU_PREV(uint(t - k + o));
+        WORK(ut) = tau_in[pixel * T + ut] - acc;
+      }
     sync();
     // MU = the beam's rendering of the window.
     for (uint ut = tid; ut < T; ut += gl_WorkGroupSize.x) {

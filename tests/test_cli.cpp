@@ -367,38 +367,50 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   }
 }
 
-// Step atoms: in the report, on the device as on the CPU (the GPU test compares the cubes),
-// and refused beside the decay atoms or with a bad length, with one line and nothing written.
+// Step atoms: the default (32 ps) in the report, spikes with --sbl-step-atoms 0, a length in
+// bins or in picoseconds, rescaled with the bin width, on the device as on the CPU (the GPU
+// test compares the cubes), off beside the decay atoms, and refused beside them when given or
+// with a bad length, with one line and nothing written.
 TEST(Cli, SblStepAtomsAreReportedAndBadSettingsRefused) {
   const std::string dir = test::scratch_dir("step_atoms");
   const std::string capture = simulated_capture(dir);
-  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/spikes", "--quiet"});
-  ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-step-atoms", "4", "--out",
-                              dir + "/steps", "--quiet"});
-  ASSERT_EQ(with.exit_code, 0) << with.err;
+  auto deconv = [&](const std::string& out, std::vector<std::string> flags) {
+    std::vector<std::string> args = {"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/" + out, "--quiet"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto r = run_nlos(args);
+    EXPECT_EQ(r.exit_code, 0) << out << ": " << r.err;
+  };
   auto report_of = [&](const std::string& run) {
     std::ifstream f(dir + "/" + run + "/report.json");
     return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   };
-  EXPECT_NE(report_of("spikes").find("\"step_atom_bins\": 0"), std::string::npos) << "spikes by default";
+  auto restored = [&](const std::string& run) { return read_npy(dir + "/" + run + "/restored.npy").values; };
+  deconv("default", {});
+  deconv("spikes", {"--sbl-step-atoms", "0"});
+  deconv("steps", {"--sbl-step-atoms", "4"});
+  deconv("steps_ps", {"--sbl-step-atoms", "64ps"});
+  deconv("default_ps", {"--sbl-step-atoms", "32ps"});
+  EXPECT_NE(report_of("default").find("\"step_atom_bins\": 2"), std::string::npos) << "32 ps by default, 2 bins of 16 ps";
+  EXPECT_NE(report_of("spikes").find("\"step_atom_bins\": 0"), std::string::npos) << report_of("spikes");
   EXPECT_NE(report_of("steps").find("\"step_atom_bins\": 4"), std::string::npos) << report_of("steps");
-  EXPECT_NE(read_npy(dir + "/steps/restored.npy").values, read_npy(dir + "/spikes/restored.npy").values)
-      << "the atoms change the restoration of a letter behind a broad IRF";
-  // In picoseconds: 64 ps is these 16 ps bins' 4, and 2 of the bins of 32 ps that --binning 2 makes.
-  const auto in_ps = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-step-atoms", "64ps", "--out",
-                               dir + "/steps_ps", "--quiet"});
-  ASSERT_EQ(in_ps.exit_code, 0) << in_ps.err;
-  EXPECT_EQ(read_npy(dir + "/steps_ps/restored.npy").values, read_npy(dir + "/steps/restored.npy").values);
-  const auto binned = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--binning", "2", "--sbl-step-atoms",
-                                "64ps", "--out", dir + "/steps_binned", "--quiet"});
-  ASSERT_EQ(binned.exit_code, 0) << binned.err;
+  EXPECT_NE(restored("default"), restored("spikes")) << "the atoms change the restoration of a letter behind a broad IRF";
+  EXPECT_NE(restored("default"), restored("steps"));
+  EXPECT_EQ(restored("default_ps"), restored("default"));
+  // In picoseconds: 64 ps is these 16 ps bins' 4, and 2 of the bins of 32 ps that --binning 2
+  // makes; the default's 32 ps is 1 of those.
+  EXPECT_EQ(restored("steps_ps"), restored("steps"));
+  deconv("steps_binned", {"--binning", "2", "--sbl-step-atoms", "64ps"});
+  deconv("default_binned", {"--binning", "2"});
   EXPECT_NE(report_of("steps_binned").find("\"step_atom_bins\": 2"), std::string::npos) << report_of("steps_binned");
+  EXPECT_NE(report_of("default_binned").find("\"step_atom_bins\": 1"), std::string::npos) << report_of("default_binned");
   const std::string binned_report = report_of("steps_binned");
   const std::size_t scaled = binned_report.find("\"scaled_from_16ps_bins\"");
   ASSERT_NE(scaled, std::string::npos) << binned_report;
   EXPECT_LT(binned_report.find("\"step_atom_bins\"", scaled), binned_report.find(']', scaled))
       << "named among the rescaled counts: " << binned_report;
+  // The decay atoms sit beside spikes: asked for alone, they turn the default steps off.
+  deconv("decays", {"--sbl-decay-atoms", "4"});
+  EXPECT_NE(report_of("decays").find("\"step_atom_bins\": 0"), std::string::npos) << report_of("decays");
   const std::vector<std::pair<std::vector<std::string>, std::string>> refusals = {
       {{"--sbl-step-atoms", "-2"}, "sbl-step-atoms"},
       {{"--sbl-step-atoms", "long"}, "sbl-step-atoms"},

@@ -81,7 +81,8 @@ TEST(DecayAtoms, PutTheRestoredPeakOfAStepAndDecayNearerItsOnset) {
     for (int i = onset; i < onset + 70; ++i) total += y[i] = std::pow(1 + (i - onset) / 10.0, -3);
     for (double& v : y) v *= photons / total;
     auto mean_abs_shift = [&](double decay_bins) {
-      SblSettings s;  // the defaults, the residual and the beam included
+      SblSettings s;  // the defaults, the residual and the beam included, but spikes
+      s.step_atom_bins = 0;
       s.decay_atom_bins = decay_bins;
       return test::mean_abs_restored_peak_error(model, y, onset, s, 0.01);
     };
@@ -104,6 +105,7 @@ TEST(DecayAtoms, LeaveIsolatedSpikesAsSpikesAloneRestoreThem) {
   SblSettings s;
   s.keep_residual = false;
   s.restoring_beam_bins = 0;
+  s.step_atom_bins = 0;
   const SblDeconvolver spikes(model, s);
   s.decay_atom_bins = 8;
   const SblDeconvolver with_decays(model, s);

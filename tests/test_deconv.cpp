@@ -230,7 +230,9 @@ TEST(Sbl, SharedProfileOfIdenticalTransientsIsTheLonePixelsSolution) {
 
 // Behind a broad IRF a dim return is smeared over tens of bins and one pixel's photons place
 // it poorly. Its 4 neighbours see the same return with their own Poisson draws; learning the
-// profile from all five must put the pixel's restored peak nearer the truth.
+// profile from all five must put the pixel's restored peak nearer the truth. With spikes (the
+// paper's atoms) by at least a fifth; with the default step atoms, which place a point about a
+// bin early whatever its photons (test_step_atoms: KeepAPointReturnInPlace), by less.
 TEST(Sbl, NeighboursPlaceADimReturnBehindABroadIrf) {
   std::vector<double> h(81);
   for (int i = 0; i < 81; ++i) h[i] = std::exp(-0.5 * std::pow((i - 40) / 13.2, 2));  // 500 ps FWHM at 16 ps
@@ -241,33 +243,38 @@ TEST(Sbl, NeighboursPlaceADimReturnBehindABroadIrf) {
   y[at] = 60;  // photons in the return
   model.forward(y.data(), clean.data());
   const double bg = 0.01;
-  std::mt19937_64 rng(21);
-  auto draw = [&] {
-    std::vector<double> tau(t);
-    for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + bg)(rng)) - bg;
-    return tau;
-  };
-  const SblDeconvolver sbl(model, SblSettings{});
-  double error_alone = 0, error_shared = 0;
-  const int trials = 40;
-  for (int trial = 0; trial < trials; ++trial) {
-    const std::vector<double> own = draw();
-    std::vector<std::vector<double>> others;
-    for (int l = 0; l < 4; ++l) others.push_back(draw());
-    SharedProfile profile;
-    for (const auto& o : others) {
-      profile.transients.push_back(o.data());
-      profile.weights.push_back(1.0);
+  // Measured: spikes 1.575 bins alone, 1.0 shared; steps 1.5 and 1.2.
+  for (const auto& [step_bins, most] : {std::pair{0.0, 0.8}, {SblSettings{}.step_atom_bins, 0.9}}) {
+    std::mt19937_64 rng(21);
+    auto draw = [&] {
+      std::vector<double> tau(t);
+      for (int i = 0; i < t; ++i) tau[i] = static_cast<double>(std::poisson_distribution<long>(clean[i] + bg)(rng)) - bg;
+      return tau;
+    };
+    SblSettings s;
+    s.step_atom_bins = step_bins;
+    const SblDeconvolver sbl(model, s);
+    double error_alone = 0, error_shared = 0;
+    const int trials = 40;
+    for (int trial = 0; trial < trials; ++trial) {
+      const std::vector<double> own = draw();
+      std::vector<std::vector<double>> others;
+      for (int l = 0; l < 4; ++l) others.push_back(draw());
+      SharedProfile profile;
+      for (const auto& o : others) {
+        profile.transients.push_back(o.data());
+        profile.weights.push_back(1.0);
+      }
+      const double variance = photon_noise_variance(own.data(), t, smoothing_half_width(irf.fwhm_bins), bg);
+      std::vector<double> alone(t), shared(t);
+      sbl.run(own.data(), variance, alone.data());
+      sbl.run(own.data(), variance, shared.data(), profile);
+      error_alone += std::abs(std::max_element(alone.begin(), alone.end()) - alone.begin() - at);
+      error_shared += std::abs(std::max_element(shared.begin(), shared.end()) - shared.begin() - at);
     }
-    const double variance = photon_noise_variance(own.data(), t, smoothing_half_width(irf.fwhm_bins), bg);
-    std::vector<double> alone(t), shared(t);
-    sbl.run(own.data(), variance, alone.data());
-    sbl.run(own.data(), variance, shared.data(), profile);
-    error_alone += std::abs(std::max_element(alone.begin(), alone.end()) - alone.begin() - at);
-    error_shared += std::abs(std::max_element(shared.begin(), shared.end()) - shared.begin() - at);
+    EXPECT_LT(error_shared, most * error_alone) << "step atoms of " << step_bins << " bins: mean |peak - truth| in bins: alone "
+                                                << error_alone / trials << ", shared " << error_shared / trials;
   }
-  EXPECT_LT(error_shared, 0.8 * error_alone) << "mean |peak - truth| in bins: alone " << error_alone / trials
-                                             << ", shared " << error_shared / trials;
 }
 
 // A far or tilted surface returns a weak, long run of light. Behind a broad IRF the sparse

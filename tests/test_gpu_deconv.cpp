@@ -46,8 +46,10 @@ struct Compared {
 constexpr double kAmplitudeTolerance = 1e-2;
 // The peak bins may differ where the top is flat: both backends' values at the two bins
 // within this relative tolerance of each other (float32 rounding picks the other; found
-// behind gauss:300, two bins 2e-5 apart).
-constexpr double kFlatTopTolerance = 1e-3;
+// behind gauss:300, two bins 2e-5 apart, and with the step atoms on the two equal returns of
+// 1e9 counts behind gauss:500 below, 6e-4 apart on the CPU and 1.3e-3 on the device, each
+// within 1.3e-3 of the other backend's).
+constexpr double kFlatTopTolerance = 2e-3;
 constexpr double kNothingRestored = 1e-3;
 // The whole restored cube, relative L2, where SBL renders its windows (measured on the starved
 // M: 3e-6 - 6e-6).
@@ -317,30 +319,37 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
   }
 }
 
-// On a 32 ps capture the device rescales SBL's bin counts chosen at 16 ps (the coupling range
-// and the restoring beam, sbl_settings_for_bin_width) as the CPU does: the two agree, and both
-// differ from the CPU left at 16 ps's counts by far more than the tolerance. (32 ps rather
-// than 8: behind the measured IRF at 8 ps, 4.7 bins wide, with thousands of photons a pixel,
-// SBL converges slowly (a third of such a scan at the cap) and on a pixel or two float32 and
+// On 32 ps and 24 ps captures the device rescales SBL's bin counts chosen at 16 ps (the
+// coupling range, the restoring beam and the step atoms' length, sbl_settings_for_bin_width)
+// as the CPU does: the two agree, and both differ from the CPU left at 16 ps's counts by far
+// more than the tolerance. At 24 ps the steps' 2 bins of 16 ps are 1.33 of the capture's, a
+// length that is not a whole number of bins, whose 8 taps the shader counts in float32.
+// (Not 8 ps:
+// behind the measured IRF at 8 ps, 4.7 bins wide, with thousands of photons a pixel, SBL
+// converges slowly (a third of such a scan at the cap) and on a pixel or two float32 and
 // double end on opposite sides of the stopping test, with or without the rescaling; at a
 // few hundred photons a pixel the backends agree on every pixel. The README's Vulkan section
 // gives the figures.)
-TEST_F(GpuRestore, SblRescalesItsBinCountsToA32psCaptureLikeTheCpu) {
-  SimulationSettings sim_settings = paper_letter_settings();
-  sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
-  sim_settings.scan.n = 8;
-  sim_settings.scan.nt = 256;
-  sim_settings.scan.bin_width_s = 32e-12;
-  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
-  RestorationSettings s;
-  s.method = DeconvMethod::Sbl;
-  s.sbl.max_iterations = 40;
-  const auto [cpu, g] = expect_rendered_cube_matches_cpu(sim, s, "32 ps");
-  RestorationSettings unscaled = s;
-  unscaled.sbl.coupling_range_in_16ps_bins = unscaled.sbl.restoring_beam_in_16ps_bins = false;
-  const RestorationResult at_16ps_counts = restore_cube(sim.noisy, 0, sim.irf, unscaled);
-  const std::vector<double> ref(at_16ps_counts.cube.counts.begin(), at_16ps_counts.cube.counts.end());
-  EXPECT_GT(relative_l2(cpu.cube.counts, ref), 100 * kRenderedCubeTolerance) << "the rescaling must matter here";
+TEST_F(GpuRestore, SblRescalesItsBinCountsTo32And24psCapturesLikeTheCpu) {
+  for (const auto& [bin_ps, bins] : {std::pair{32, 256}, {24, 342}}) {
+    const std::string label = std::to_string(bin_ps) + " ps";
+    SimulationSettings sim_settings = paper_letter_settings();
+    sim_settings.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
+    sim_settings.scan.n = 8;
+    sim_settings.scan.nt = bins;
+    sim_settings.scan.bin_width_s = bin_ps * 1e-12;
+    const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.max_iterations = 40;
+    const auto [cpu, g] = expect_rendered_cube_matches_cpu(sim, s, label);
+    RestorationSettings unscaled = s;
+    unscaled.sbl.coupling_range_in_16ps_bins = unscaled.sbl.restoring_beam_in_16ps_bins = false;
+    unscaled.sbl.step_atom_in_16ps_bins = false;
+    const RestorationResult at_16ps_counts = restore_cube(sim.noisy, 0, sim.irf, unscaled);
+    const std::vector<double> ref(at_16ps_counts.cube.counts.begin(), at_16ps_counts.cube.counts.end());
+    EXPECT_GT(relative_l2(cpu.cube.counts, ref), 100 * kRenderedCubeTolerance) << label << ": the rescaling must matter here";
+  }
 }
 
 // A window empty alone is tested again on its neighbourhood (restore_neighbourhood.comp) from
@@ -410,6 +419,7 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
   s.sbl.decay_atom_bins = 8;
+  s.sbl.step_atom_bins = 0;  // the decay atoms sit beside spikes
   const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
   const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
   const std::string report = gpu().report().dump();
@@ -439,8 +449,9 @@ TEST_F(GpuRestore, SblWithStepAtomsMatchesTheCpu) {
         s.sbl.keep_residual = false;
         s.sbl.restoring_beam_bins = 0;
       }
+      s.sbl.step_atom_bins = 0;
       const RestorationResult spikes = restore_cube(capture.noisy, 0, capture.irf, s);
-      s.sbl.step_atom_bins = 4;
+      s.sbl.step_atom_bins = 4;  // 64 ps, twice the default's: the atom's taps reach further
       const auto [cpu, g] = expect_rendered_cube_matches_cpu(capture, s, label, tolerance);
       EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << label << ": SBL ran on the device";
       const std::vector<double> spike_cube(spikes.cube.counts.begin(), spikes.cube.counts.end());

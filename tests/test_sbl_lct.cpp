@@ -18,7 +18,8 @@ struct Scores {
 };
 
 Scores score(const std::string& scene, double photons, std::uint64_t seed, const std::string& irf = "",
-             double background = 0.01, double beam = SblSettings{}.restoring_beam_bins) {
+             double background = 0.01, double beam = SblSettings{}.restoring_beam_bins,
+             double step_atom_bins = SblSettings{}.step_atom_bins) {
   SimulationSettings s = paper_letter_settings();
   s.seed = seed;
   s.photons = photons;
@@ -34,6 +35,7 @@ Scores score(const std::string& scene, double photons, std::uint64_t seed, const
   RestorationSettings rs;
   rs.method = DeconvMethod::Sbl;
   rs.sbl.restoring_beam_bins = beam;
+  rs.sbl.step_atom_bins = step_atom_bins;
   const RestorationResult restored = restore_cube(sim.noisy, 0, sim.irf, rs);
   return {image_metrics(max_over_depth(lct.run(sim.noisy)), &truth, 32, 32),
           image_metrics(max_over_depth(lct.run(restored.cube)), &truth, 32, 32)};
@@ -57,15 +59,24 @@ TEST(SblLct, BeatsLctOnAPhotonStarvedLetter) {
 
 // Behind the measured 36 ps SPAD IRF (2.5 bins at 16 ps) at 0.1 background counts per bin
 // LCT of the capture is within 0.001 SSIM of LCT of the noise-free transients, so there is
-// almost no blur to undo; here the restoration must not cost the image. With the posterior
-// mean on whole bins (no restoring beam) SBL-LCT lost in SSIM (0.337 against 0.340).
+// almost no blur to undo; here the restoration must not cost the image. With spikes (the
+// paper's atoms) and the posterior mean on whole bins (no restoring beam) SBL-LCT lost in SSIM
+// (0.337 against 0.340); the beam is what made the difference. The default step atoms
+// spread each atom's light over the bins after it themselves (measured: 0.3442 with the
+// beam, 0.3448 without), and both must win.
 TEST(SblLct, BeatsLctBehindTheMeasuredIrfWithBackground) {
   const std::string irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";
-  const Scores r = score("letter:S,depth=0.6,size=0.5", 2e5, 1, irf, 0.1);
+  const std::string scene = "letter:S,depth=0.6,size=0.5";
+  const Scores r = score(scene, 2e5, 1, irf, 0.1);
   EXPECT_GT(*r.sbl_lct.ssim, *r.lct.ssim) << "SSIM " << *r.sbl_lct.ssim << " vs " << *r.lct.ssim;
   EXPECT_GT(*r.sbl_lct.psnr_db, *r.lct.psnr_db) << "PSNR " << *r.sbl_lct.psnr_db << " vs " << *r.lct.psnr_db;
-  const Scores on_whole_bins = score("letter:S,depth=0.6,size=0.5", 2e5, 1, irf, 0.1, 0.0);
-  EXPECT_GT(*r.sbl_lct.ssim, *on_whole_bins.sbl_lct.ssim) << "the beam is what makes the difference here";
+  const Scores no_beam = score(scene, 2e5, 1, irf, 0.1, 0.0);
+  EXPECT_GT(*no_beam.sbl_lct.ssim, *r.lct.ssim) << "steps without the beam: SSIM " << *no_beam.sbl_lct.ssim;
+  const double beam = SblSettings{}.restoring_beam_bins;
+  const Scores spikes = score(scene, 2e5, 1, irf, 0.1, beam, 0.0);
+  const Scores spikes_on_whole_bins = score(scene, 2e5, 1, irf, 0.1, 0.0, 0.0);
+  EXPECT_GT(*spikes.sbl_lct.ssim, *r.lct.ssim) << "spikes: SSIM " << *spikes.sbl_lct.ssim;
+  EXPECT_GT(*spikes.sbl_lct.ssim, *spikes_on_whole_bins.sbl_lct.ssim) << "with spikes the beam is what makes the difference";
 }
 
 }  // namespace

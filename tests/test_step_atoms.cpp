@@ -53,6 +53,7 @@ TEST(StepAtoms, TheAtomTheFittedIrfAndTheSynthesisMatchHandComputedValues) {
 TEST(StepAtoms, AreRefusedBesideDecayAtomsAndBelowZero) {
   const ConvolutionModel model(gaussian_irf(3, 10), 64);
   SblSettings s;
+  EXPECT_GT(s.step_atom_bins, 0) << "the default has step atoms";
   s.step_atom_bins = 4;
   EXPECT_NO_THROW(SblDeconvolver(model, s));
   s.decay_atom_bins = 4;
@@ -79,6 +80,7 @@ TEST(StepAtoms, AreSpikesFittedThroughTheConvolvedIrfAndSynthesised) {
   SblSettings s;
   s.keep_residual = false;
   s.restoring_beam_bins = 0;
+  s.step_atom_bins = 0;  // spikes, fitted through the convolved IRF by hand
   const double variance = photon_noise_variance(tau.data(), t, smoothing_half_width(irf.fwhm_bins), 0.0);
   std::vector<double> spikes(t), steps(t);
   SblDeconvolver(fitted, s).run(tau.data(), variance, spikes.data());

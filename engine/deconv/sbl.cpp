@@ -383,11 +383,20 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
       for (int i = 0; i < t; ++i) y[i] = std::max(0.0, y[i]);
     return st;
   }
+  // With step atoms the coefficients are synthesised before the clip: a point return behind a
+  // narrow IRF is a step minus a later one (a negative coefficient just after a positive one),
+  // and clipping the coefficients first would leave the whole step, 1.3 times the point's
+  // light (test_deconv: Sbl.StaysFiniteAndPlacesReturnsAcrossNineDecadesOfCounts).
+  const bool clip_now = s_.nonnegative && step_atom_.empty();
   for (std::size_t a = 0; a < mu_bins.size(); ++a) {
     const double v = mu[a] * scale;
-    y[mu_bins[a]] = s_.nonnegative ? std::max(0.0, v) : v;
+    y[mu_bins[a]] = clip_now ? std::max(0.0, v) : v;
   }
-  if (!step_atom_.empty()) synthesise_steps(step_atom_, y, t);
+  if (!step_atom_.empty()) {
+    synthesise_steps(step_atom_, y, t);
+    if (s_.nonnegative)
+      for (int i = 0; i < t; ++i) y[i] = std::max(0.0, y[i]);
+  }
   return st;
 }
 

@@ -126,31 +126,38 @@ struct SblSettings {
   // exponential of this e-folding length in bins, the step-and-decay return of an extended
   // surface; 0 keeps spikes alone, the paper's dictionary. CPU only (the device's SBL has
   // spikes alone; a GPU run with it restores on the CPU and says so). Measured on the tilted
-  // surfaces and the other scene sets (README: item 9 of Transient restoration).
+  // surfaces and the other scene sets (README: item 9 of Transient restoration). They sit
+  // beside spikes, so they need step_atom_bins = 0 (--sbl-decay-atoms sets it unless
+  // --sbl-step-atoms is given too, which is refused).
   double decay_atom_bins = 0;
   // Step atoms in place of the spikes (step_atoms.hpp): every atom is a causal exponential of
   // this e-folding length in bins, so SBL fits with the IRF convolved with it and synthesises
   // the restored window from such steps; 0 keeps spikes, the paper's. On the device as on the
-  // CPU, at about the spikes' cost. Not combined with decay_atom_bins. Measured on every scene set
-  // (README: item 14 of Transient restoration) at 64 ps, which --sbl-step-atoms 64ps gives as
-  // 4 bins of 16 ps (step_atom_in_16ps_bins, rescaled as the coupling range is).
-  double step_atom_bins = 0;
-  // coupling_range and restoring_beam_bins count bins, and their defaults were chosen on
-  // captures of 16 ps bins (every evaluated scene set). While these are set, the value counts
-  // bins of 16 ps and the restoration rescales it to the capture's bin width
-  // (sbl_settings_for_bin_width: +-32 ps of coupling, a 16 ps beam); a value the user gives
-  // (--sbl-coupling-range, --sbl-beam) clears them and counts the capture's own bins. Kept in
+  // CPU, at about the spikes' cost. Not combined with decay_atom_bins. The default, 32 ps (2
+  // bins of 16 ps, rescaled with the bin width as the coupling range is), was chosen on every
+  // scene set against spikes and 64 ps (README: item 14 of Transient restoration): behind a
+  // broad IRF a return's decay is below the resolution, so the prior decides where its light
+  // sits, and steps put it at the onset, where a surface's first light arrives; spikes put it
+  // at the centre of the blur, late. 32 ps keeps most of 64 ps's gain in timing and pictures
+  // at little of its cost in width.
+  double step_atom_bins = 2.0;
+  // coupling_range, restoring_beam_bins and step_atom_bins count bins, and their defaults were
+  // chosen on captures of 16 ps bins (every evaluated scene set). While these are set, the
+  // value counts bins of 16 ps and the restoration rescales it to the capture's bin width
+  // (sbl_settings_for_bin_width: +-32 ps of coupling, a 16 ps beam, 32 ps steps); a value the
+  // user gives in bins (--sbl-coupling-range, --sbl-beam, --sbl-step-atoms 4) clears them and
+  // counts the capture's own bins (--sbl-step-atoms 64ps keeps it set). Kept in
   // bins, an 8 ps capture coupled over +-16 ps and lost to LCT behind the measured IRF, and
   // 196 of a 1024-pixel scan stopped at the iteration cap (README: the eighth hold-out set).
   bool coupling_range_in_16ps_bins = true;
   bool restoring_beam_in_16ps_bins = true;
-  bool step_atom_in_16ps_bins = false;  // a length given in ps, not in the capture's bins
+  bool step_atom_in_16ps_bins = true;  // cleared by a length the user gives in the capture's bins
 };
 
-// The bin width coupling_range and restoring_beam_bins were chosen at (see SblSettings).
+// The bin width coupling_range, restoring_beam_bins and step_atom_bins were chosen at (see SblSettings).
 inline constexpr double kSblReferenceBinSeconds = 16e-12;
 
-// `s` with coupling_range and restoring_beam_bins in bins of `bin_width_s` wherever they were
+// `s` with coupling_range, restoring_beam_bins and step_atom_bins in bins of `bin_width_s` wherever they were
 // given in 16 ps bins (the coupling range rounded, at least 1 bin); the flags are cleared, so
 // applying it twice changes nothing. At 16 ps it returns `s` unchanged but for the flags.
 SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s);

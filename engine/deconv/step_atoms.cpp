@@ -10,7 +10,7 @@ namespace nlos {
 std::vector<double> causal_decay_taps(double decay_bins, int max_taps) {
   if (!(decay_bins > 0) || !std::isfinite(decay_bins))
     throw InputError("SBL's step and decay atoms need a decay length above 0 bins");
-  const int len = std::max(1, std::min(max_taps, static_cast<int>(std::ceil(6 * decay_bins))));
+  const int len = std::max(1, std::min(max_taps, static_cast<int>(std::ceil(6 * decay_bins - 1e-3))));
   std::vector<double> taps(len);
   double sum = 0;
   for (int k = 0; k < len; ++k) sum += taps[k] = std::exp(-k / decay_bins);

@@ -226,7 +226,10 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
       }
     }
 
+  // With step atoms the instrument's own IRF follows the convolved one: sbl_finish takes the
+  // residual of the synthesised, clipped window through it, as the CPU does.
   std::vector<float> h(kernel_irf_.h.begin(), kernel_irf_.h.end());
+  if (kernel_irf_.length() != irf.length()) h.insert(h.end(), irf.h.begin(), irf.h.end());
   irf_buffer_ = DeviceBuffer(ctx_, h.size() * 4, "the IRF");
   irf_buffer_.upload(h.data(), h.size() * 4);
   status_ = DeviceBuffer(ctx_, windows_.size() * pixels_ * shaders::kRestorationStatusWords * 4, "the restoration status");

@@ -58,7 +58,7 @@ class GpuRestoration {
   PreparedIrf irf_;
   // What the kernels convolve with (the irf buffer): the instrument's IRF, or under SBL with
   // step atoms the IRF convolved with the atom (engine/deconv/step_atoms.hpp), whose
-  // coefficients sbl_finish synthesises.
+  // coefficients sbl_finish synthesises (the buffer then holds the IRF itself after it).
   PreparedIrf kernel_irf_;
   std::vector<TemporalWindow> windows_;
   std::string chosen_by_;

@@ -33,8 +33,11 @@ constexpr double kPaperSblSecondsPerPixel = 0.016231;
 void bench_capture(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
   std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
   std::printf("%-14s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
-  // SBL with its default shared profile, then each pixel alone (the paper's model and the
-  // baseline of the shared profile's cost), then the classical baselines.
+  // SBL with its defaults (32 ps step atoms, a shared profile), then each pixel alone (the
+  // baseline of the shared profile's cost), the other options, spikes (the paper's atoms) and
+  // the classical baselines. A row's step length is in bins of 16 ps, rescaled to the capture;
+  // kDefaultSteps keeps the default's.
+  constexpr double kDefaultSteps = -1;
   struct Row {
     const char* name;
     DeconvMethod method;
@@ -43,12 +46,11 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     NoiseModel noise;
     double decay_atom_bins = 0;
     CouplingAverage coupling_average = CouplingAverage::Variances;
-    double step_atom_bins = 0;
+    double step_atom_bins = kDefaultSteps;
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
-  constexpr double kStepBins = 4;   // bins of 16 ps: the 64 ps README item 14 measured, rescaled to each capture
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
-  double step_seconds = 0, step_change = 0;  // step atoms: wall time, relative L2 from the default's cube
+  double spike_seconds = 0, spike_change = 0;  // spikes: wall time, relative L2 from the default's cube
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   // The other coupling averages' wall time and their cubes' relative L2 from the default's.
@@ -63,17 +65,17 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   const int default_neighbourhood = defaults.neighbourhood;
   const double prune = defaults.prune_threshold;
   const NoiseModel noise = defaults.noise;
+  const auto variances = CouplingAverage::Variances;
   for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune, noise},
                          Row{"sbl-alone", DeconvMethod::Sbl, 0, prune, noise},
                          Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6, noise},
                          Row{"sbl-fixed", DeconvMethod::Sbl, default_neighbourhood, prune, NoiseModel::Fixed},
-                         Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins},
                          Row{"sbl-precisions", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
                              CouplingAverage::Precisions},
                          Row{"sbl-certainty", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
                              CouplingAverage::Certainty},
-                         Row{"sbl-steps", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
-                             CouplingAverage::Variances, kStepBins},
+                         Row{"sbl-spikes", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, 0},
+                         Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins, variances, 0},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
                          Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
@@ -83,8 +85,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.noise = row.noise;
     s.sbl.decay_atom_bins = row.decay_atom_bins;
     s.sbl.coupling_average = row.coupling_average;
-    s.sbl.step_atom_bins = row.step_atom_bins;
-    s.sbl.step_atom_in_16ps_bins = row.step_atom_bins > 0;  // 64 ps, whatever the capture's bins
+    if (row.step_atom_bins != kDefaultSteps) s.sbl.step_atom_bins = row.step_atom_bins;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -100,11 +101,11 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
           f.seconds = r.seconds;
           f.change = relative_l2(r.cube.counts, default_cube);
         }
-    } else if (row.step_atom_bins > 0) {
-      step_seconds = r.seconds;
-      step_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.decay_atom_bins > 0) {
       decay_seconds = r.seconds;
+    } else if (row.step_atom_bins == 0) {
+      spike_seconds = r.seconds;
+      spike_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.noise != noise) {
       fixed_noise_seconds = r.seconds;
     } else if (row.prune_threshold != prune) {
@@ -123,12 +124,13 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
               shared_seconds / fine_prune_seconds, fine_prune_change);
   std::printf("noise %s / fixed (one variance per window): %.2fx the wall time\n", noise_model_name(noise),
               shared_seconds / fixed_noise_seconds);
-  std::printf("decay atoms (%g bins) / spikes alone: %.2fx the wall time\n", kDecayBins, decay_seconds / shared_seconds);
+  std::printf("step atoms (the default, %g ps) / spikes: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
+              defaults.step_atom_bins * kSblReferenceBinSeconds * 1e12, shared_seconds / spike_seconds, spike_change);
+  std::printf("decay atoms (%g bins) beside spikes / spikes alone: %.2fx the wall time\n", kDecayBins,
+              decay_seconds / spike_seconds);
   for (const AverageFigures& f : averages)
     std::printf("%s / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", f.label,
                 f.seconds / shared_seconds, f.change);
-  std::printf("step atoms (%g ps) / spikes: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n",
-              kStepBins * kSblReferenceBinSeconds * 1e12, step_seconds / shared_seconds, step_change);
 }
 
 }  // namespace

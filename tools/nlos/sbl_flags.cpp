@@ -17,8 +17,8 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps; 0 = as it is, the paper's output with --sbl-residual off)"},
-      {"sbl-decay-atoms", "BINS", "SBL's dictionary also holds, at every bin, a causal exponential decay of BINS bins (e-folding): the step-and-decay return of an extended or tilted surface; CPU only (default 0: spikes alone, the paper's)"},
-      {"sbl-step-atoms", "BINS|PSps", "every atom of SBL's sparse prior is a step that decays over BINS of the capture's bins, or PS picoseconds (e.g. 64ps), e-folding, instead of a spike: the return of an extended or tilted surface rises at once and then decays, below a broad IRF's resolution; on the device too, at the spikes' cost (default 0: spikes, the paper's; 64ps measured in the README)"},
+      {"sbl-decay-atoms", "BINS", "SBL's dictionary also holds, at every bin, a causal exponential decay of BINS bins (e-folding): the step-and-decay return of an extended or tilted surface; CPU only, and beside spikes in place of the default step atoms (default 0: none)"},
+      {"sbl-step-atoms", "BINS|PSps", "every atom of SBL's sparse prior is a step that decays over BINS of the capture's bins, or PS picoseconds (e.g. 64ps), e-folding, instead of a spike: the return of an extended or tilted surface rises at once and then decays, below a broad IRF's resolution; on the device too, at about the spikes' cost (default 32ps, 2 bins at 16 ps; 0 = spikes, the paper's)"},
       {"sbl-iterations", "N", "SBL iteration cap (default 100)"},
       {"sbl-tolerance", "T", "SBL stops when the restored transient changes by less than T relative (default 1e-3)"},
       {"sbl-prune", "P", "SBL drops bins whose prior variance falls below P times the largest, 0 < P < 1 (default 1e-4)"},
@@ -81,8 +81,11 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     s.restoring_beam_bins = *b;
     s.restoring_beam_in_16ps_bins = false;
   }
-  if (auto d = a.number_at_least("sbl-decay-atoms", 0)) s.decay_atom_bins = *d;
-  if (auto d = a.text("sbl-step-atoms")) parse_step_atoms(*d, s);
+  if (auto d = a.number_at_least("sbl-decay-atoms", 0)) {
+    s.decay_atom_bins = *d;
+    if (*d > 0) s.step_atom_bins = 0;  // the decay atoms sit beside spikes, not the default steps
+  }
+  if (auto d = a.text("sbl-step-atoms")) parse_step_atoms(*d, s);  // given with decay atoms: refused later
   if (auto i = a.integer_at_least("sbl-iterations", 1)) s.max_iterations = *i;
   if (auto t = a.number_above("sbl-tolerance", 0)) s.tolerance = *t;
   if (auto p = a.number("sbl-prune")) {
