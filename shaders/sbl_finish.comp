@@ -43,9 +43,9 @@ void main() {
   const bool steps = step_bins > 0.0 && state != kFallback && !empty;
   const bool render = add_residual || add_beam || steps;
   const uint out_base = pixel * pc.nt + pc.window_start;
+  const bool clip = pc.nonnegative != 0u && !steps;  // steps: clipped after the synthesis
   for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
     float v = 0.0;
-    const bool clip = pc.nonnegative != 0u && !steps;  // steps: clipped after the synthesis
     if (state == kFallback) v = max(0.0, tau_in[pixel * T + i]);
     else if (have_mu) v = clip ? max(0.0, MU(i) * scale) : MU(i) * scale;
     if (render) MU_PREV(i) = v;  // the posterior mean, in counts
@@ -71,7 +71,7 @@ void main() {
       sync();
     }
     // The IRF the window is blurred by: the irf buffer's first taps, or with steps the
-    // instrument's own after the convolved IRF's (one tap longer than it per atom tap but one).
+    // instrument's own, after the convolved IRF's (which is atom_taps - 1 taps longer).
     const int first_tap = steps ? int(pc.irf_length) : 0;
     const int L = steps ? int(pc.irf_length) - atom_taps + 1 : int(pc.irf_length);
     const int o = int(pc.irf_origin), n = int(T);

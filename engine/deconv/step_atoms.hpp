@@ -28,9 +28,10 @@
 namespace nlos {
 
 // A causal exponential of decay_bins bins' e-folding, exp(-k / decay_bins) for k = 0 ..
-// ceil(6 decay_bins) - 1 (exp(-6) = 0.25 %: the rest of the tail is below what any count
-// resolves; 6 decay_bins is taken 1e-3 lower, so that a length rescaled to the bin width, 2 x
-// 16/24 say, gives the same count in double here and in float in sbl_finish), at most max_taps long (the decay atoms cap it at their window), normalised to
+// ceil(6 decay_bins - 1e-3) - 1 (exp(-6) = 0.25 %: the rest of the tail is below what any
+// count resolves; the 1e-3 keeps a length rescaled to the bin width, whose 6 x might land a
+// rounding error above a whole number, at the same count in double here and in float in
+// sbl_finish), at most max_taps long (the decay atoms cap it at their window), normalised to
 // unit sum so that a unit of coefficient is a unit of counts, as a spike's. Shared with the
 // decay atoms. Throws InputError unless decay_bins > 0 and finite.
 std::vector<double> causal_decay_taps(double decay_bins, int max_taps = std::numeric_limits<int>::max());
