@@ -460,6 +460,15 @@ TEST_F(GpuRestore, SblWithStepAtomsMatchesTheCpu) {
           << "the scene must give SBL work to do";
     }
   }
+  // An atom of one tap (0.1 bins: ceil(0.6) taps) is as long as the IRF it convolves: the
+  // buffer must still hold the instrument's IRF after it for sbl_finish's residual.
+  const SimulatedCapture capture = letter_capture("gauss:300", 10, 3);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.max_iterations = 40;
+  s.sbl.step_atom_bins = 0.1;
+  s.sbl.step_atom_in_16ps_bins = false;
+  expect_rendered_cube_matches_cpu(capture, s, "a one-tap atom", kBroadIrfRenderedCubeTolerance);
 }
 
 // Numerical stress in float32 (the CPU twin: Sbl.StaysFiniteAndPlacesReturnsAcrossNine-

@@ -171,8 +171,8 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   settings_ = s;
   irf_ = irf;
   kernel_irf_ = irf;
-  if (s.method == DeconvMethod::Sbl && s.sbl.step_atom_bins > 0)
-    kernel_irf_ = irf_convolved_with_atom(irf, causal_decay_taps(s.sbl.step_atom_bins));
+  const bool step_atoms = s.method == DeconvMethod::Sbl && s.sbl.step_atom_bins > 0;
+  if (step_atoms) kernel_irf_ = irf_convolved_with_atom(irf, causal_decay_taps(s.sbl.step_atom_bins));
   nt_ = cube.nt;
   pixels_ = cube.pixel_count();
   windows_ = choose_windows(cube, first_valid_bin, irf, s.windows, s.default_window_bins, &chosen_by_);
@@ -229,7 +229,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   // With step atoms the instrument's own IRF follows the convolved one: sbl_finish takes the
   // residual of the synthesised, clipped window through it, as the CPU does.
   std::vector<float> h(kernel_irf_.h.begin(), kernel_irf_.h.end());
-  if (kernel_irf_.length() != irf.length()) h.insert(h.end(), irf.h.begin(), irf.h.end());
+  if (step_atoms) h.insert(h.end(), irf.h.begin(), irf.h.end());
   irf_buffer_ = DeviceBuffer(ctx_, h.size() * 4, "the IRF");
   irf_buffer_.upload(h.data(), h.size() * 4);
   status_ = DeviceBuffer(ctx_, windows_.size() * pixels_ * shaders::kRestorationStatusWords * 4, "the restoration status");
