@@ -14,6 +14,7 @@
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,9 +36,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   std::printf("%-14s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
   // SBL with its defaults (32 ps step atoms, a shared profile), then each pixel alone (the
   // baseline of the shared profile's cost), the other options, spikes (the paper's atoms) and
-  // the classical baselines. A row's step length is in bins of 16 ps, rescaled to the capture;
-  // kDefaultSteps keeps the default's.
-  constexpr double kDefaultSteps = -1;
+  // the classical baselines. A row's step length, where it has one, is in bins of 16 ps,
+  // rescaled to the capture; without one it keeps the default's.
   struct Row {
     const char* name;
     DeconvMethod method;
@@ -46,7 +46,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     NoiseModel noise;
     double decay_atom_bins = 0;
     CouplingAverage coupling_average = CouplingAverage::Variances;
-    double step_atom_bins = kDefaultSteps;
+    std::optional<double> step_atom_bins = std::nullopt;
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
@@ -74,8 +74,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                              CouplingAverage::Precisions},
                          Row{"sbl-certainty", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
                              CouplingAverage::Certainty},
-                         Row{"sbl-spikes", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, 0},
-                         Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins, variances, 0},
+                         Row{"sbl-spikes", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, 0.0},
+                         Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins, variances, 0.0},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
                          Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
     RestorationSettings s;
@@ -85,7 +85,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.noise = row.noise;
     s.sbl.decay_atom_bins = row.decay_atom_bins;
     s.sbl.coupling_average = row.coupling_average;
-    if (row.step_atom_bins != kDefaultSteps) s.sbl.step_atom_bins = row.step_atom_bins;
+    if (row.step_atom_bins) s.sbl.step_atom_bins = *row.step_atom_bins;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -103,7 +103,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
         }
     } else if (row.decay_atom_bins > 0) {
       decay_seconds = r.seconds;
-    } else if (row.step_atom_bins == 0) {
+    } else if (row.step_atom_bins == 0.0) {
       spike_seconds = r.seconds;
       spike_change = relative_l2(r.cube.counts, default_cube);
     } else if (row.noise != noise) {
