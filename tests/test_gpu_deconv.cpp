@@ -323,12 +323,11 @@ TEST_F(GpuRestore, SblRendersTheBeamAndEmptyWindowsLikeTheCpu) {
 // coupling range, the restoring beam and the step atoms' length, sbl_settings_for_bin_width)
 // as the CPU does: the two agree, and both differ from the CPU left at 16 ps's counts by far
 // more than the tolerance. At 24 ps the steps' 2 bins of 16 ps are 1.33 of the capture's, a
-// length that is not a whole number of bins, whose 8 taps the shader counts in float32.
-// (Not 8 ps:
-// behind the measured IRF at 8 ps, 4.7 bins wide, with thousands of photons a pixel, SBL
-// converges slowly (a third of such a scan at the cap) and on a pixel or two float32 and
-// double end on opposite sides of the stopping test, with or without the rescaling; at a
-// few hundred photons a pixel the backends agree on every pixel. The README's Vulkan section
+// length that is not a whole number of bins, whose 8 taps the shader counts in float32. (Not
+// 8 ps: behind the measured IRF at 8 ps, 4.7 bins wide, with thousands of photons a pixel,
+// SBL converges slowly (a third of such a scan at the cap) and on a pixel or two float32 and
+// double end on opposite sides of the stopping test, with or without the rescaling; at a few
+// hundred photons a pixel the backends agree on every pixel. The README's Vulkan section
 // gives the figures.)
 TEST_F(GpuRestore, SblRescalesItsBinCountsTo32And24psCapturesLikeTheCpu) {
   for (const auto& [bin_ps, bins] : {std::pair{32, 256}, {24, 342}}) {

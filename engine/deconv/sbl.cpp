@@ -377,26 +377,19 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
     return st;
   }
   st.active_bins = static_cast<int>(active.size());
+  // The window is synthesised from the atoms' coefficients and clipped after, whatever the
+  // atoms: a point return behind a narrow IRF is a step minus a later one (a negative
+  // coefficient just after a positive one), and clipping the coefficients first would leave
+  // the whole step, 1.3 times the point's light (test_deconv:
+  // Sbl.StaysFiniteAndPlacesReturnsAcrossNineDecadesOfCounts). For spikes the two are the same.
   if (with_decays) {
     decays_.synthesise(mu_bins, mu, scale, y);
-    if (s_.nonnegative)
-      for (int i = 0; i < t; ++i) y[i] = std::max(0.0, y[i]);
-    return st;
+  } else {
+    for (std::size_t a = 0; a < mu_bins.size(); ++a) y[mu_bins[a]] = mu[a] * scale;
+    if (!step_atom_.empty()) synthesise_steps(step_atom_, y, t);
   }
-  // With step atoms the coefficients are synthesised before the clip: a point return behind a
-  // narrow IRF is a step minus a later one (a negative coefficient just after a positive one),
-  // and clipping the coefficients first would leave the whole step, 1.3 times the point's
-  // light (test_deconv: Sbl.StaysFiniteAndPlacesReturnsAcrossNineDecadesOfCounts).
-  const bool clip_now = s_.nonnegative && step_atom_.empty();
-  for (std::size_t a = 0; a < mu_bins.size(); ++a) {
-    const double v = mu[a] * scale;
-    y[mu_bins[a]] = clip_now ? std::max(0.0, v) : v;
-  }
-  if (!step_atom_.empty()) {
-    synthesise_steps(step_atom_, y, t);
-    if (s_.nonnegative)
-      for (int i = 0; i < t; ++i) y[i] = std::max(0.0, y[i]);
-  }
+  if (s_.nonnegative)
+    for (int i = 0; i < t; ++i) y[i] = std::max(0.0, y[i]);
   return st;
 }
 
