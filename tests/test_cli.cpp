@@ -145,10 +145,10 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   // status.npy: a state code per pixel (channel 0) whose counts are the report's, and SBL's
   // iterations (channel 1) between 1 and the cap wherever a pixel was deconvolved.
   const NpyArray status = read_npy(dir + "/dec/status.npy");
-  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 6}));
+  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 7}));
   std::vector<int> per_state(5, 0);
   for (std::size_t p = 0; p < 256; ++p) {
-    const double state = status.values[p * 6], iterations = status.values[p * 6 + 1];
+    const double state = status.values[p * 7], iterations = status.values[p * 7 + 1];
     ASSERT_TRUE(state >= 0 && state <= 4 && state == std::floor(state)) << state;
     ++per_state[static_cast<int>(state)];
     if (state == 1 || state == 2) {
@@ -362,6 +362,58 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
     const auto refused = run_nlos({"deconv", capture, "--sbl-decay-atoms", bad, "--out", dir + "/bad"});
     EXPECT_EQ(refused.exit_code, 2) << bad;
     EXPECT_NE(refused.err.find("sbl-decay-atoms"), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
+// Photon-starved windows: off by default; with a threshold above every neighbourhood's photons
+// each restored pixel is starved, which the report, its summary line and status.npy's last
+// channel say, and the restoration changes; 0 is the default; bad thresholds are refused with
+// one line and nothing written.
+TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
+  const std::string dir = test::scratch_dir("starved");
+  const std::string capture = simulated_capture(dir);
+  auto deconv = [&](const std::string& out, std::vector<std::string> flags) {
+    std::vector<std::string> args = {"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/" + out};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto r = run_nlos(args);
+    EXPECT_EQ(r.exit_code, 0) << out << ": " << r.err;
+    return r.out + r.err;
+  };
+  auto report_of = [&](const std::string& run) {
+    std::ifstream f(dir + "/" + run + "/report.json");
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  auto reported = [&](const std::string& run, const std::string& key) {
+    const std::string report = report_of(run);
+    const auto at = report.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1 : std::stoi(report.substr(at + key.size() + 4));
+  };
+  auto restored = [&](const std::string& run) { return read_npy(dir + "/" + run + "/restored.npy").values; };
+  const std::string plain_log = deconv("default", {"--quiet"});
+  const std::string starved_log = deconv("starved", {"--sbl-starved-photons", "1e9"});
+  deconv("off", {"--sbl-starved-photons", "0", "--quiet"});
+  EXPECT_NE(report_of("default").find("\"starved_photons\": 0,"), std::string::npos) << report_of("default");
+  EXPECT_EQ(reported("default", "starved"), 0);
+  EXPECT_NE(report_of("starved").find("\"starved_photons\": 1000000000,"), std::string::npos) << report_of("starved");
+  const int restored_pixels = 256 - reported("starved", "skipped_empty");
+  ASSERT_GT(restored_pixels, 0);
+  EXPECT_EQ(reported("starved", "starved"), restored_pixels) << "every restored pixel is starved";
+  EXPECT_NE(starved_log.find(std::to_string(restored_pixels) + " photon-starved, restored on a wider neighbourhood"),
+            std::string::npos)
+      << starved_log;
+  const NpyArray status = read_npy(dir + "/starved/status.npy");
+  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 7}));
+  int flagged = 0;
+  for (std::size_t p = 0; p < 256; ++p) flagged += status.values[p * 7 + 6] == 1.0f ? 1 : 0;
+  EXPECT_EQ(flagged, restored_pixels);
+  EXPECT_NE(restored("starved"), restored("default"));
+  EXPECT_EQ(restored("off"), restored("default"));
+  for (const char* bad : {"-5", "many"}) {
+    const auto refused = run_nlos({"deconv", capture, "--sbl-starved-photons", bad, "--out", dir + "/bad"});
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find("sbl-starved-photons"), std::string::npos) << refused.err;
     EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
     EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
   }

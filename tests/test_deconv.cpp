@@ -807,5 +807,66 @@ TEST(SblSettings, RestoreCubeRescalesTheDefaultsToTheCapture) {
   EXPECT_NE(defaults, restore(unscaled));
 }
 
+// SBL's photon-starved windows (SblSettings::starved_photons). A letter of few photons behind a
+// broad IRF, with the threshold at the median of the restored pixels' neighbourhood counts:
+// some windows are starved and some not; each starved pixel is restored exactly as the wider
+// neighbourhood with the halved coupling restores it everywhere, every other pixel exactly as
+// the defaults do, and the empty test is the default's. With the threshold 0, nothing is.
+TEST(Restoration, PhotonStarvedWindowsLearnOnAWiderNeighbourhood) {
+  SimulationSettings sim = paper_letter_settings();
+  sim.scan.n = 12;
+  sim.scan.nt = 384;
+  sim.irf = "gauss:400";
+  sim.photons = 2e4;
+  const SimulatedCapture capture = simulate_capture(parse_scene("letter:T,depth=0.5,size=0.45"), sim);
+  RestorationSettings defaults;
+  defaults.method = DeconvMethod::Sbl;
+  const RestorationResult alike = restore_cube(capture.noisy, 0, capture.irf, defaults);
+
+  const SblSettings wide = sbl_settings_for_starved_windows(sbl_settings_for_bin_width(defaults.sbl, sim.scan.bin_width_s));
+  ASSERT_EQ(wide.neighbourhood, 2);
+  ASSERT_EQ(wide.coupling_range, 1) << "+-2 bins at 16 ps, halved";
+  RestorationSettings widened = defaults;
+  widened.sbl = wide;
+  const RestorationResult everywhere = restore_cube(capture.noisy, 0, capture.irf, widened);
+
+  // The threshold: the median over the restored pixels of their own counts and their four
+  // neighbours' (the whole transient: the window holds nearly all of the letter's light).
+  const TransientCube& c = capture.noisy;
+  auto pixel_counts = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= c.nx || y >= c.ny) return 0.0;
+    double sum = 0;
+    for (int t = 0; t < c.nt; ++t) sum += c.at(x, y, t);
+    return sum;
+  };
+  std::vector<double> neighbourhood_counts;
+  for (int x = 0; x < c.nx; ++x)
+    for (int y = 0; y < c.ny; ++y)
+      if (alike.pixels[static_cast<std::size_t>(x) * c.ny + y].state != PixelState::Empty)
+        neighbourhood_counts.push_back(pixel_counts(x, y) + pixel_counts(x - 1, y) + pixel_counts(x + 1, y) +
+                                       pixel_counts(x, y - 1) + pixel_counts(x, y + 1));
+  ASSERT_GT(neighbourhood_counts.size(), 20u);
+  std::nth_element(neighbourhood_counts.begin(), neighbourhood_counts.begin() + neighbourhood_counts.size() / 2,
+                   neighbourhood_counts.end());
+  RestorationSettings adaptive = defaults;
+  adaptive.sbl.starved_photons = neighbourhood_counts[neighbourhood_counts.size() / 2];
+  const RestorationResult mixed = restore_cube(capture.noisy, 0, capture.irf, adaptive);
+
+  EXPECT_GT(mixed.starved, 0);
+  EXPECT_LT(mixed.starved, static_cast<int>(c.pixel_count()) - mixed.empty) << "the bright pixels are not starved";
+  EXPECT_EQ(mixed.empty, alike.empty) << "the empty test is the default's";
+  EXPECT_EQ(alike.starved, 0);
+  int differ = 0;
+  for (std::size_t p = 0; p < c.pixel_count(); ++p) {
+    const RestorationResult& like = mixed.pixels[p].starved ? everywhere : alike;
+    for (int t = 0; t < c.nt; ++t) {
+      const std::size_t i = p * c.nt + t;
+      ASSERT_EQ(mixed.cube.counts[i], like.cube.counts[i]) << "pixel " << p << " bin " << t;
+      differ += everywhere.cube.counts[i] != alike.cube.counts[i] ? 1 : 0;
+    }
+  }
+  EXPECT_GT(differ, 1000) << "the wider neighbourhood restores differently, so the comparison can fail";
+}
+
 }  // namespace
 }  // namespace nlos

@@ -427,6 +427,23 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   EXPECT_EQ(g.converged, cpu.converged);
 }
 
+// SBL's photon-starved windows have no device kernel either: a device run with them restores
+// on the CPU, gives the CPU's cube exactly, and says why in the report.
+TEST_F(GpuRestore, SblWithStarvedWindowsRunsOnTheCpuAndSaysWhy) {
+  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.starved_photons = 1e9;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  ASSERT_GT(cpu.starved, 0);
+  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  const std::string report = gpu().report().dump();
+  EXPECT_NE(report.find("SBL's photon-starved windows (--sbl-starved-photons) have no device kernel"), std::string::npos)
+      << report;
+  EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
+  EXPECT_EQ(g.starved, cpu.starved);
+}
+
 // Step atoms in place of the spikes (deconv/step_atoms.hpp), which the device runs as the
 // CPU does: its kernels fit with the IRF convolved with the atom and sbl_finish synthesises
 // the window from the atoms' coefficients. Behind gauss:300 and the measured IRF, with the

@@ -23,6 +23,7 @@ PixelStatusGrid numbered_grid() {
     s.sigma2 = 0.5f * static_cast<float>(p + 1);
     s.background = 0.01f * static_cast<float>(p);
     s.echo_from_neighbourhood = p == 6;
+    s.starved = p == 3;
   }
   return g;
 }
@@ -31,7 +32,7 @@ TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
   const PixelStatusGrid g = numbered_grid();
   const std::vector<float> a = pixel_status_array(g);
   const std::size_t c = kPixelStatusChannels.size();
-  ASSERT_EQ(c, 6u);
+  ASSERT_EQ(c, 7u);
   ASSERT_EQ(a.size(), 8 * c);
   for (int x = 0; x < g.nx; ++x)
     for (int y = 0; y < g.ny; ++y) {
@@ -43,6 +44,7 @@ TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
       EXPECT_FLOAT_EQ(v[3], 0.5f * (p + 1));
       EXPECT_FLOAT_EQ(v[4], 0.01f * p);
       EXPECT_EQ(v[5], p == 6 ? 1.0f : 0.0f);
+      EXPECT_EQ(v[6], p == 3 ? 1.0f : 0.0f);
     }
   EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::NotConverged)], "at_iteration_cap");
   EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::Empty)], "empty");

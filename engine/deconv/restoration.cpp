@@ -105,7 +105,7 @@ bool holds_echo(double counts, double expected, double sigmas) {
 }
 
 void summarise_restoration(RestorationResult& r, double seconds, double workers) {
-  r.empty = r.converged = r.not_converged = r.fallback = r.restored = r.echo_from_neighbourhood = 0;
+  r.empty = r.converged = r.not_converged = r.fallback = r.restored = r.echo_from_neighbourhood = r.starved = 0;
   double iters = 0, active = 0, bg_sum = 0;
   int deconvolved = 0;
   for (const PixelRestoration& st : r.pixels) {
@@ -119,6 +119,7 @@ void summarise_restoration(RestorationResult& r, double seconds, double workers)
     }
     ++deconvolved;
     r.echo_from_neighbourhood += st.echo_from_neighbourhood ? 1 : 0;
+    r.starved += st.starved ? 1 : 0;
     iters += st.iterations;
     active += st.active_bins;
   }
@@ -156,6 +157,13 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     models.emplace_back(irf, w.length);
     deconvolvers.emplace_back(models.back(), s.sbl);
   }
+  // SBL's photon-starved windows (SblSettings::starved_photons) get deconvolvers of their own.
+  const bool adapt_to_photons = s.method == DeconvMethod::Sbl && s.sbl.starved_photons > 0;
+  const SblSettings starved_settings = sbl_settings_for_starved_windows(s.sbl);
+  std::vector<SblDeconvolver> starved_deconvolvers;
+  starved_deconvolvers.reserve(r.windows.size());
+  if (adapt_to_photons)
+    for (const ConvolutionModel& m : models) starved_deconvolvers.emplace_back(m, starved_settings);
 
   const PixelFacts facts = measure_pixels(cube, r.windows, bgb);
   const int radius = s.method == DeconvMethod::Sbl ? s.sbl.neighbourhood : 0;
@@ -169,11 +177,21 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     });
     return holds_echo(counts, expected, s.empty_sigma);
   };
-  // The background-free windows of pixel p's neighbours, stored in `store`.
-  auto neighbour_windows = [&](std::size_t p, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
+  // Does window k of pixel p hold too few signal photons, with its profile neighbours', for
+  // the neighbourhood alone to place its returns?
+  auto starved = [&](std::size_t p, std::size_t k) {
+    if (!adapt_to_photons) return false;
+    const double length = r.windows[k].length;
+    double signal = facts.counts(p, k) - facts.background[p] * length;
+    for_each_neighbour(cube, radius, p, [&](std::size_t q) { signal += facts.counts(q, k) - facts.background[q] * length; });
+    return signal < s.sbl.starved_photons;
+  };
+  // The background-free windows of pixel p's neighbours within `within` grid steps, stored
+  // in `store`.
+  auto neighbour_windows = [&](std::size_t p, int within, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
     SharedProfile shared;
     store.clear();
-    for_each_neighbour(cube, radius, p, [&](std::size_t q) {
+    for_each_neighbour(cube, within, p, [&](std::size_t q) {
       const float* in = cube.counts.data() + q * cube.nt;
       std::vector<double>& v = store.emplace_back(w.length);
       for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - facts.background[q];
@@ -229,8 +247,12 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         switch (s.method) {
           case DeconvMethod::Sbl: {
             const double variance = photon_noise_variance(raw.data(), w.length, smoothing_half_width(irf.fwhm_bins), bg);
-            const SharedProfile shared = neighbour_windows(p, w, neighbour_taus);
-            const SblStatus status = deconvolvers[k].run(tau.data(), variance, y.data(), shared, bg);
+            const bool few_photons = starved(p, k);
+            const SblDeconvolver& sbl = few_photons ? starved_deconvolvers[k] : deconvolvers[k];
+            const SharedProfile shared =
+                neighbour_windows(p, few_photons ? starved_settings.neighbourhood : radius, w, neighbour_taus);
+            const SblStatus status = sbl.run(tau.data(), variance, y.data(), shared, bg);
+            if (few_photons) st.starved = true;
             iterations = status.iterations;
             active_bins = status.active_bins;
             sigma2 = static_cast<float>(status.sigma2);

@@ -53,6 +53,7 @@ struct PixelRestoration {
   float sigma2 = 0;
   float background = 0;  // counts per bin
   bool echo_from_neighbourhood = false;  // a window too dim alone, restored on its neighbourhood's echo
+  bool starved = false;  // a window restored as photon-starved (SblSettings::starved_photons)
 };
 
 struct RestorationResult {
@@ -63,6 +64,7 @@ struct RestorationResult {
   std::vector<PixelRestoration> pixels;  // indexed like the cube's pixels
   int empty = 0, converged = 0, not_converged = 0, fallback = 0, restored = 0;
   int echo_from_neighbourhood = 0;  // restored pixels with a window empty alone (SBL's shared profile)
+  int starved = 0;                  // restored pixels with a photon-starved window (SblSettings::starved_photons)
   double seconds = 0;
   double seconds_per_pixel = 0;  // over the pixels actually deconvolved (CPU-seconds on the CPU path)
   double mean_iterations = 0, mean_active_bins = 0;

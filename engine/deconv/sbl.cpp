@@ -133,6 +133,15 @@ SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
   return s;
 }
 
+SblSettings sbl_settings_for_starved_windows(SblSettings s) {
+  const auto half = [](int bins) { return std::max(1, static_cast<int>(std::lround(bins * 0.5))); };
+  s.neighbourhood += 1;
+  if (s.coupling_range_later >= 0) s.coupling_range_later = half(s.coupling_range_later);
+  s.coupling_range = half(s.coupling_range);
+  s.starved_photons = 0;
+  return s;
+}
+
 bool parse_residual_switch(const std::string& text) {
   if (text == "on") return true;
   if (text == "off") return false;

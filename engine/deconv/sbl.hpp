@@ -93,6 +93,15 @@ struct SblSettings {
   // photons vote together on where the returns are; 0 learns every pixel alone, the paper's
   // model. The default was chosen on simulated letters (see README).
   int neighbourhood = 1;
+  // Photon-starved windows (--sbl-starved-photons N): where a pixel and its `neighbourhood`
+  // profile neighbours together hold fewer than N signal photons in a window (counts above
+  // their backgrounds), that window's prior is learned over one grid step more and coupled
+  // over half the range (sbl_settings_for_starved_windows). Few photons need more scan points
+  // voting on where the returns are; the wider neighbourhood then spreads the shared support
+  // over its points' arrival times, which the shorter coupling gives back, so the transients
+  // keep their width. 0 (the default) restores every window alike. 200 was measured on the
+  // photon-starved scenes of the evaluation (README item 15).
+  double starved_photons = 0;
   // The restored window is the posterior mean plus what it leaves unexplained, smoothed at
   // the IRF's width (residual_smoothing.hpp): the low, dense returns of extended surfaces that
   // the sparse prior prunes. false outputs the posterior mean alone (with restoring_beam_bins
@@ -161,6 +170,11 @@ inline constexpr double kSblReferenceBinSeconds = 16e-12;
 // given in 16 ps bins (the coupling range rounded, at least 1 bin); the flags are cleared, so
 // applying it twice changes nothing. At 16 ps it returns `s` unchanged but for the flags.
 SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s);
+
+// The settings restore_cube gives a photon-starved window (SblSettings::starved_photons), from
+// the settings already in the capture's bins: the neighbourhood one grid step wider, the
+// coupling range halved on both sides (rounded, at least 1 bin).
+SblSettings sbl_settings_for_starved_windows(SblSettings s);
 
 struct SblStatus {
   int iterations = 0;

@@ -105,6 +105,7 @@ std::vector<float> pixel_status_array(const PixelStatusGrid& grid) {
     v[3] = s.sigma2;
     v[4] = s.background;
     v[5] = s.echo_from_neighbourhood ? 1.0f : 0.0f;
+    v[6] = s.starved ? 1.0f : 0.0f;
   }
   return out;
 }

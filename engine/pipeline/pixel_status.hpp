@@ -21,9 +21,10 @@ namespace nlos {
 // "iterations" and "active_bins" are summed over the pixel's windows, "noise_variance" is
 // SBL's final sigma^2 of its strongest window (counts^2; 0 for RL and Tikhonov),
 // "background_per_bin" the counts per bin removed, "echo_from_neighbourhood" 1 where a window
-// too dim alone was restored on its neighbourhood's echo.
-inline constexpr std::array<const char*, 6> kPixelStatusChannels = {
-    "state", "iterations", "active_bins", "noise_variance", "background_per_bin", "echo_from_neighbourhood"};
+// too dim alone was restored on its neighbourhood's echo, "starved" 1 where a window was
+// restored as photon-starved (SblSettings::starved_photons).
+inline constexpr std::array<const char*, 7> kPixelStatusChannels = {
+    "state", "iterations", "active_bins", "noise_variance", "background_per_bin", "echo_from_neighbourhood", "starved"};
 // Indexed by PixelState's code: what "state" means.
 inline constexpr std::array<const char*, 5> kPixelStateNames = {"empty", "converged", "at_iteration_cap", "fallback",
                                                                 "restored"};

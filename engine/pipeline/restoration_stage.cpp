@@ -142,6 +142,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     if (o.settings.sbl.step_atom_in_16ps_bins) scaled.push_back("step_atom_bins");
     settings["scaled_from_16ps_bins"] = scaled;
     settings["neighbourhood"] = s.sbl.neighbourhood;
+    settings["starved_photons"] = s.sbl.starved_photons;  // 0: every window restored alike
     settings["keep_residual"] = s.sbl.keep_residual;
     // The beam asked for, and the one applied (at most the IRF's standard deviation).
     settings["restoring_beam_bins"] = s.sbl.restoring_beam_bins;
@@ -162,6 +163,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   px["total"] = static_cast<long>(r.pixels.size());
   px["skipped_empty"] = r.empty;
   px["echo_from_neighbourhood"] = r.echo_from_neighbourhood;  // empty alone, restored on SBL's neighbourhood
+  px["starved"] = r.starved;  // with a window restored as photon-starved (--sbl-starved-photons)
   px["converged"] = r.converged;
   px["not_converged"] = r.not_converged;
   px["fallback"] = r.fallback;
@@ -187,6 +189,7 @@ std::string restoration_summary(const RestorationResult& r) {
     s << " (" << r.converged << " converged, " << r.not_converged << " at the iteration cap, " << r.fallback << " fallbacks";
     if (r.echo_from_neighbourhood > 0)
       s << "; " << r.echo_from_neighbourhood << " of them too dim alone, restored on their neighbourhood's echo";
+    if (r.starved > 0) s << "; " << r.starved << " photon-starved, restored on a wider neighbourhood";
     s << ")";
   }
   s << ", " << r.empty << " empty; " << r.seconds << " s";

@@ -168,6 +168,10 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";
     return false;
   }
+  if (s.method == DeconvMethod::Sbl && s.sbl.starved_photons > 0) {
+    if (why_not) *why_not = "SBL's photon-starved windows (--sbl-starved-photons) have no device kernel";
+    return false;
+  }
   settings_ = s;
   irf_ = irf;
   kernel_irf_ = irf;

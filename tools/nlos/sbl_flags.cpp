@@ -15,6 +15,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-coupling-average", "variances|precisions|certainty", "what the coupled bins of the SBL prior average (default variances; precisions, their harmonic mean, keeps returns narrower and the onset of a tilted surface the tallest part of its run; certainty, the harmonic mean where the posterior determines a bin well and the arithmetic where it does not)"},
       {"sbl-coupling-range", "R[,L]", "bins earlier (R) and later (L, default R) than a bin that share its SBL prior variance (default: the bins within 32 ps, 2 at 16 ps, on both sides; 2,1 lets a return's prior reach further after it than before it, for extended and tilted surfaces)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model); a window empty alone is tested again on that neighbourhood"},
+      {"sbl-starved-photons", "N", "SBL restores a window whose shared profile (the pixel and its --sbl-neighbours) holds fewer than N signal photons over one grid step more, with the coupling range halved: for photon-starved captures; CPU only (default 0: off; 200 was measured)"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps; 0 = as it is, the paper's output with --sbl-residual off)"},
       {"sbl-decay-atoms", "BINS", "SBL's dictionary also holds, at every bin, a causal exponential decay of BINS bins (e-folding): the step-and-decay return of an extended or tilted surface; CPU only, and beside spikes in place of the default step atoms (default 0: none)"},
@@ -76,6 +77,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     if (*r < 0) throw InputError("--sbl-neighbours expects a radius of 0 or more, got '" + *a.text("sbl-neighbours") + "'");
     s.neighbourhood = *r;
   }
+  if (auto n = a.number_at_least("sbl-starved-photons", 0)) s.starved_photons = *n;
   if (auto r = a.text("sbl-residual")) s.keep_residual = parse_residual_switch(*r);
   if (auto b = a.number_at_least("sbl-beam", 0)) {
     s.restoring_beam_bins = *b;
