@@ -145,6 +145,7 @@ TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
   const std::string dir = test::scratch_dir("gpu_cli_status");
   const std::string input = point_capture(dir, 16, 128);
   std::vector<NpyArray> statuses;
+  const std::size_t c = 7;  // status.npy's channels (kPixelStatusChannels)
   for (const char* backend : {"cpu", "gpu"}) {
     const std::string out = dir + "/" + backend;
     std::vector<std::string> args = {"reconstruct", input, "--deconv", "sbl", "--backend", backend, "--outputs",
@@ -155,17 +156,18 @@ TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
     EXPECT_TRUE(fs::exists(out + "/status.png"));
     EXPECT_NE(read_text(out + "/report.json").find("\"pixel_status\""), std::string::npos);
     statuses.push_back(read_npy(out + "/status.npy"));
-    ASSERT_EQ(statuses.back().shape, (std::vector<std::size_t>{16, 16, 6})) << backend;
+    ASSERT_EQ(statuses.back().shape, (std::vector<std::size_t>{16, 16, c})) << backend;
   }
   int differ = 0, restored = 0;
   for (std::size_t p = 0; p < 256; ++p) {
-    const double cpu_state = statuses[0].values[p * 6], gpu_state = statuses[1].values[p * 6];
+    const double cpu_state = statuses[0].values[p * c], gpu_state = statuses[1].values[p * c];
     restored += cpu_state != 0;
     if (cpu_state != gpu_state) {
       ++differ;
       continue;
     }
-    EXPECT_NEAR(statuses[0].values[p * 6 + 1], statuses[1].values[p * 6 + 1], 3) << "iterations, pixel " << p;
+    EXPECT_NEAR(statuses[0].values[p * c + 1], statuses[1].values[p * c + 1], 3) << "iterations, pixel " << p;
+    EXPECT_EQ(statuses[1].values[p * c + 6], 0.0f) << "no window starved without --sbl-starved-photons, pixel " << p;
   }
   EXPECT_GT(restored, 0);
   EXPECT_LE(differ * 50, 256) << differ << " pixels in another state";
