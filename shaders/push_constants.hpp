@@ -83,8 +83,11 @@ struct ProjectionPush {
 static_assert(sizeof(ProjectionPush) == 32);
 
 // Words per (window, pixel) in the restoration status buffer (restoration_common.glsl):
-// state, iterations, active bins, sigma^2, background, window counts, positive signal, unused.
-constexpr std::uint32_t kRestorationStatusWords = 8;
+// state, iterations, active bins, sigma^2, background, window counts, positive signal, echo
+// from the neighbourhood, and SBL's shared profile (its radius | kStarvedWindow).
+constexpr std::uint32_t kRestorationStatusWords = 9;
+// Status word 8's flag: the window was restored as photon-starved (SblSettings::starved_photons).
+constexpr std::uint32_t kStarvedWindow = 1u << 16;
 
 // Floats of each SBL band array in shared memory (sbl_common.glsl: kSharedBandFloats).
 constexpr std::uint32_t kSblSharedBandFloats = 1792;

@@ -2,14 +2,17 @@
 // pixel) the status buffer holds kStatusWords words from pc.status_offset:
 //   0 state, 1 iterations, 2 active bins, 3 sigma^2 (float bits), 4 background (float bits),
 //   5 window counts (float bits), 6 sum of max(0, counts - background) (float bits), 7 1 when
-//   the window was empty alone and restored on its neighbourhood's echo (SBL).
+//   the window was empty alone and restored on its neighbourhood's echo (SBL), 8 the radius of
+//   SBL's shared profile for the window, | kStarvedWindow where it was restored as
+//   photon-starved (one grid step wider, the coupling range halved).
 // The tau buffer holds the window's background-subtracted counts, pixel-major (T per pixel);
 // kernels that restore bin by bin dispatch one invocation per (pixel, bin).
 // lavapipe ends every shader invocation after 65535 loop iterations in total (all loops
 // together; gallivm's LP_MAX_TGSI_LOOP_ITERATIONS), silently: per-invocation loops here are
 // kept to one window or one IRF length.
 const uint kEmpty = 0u, kConverged = 1u, kNotConverged = 2u, kFallback = 3u, kRestored = 4u;
-const uint kStatusWords = 8u;
+const uint kStatusWords = 9u;
+const uint kStarvedWindow = 1u << 16;
 
 uint status_index(uint pixel) { return pc.status_offset + pixel * kStatusWords; }
 
@@ -20,12 +23,11 @@ bool holds_echo(float counts, float expected) {
 }
 
 // SBL's shared-profile neighbourhood of a pixel, in the order of engine/deconv/restoration.cpp's
-// for_each_neighbour: the scan points within pc.neighbourhood grid steps (|dx| + |dy| <= r),
+// for_each_neighbour: the scan points within r grid steps (|dx| + |dy| <= r),
 // the pixel itself left out. One step of the walk: from q = ivec2(-1) to the first neighbour,
 // from a neighbour to the next, and to ivec2(-1) after the last. Its loop visits each point of
 // the (2r + 1)^2 box once over the whole walk, which lavapipe's loop budget counts.
-ivec2 next_profile_neighbour(uint pixel, ivec2 q) {
-  const int r = int(pc.neighbourhood);
+ivec2 next_profile_neighbour(uint pixel, int r, ivec2 q) {
   if (r <= 0) return ivec2(-1);
   const ivec2 p = ivec2(int(pixel / pc.grid_ny), int(pixel % pc.grid_ny));
   const ivec2 lo = max(ivec2(0), p - r), hi = min(ivec2(int(pc.grid_nx), int(pc.grid_ny)) - 1, p + r);

@@ -57,4 +57,5 @@ void main() {
   status[s + 5u] = floatBitsToUint(counts);
   status[s + 6u] = floatBitsToUint(positive);
   status[s + 7u] = 0u;  // restore_neighbourhood may set it
+  status[s + 8u] = pc.neighbourhood;  // the shared profile's radius; restore_neighbourhood may widen it
 }

@@ -78,10 +78,12 @@ void main() {
     for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * TAU(uint(i + k - o)) * DATA_WEIGHT(uint(i + k - o));
     KT(ui) = acc;
   }
-  // The profile neighbours (next_profile_neighbour, in restore_cube's order): their K^T tau,
-  // scaled like this pixel's.
+  // The profile neighbours (next_profile_neighbour, in restore_cube's order) within the
+  // window's radius (status word 8: pc.neighbourhood, the widest, sizes the scratch): their
+  // K^T tau, scaled like this pixel's.
   uint neighbours = 0u;
-  for (ivec2 q = next_profile_neighbour(pixel, ivec2(-1)); q.x >= 0; q = next_profile_neighbour(pixel, q)) {
+  const int r = int(status[s + 8u] & 0xffffu);
+  for (ivec2 q = next_profile_neighbour(pixel, r, ivec2(-1)); q.x >= 0; q = next_profile_neighbour(pixel, r, q)) {
     const uint nb = grid_pixel(q) * T;
     for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
       const int i = int(ui);

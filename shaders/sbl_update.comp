@@ -86,7 +86,14 @@ void main() {
     // coupling_later()), packed as earlier | later << 16, and what they average
     // (SblSettings::coupling_average; prior_coupling.cpp is the CPU twin): precisions (bit 31),
     // or with bit 15 as well the two weighted by each bin's certainty.
-    const int earlier = int(pc.coupling_range & 0x7fffu), later = int((pc.coupling_range >> 16) & 0x7fffu), n = int(T);
+    int earlier = int(pc.coupling_range & 0x7fffu), later = int((pc.coupling_range >> 16) & 0x7fffu);
+    const int n = int(T);
+    // A photon-starved window couples over half the range, rounded, at least 1 bin
+    // (sbl_settings_for_starved_windows: lround(bins / 2) is (bins + 1) / 2 for bins >= 1).
+    if ((status[status_index(pixel) + 8u] & kStarvedWindow) != 0u) {
+      earlier = (earlier + 1) / 2;
+      later = (later + 1) / 2;
+    }
     const bool precisions = (pc.coupling_range >> 31) != 0u;
     const bool by_certainty = precisions && ((pc.coupling_range >> 15) & 1u) != 0u;
     const float norm = 1.0 + float(earlier + later) * beta;

@@ -427,21 +427,52 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   EXPECT_EQ(g.converged, cpu.converged);
 }
 
-// SBL's photon-starved windows have no device kernel either: a device run with them restores
-// on the CPU, gives the CPU's cube exactly, and says why in the report.
-TEST_F(GpuRestore, SblWithStarvedWindowsRunsOnTheCpuAndSaysWhy) {
-  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
+// SBL's photon-starved windows (SblSettings::starved_photons) on the device: restore_
+// neighbourhood marks them, sbl_init gathers the wider profile and sbl_update halves the
+// coupling. On a letter of 1.5e4 photons behind gauss:300 (8 x 8 scan points), with the
+// threshold at the median of the restored pixels' five-pixel photon counts (so that some
+// windows are starved and some not), the device marks the same pixels starved as the CPU and
+// matches its SBL pixel by pixel (state, peak bin, peak amplitude), as the default does.
+// A device that gathered the narrower profile, or kept the full coupling, fails it.
+TEST_F(GpuRestore, SblWithPhotonStarvedWindowsMatchesTheCpu) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = "gauss:300";
+  sim_settings.scan.n = 8;
+  sim_settings.photons = 1.5e4;
+  sim_settings.seed = 3;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:K,depth=0.65,size=0.5"), sim_settings);
+  const TransientCube& c = sim.noisy;
+  auto pixel_counts = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= c.nx || y >= c.ny) return 0.0;
+    double sum = 0;
+    for (int t = 0; t < c.nt; ++t) sum += c.at(x, y, t);
+    return sum;
+  };
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
-  s.sbl.starved_photons = 1e9;
-  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  s.sbl.max_iterations = 30;
+  const RestorationResult defaults = restore_cube(c, 0, sim.irf, s);
+  std::vector<double> profile_counts;
+  for (int x = 0; x < c.nx; ++x)
+    for (int y = 0; y < c.ny; ++y)
+      if (defaults.pixels[static_cast<std::size_t>(x) * c.ny + y].state != PixelState::Empty)
+        profile_counts.push_back(pixel_counts(x, y) + pixel_counts(x - 1, y) + pixel_counts(x + 1, y) +
+                                 pixel_counts(x, y - 1) + pixel_counts(x, y + 1));
+  ASSERT_GT(profile_counts.size(), 20u);
+  std::nth_element(profile_counts.begin(), profile_counts.begin() + profile_counts.size() / 2, profile_counts.end());
+  s.sbl.starved_photons = profile_counts[profile_counts.size() / 2];
+  const RestorationResult cpu = restore_cube(c, 0, sim.irf, s);
   ASSERT_GT(cpu.starved, 0);
-  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
-  const std::string report = gpu().report().dump();
-  EXPECT_NE(report.find("SBL's photon-starved windows (--sbl-starved-photons) have no device kernel"), std::string::npos)
-      << report;
-  EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
+  ASSERT_LT(cpu.starved, static_cast<int>(c.pixel_count()) - cpu.empty) << "some windows starved, some not";
+  const RestorationResult g = on_gpu(c, sim.irf, s);
+  EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "SBL ran on the device";
+  const Compared compared = compare_restorations(cpu, g, s.sbl.max_iterations);
+  EXPECT_LE(compared.split_at_cap * 50, compared.pixels);
+  EXPECT_EQ(compared.same_state, compared.pixels);
+  EXPECT_EQ(compared.same_peak, compared.pixels);
+  EXPECT_EQ(compared.close_amplitude, compared.pixels);
   EXPECT_EQ(g.starved, cpu.starved);
+  for (std::size_t p = 0; p < c.pixel_count(); ++p) EXPECT_EQ(g.pixels[p].starved, cpu.pixels[p].starved) << "pixel " << p;
 }
 
 // Step atoms in place of the spikes (deconv/step_atoms.hpp), which the device runs as the

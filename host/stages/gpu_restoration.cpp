@@ -41,6 +41,10 @@ std::vector<float> tikhonov_response(const PreparedIrf& irf, int window_bins, do
 constexpr std::size_t kSblScalars = 16;  // sbl_common.glsl: kScalars
 // The scan points within r grid steps (|dx| + |dy| <= r) of an inner one: SBL's shared profile.
 std::size_t profile_neighbours(int r) { return 2 * static_cast<std::size_t>(r) * (r + 1); }
+// The radius of SBL's widest shared profile: a photon-starved window's, where there are any.
+int widest_profile_radius(const SblSettings& s) {
+  return s.starved_photons > 0 ? sbl_settings_for_starved_windows(s).neighbourhood : s.neighbourhood;
+}
 
 // sbl_finish's residual Gaussian and restoring beam in bins (0: not used), and the taps each
 // side of both together, by engine/deconv/residual_smoothing's rules.
@@ -168,10 +172,6 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";
     return false;
   }
-  if (s.method == DeconvMethod::Sbl && s.sbl.starved_photons > 0) {
-    if (why_not) *why_not = "SBL's photon-starved windows (--sbl-starved-photons) have no device kernel";
-    return false;
-  }
   settings_ = s;
   irf_ = irf;
   kernel_irf_ = irf;
@@ -189,7 +189,9 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   if (!background_.valid) notes_.push_back("no room outside the windows to measure background: taken as 0");
   grid_nx_ = cube.nx;
   grid_ny_ = cube.ny;
-  const std::size_t neighbours = profile_neighbours(s.sbl.neighbourhood);
+  // The scratch and the loop budgets hold the widest profile: a photon-starved window's
+  // (SblSettings::starved_photons) is one grid step wider than the others'.
+  const std::size_t neighbours = profile_neighbours(widest_profile_radius(s.sbl));
   const std::size_t half_width = finish_half_widths(s, irf);
   // sbl_update's coupling loop runs over the larger of the two sides, twice when it averages
   // precisions (C^T, then C); weighted by certainty, the second pass sums both sides' variances
@@ -216,7 +218,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
       if (s.method != DeconvMethod::Sbl) continue;
       if (neighbourhood_loop_budget(s.sbl.neighbourhood) > kLavapipeLoopLimit) {
         if (why_not)
-          *why_not = "SBL's empty test over " + std::to_string(neighbours) +
+          *why_not = "SBL's empty test over " + std::to_string(profile_neighbours(s.sbl.neighbourhood)) +
                      " neighbours exceeds lavapipe's 65535 loop iterations per invocation";
         return false;
       }
@@ -303,11 +305,16 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
         ctx_, facts_, std::vector<BufferRange>{{&cube}, {&restored}, {&t.tau}, {&status_}}));
     rec.dispatch_items(facts_, facts, p, pixels_);
     rec.barrier();
-    if (p.neighbourhood > 0) {  // every pixel's counts and background are measured: test the empty windows again
+    // Every pixel's counts and background are measured: test the empty windows again on the
+    // neighbourhood, and the others for too few photons (p.param: the threshold, 0 = none).
+    const bool test_starved = settings_.method == DeconvMethod::Sbl && settings_.sbl.starved_photons > 0;
+    if (p.neighbourhood > 0 || test_starved) {
       const KernelBindings& b =
           rec.hold(std::make_unique<KernelBindings>(ctx_, neighbourhood_, std::vector<BufferRange>{{&status_}}));
+      p.param = test_starved ? static_cast<float>(settings_.sbl.starved_photons) : 0.0f;
       rec.dispatch_items(neighbourhood_, b, p, pixels_);
       rec.barrier();
+      p.param = static_cast<float>(t.filter_length);
     }
     const std::size_t bins = pixels_ * static_cast<std::size_t>(w.length);
     if (settings_.method == DeconvMethod::Sbl) {
@@ -317,6 +324,9 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
           std::vector<BufferRange>{{&t.tau}, {&restored}, {&irf_buffer_}, {&t.filter}, {&t.work}, {&status_}}));
       p.band = static_cast<std::uint32_t>(t.band);
       p.stride = static_cast<std::uint32_t>(t.sbl_stride);
+      // The scratch's layout holds the widest profile; each window's own radius is its status
+      // word 8 (restore_facts, restore_neighbourhood).
+      p.neighbourhood = static_cast<std::uint32_t>(widest_profile_radius(settings_.sbl));
       p.update = settings_.sbl.update == SblUpdate::Mm ? 0 : settings_.sbl.update == SblUpdate::MacKay ? 1 : 2;
       p.learned_noise = settings_.sbl.noise == NoiseModel::Learned ? 1 : 0;
       p.max_iterations = static_cast<std::uint32_t>(settings_.sbl.max_iterations);
@@ -334,7 +344,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       p.noise_floor = static_cast<float>(settings_.sbl.noise_floor());
       p.residual_sigma = sbl_residual_sigma(settings_, irf_);
       p.beam_sigma = sbl_beam_sigma(settings_, irf_);
-      const std::size_t neighbours = profile_neighbours(settings_.sbl.neighbourhood);
+      const std::size_t neighbours = profile_neighbours(widest_profile_radius(settings_.sbl));
       for (std::size_t first = 0; first < pixels_; first += t.sbl_batch) {
         p.pixel_offset = static_cast<std::uint32_t>(first);
         p.pixel_count = static_cast<std::uint32_t>(std::min(t.sbl_batch, pixels_ - first));
@@ -407,6 +417,7 @@ RestorationResult GpuRestoration::collect(double seconds) const {
       add_window_status(st, state, iterations, sbl ? static_cast<int>(w[2]) : 0, sbl ? as_float(w[3]) : 0.0f,
                         as_float(w[5]), strongest);
       if (w[7] != 0) st.echo_from_neighbourhood = true;
+      if (sbl && state != PixelState::Empty && (w[8] & shaders::kStarvedWindow) != 0) st.starved = true;
     }
   }
   summarise_restoration(r, seconds, 1.0);
