@@ -18,6 +18,7 @@
 #include "sim/capture_simulator.hpp"
 #include "dense_tail_case.hpp"
 #include "dynamic_range_case.hpp"
+#include "starved_threshold.hpp"
 #include "test_support.hpp"
 
 namespace nlos {
@@ -830,26 +831,10 @@ TEST(Restoration, PhotonStarvedWindowsLearnOnAWiderNeighbourhood) {
   widened.sbl = wide;
   const RestorationResult everywhere = restore_cube(capture.noisy, 0, capture.irf, widened);
 
-  // The threshold: the median over the restored pixels of their own counts and their four
-  // neighbours' (the whole transient: the window holds nearly all of the letter's light).
   const TransientCube& c = capture.noisy;
-  auto pixel_counts = [&](int x, int y) {
-    if (x < 0 || y < 0 || x >= c.nx || y >= c.ny) return 0.0;
-    double sum = 0;
-    for (int t = 0; t < c.nt; ++t) sum += c.at(x, y, t);
-    return sum;
-  };
-  std::vector<double> neighbourhood_counts;
-  for (int x = 0; x < c.nx; ++x)
-    for (int y = 0; y < c.ny; ++y)
-      if (alike.pixels[static_cast<std::size_t>(x) * c.ny + y].state != PixelState::Empty)
-        neighbourhood_counts.push_back(pixel_counts(x, y) + pixel_counts(x - 1, y) + pixel_counts(x + 1, y) +
-                                       pixel_counts(x, y - 1) + pixel_counts(x, y + 1));
-  ASSERT_GT(neighbourhood_counts.size(), 20u);
-  std::nth_element(neighbourhood_counts.begin(), neighbourhood_counts.begin() + neighbourhood_counts.size() / 2,
-                   neighbourhood_counts.end());
+  ASSERT_GT(static_cast<int>(c.pixel_count()) - alike.empty, 20);
   RestorationSettings adaptive = defaults;
-  adaptive.sbl.starved_photons = neighbourhood_counts[neighbourhood_counts.size() / 2];
+  adaptive.sbl.starved_photons = test::median_profile_photons(c, alike);
   const RestorationResult mixed = restore_cube(capture.noisy, 0, capture.irf, adaptive);
 
   EXPECT_GT(mixed.starved, 0);

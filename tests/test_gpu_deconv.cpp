@@ -24,6 +24,7 @@
 #include "deconv/irf_model.hpp"
 #include "dynamic_range_case.hpp"
 #include "gpu_test_support.hpp"
+#include "starved_threshold.hpp"
 #include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
 #include "pipeline/restoration_stage.hpp"
@@ -442,25 +443,12 @@ TEST_F(GpuRestore, SblWithPhotonStarvedWindowsMatchesTheCpu) {
   sim_settings.seed = 3;
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:K,depth=0.65,size=0.5"), sim_settings);
   const TransientCube& c = sim.noisy;
-  auto pixel_counts = [&](int x, int y) {
-    if (x < 0 || y < 0 || x >= c.nx || y >= c.ny) return 0.0;
-    double sum = 0;
-    for (int t = 0; t < c.nt; ++t) sum += c.at(x, y, t);
-    return sum;
-  };
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
   s.sbl.max_iterations = 30;
   const RestorationResult defaults = restore_cube(c, 0, sim.irf, s);
-  std::vector<double> profile_counts;
-  for (int x = 0; x < c.nx; ++x)
-    for (int y = 0; y < c.ny; ++y)
-      if (defaults.pixels[static_cast<std::size_t>(x) * c.ny + y].state != PixelState::Empty)
-        profile_counts.push_back(pixel_counts(x, y) + pixel_counts(x - 1, y) + pixel_counts(x + 1, y) +
-                                 pixel_counts(x, y - 1) + pixel_counts(x, y + 1));
-  ASSERT_GT(profile_counts.size(), 20u);
-  std::nth_element(profile_counts.begin(), profile_counts.begin() + profile_counts.size() / 2, profile_counts.end());
-  s.sbl.starved_photons = profile_counts[profile_counts.size() / 2];
+  ASSERT_GT(static_cast<int>(c.pixel_count()) - defaults.empty, 20);
+  s.sbl.starved_photons = test::median_profile_photons(c, defaults);
   const RestorationResult cpu = restore_cube(c, 0, sim.irf, s);
   ASSERT_GT(cpu.starved, 0);
   ASSERT_LT(cpu.starved, static_cast<int>(c.pixel_count()) - cpu.empty) << "some windows starved, some not";
