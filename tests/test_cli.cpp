@@ -545,6 +545,7 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_GE(at_cap, 0) << json;
   EXPECT_LE(at_cap, deconvolved) << json;
   EXPECT_GT(json_number("sbl_mean_iterations"), 1) << json;
+  EXPECT_EQ(json_number("sbl_pixels_starved"), 0) << "no window starved without --sbl-starved-photons: " << json;
   EXPECT_EQ(r.out.find("iteration cap on") != std::string::npos, at_cap > 0) << r.out;
   // The margin over LCT is SBL-LCT's SSIM minus LCT's, and the summary counts the scenes where
   // it reaches the paper's (+0.0431, its F) as the JSON states them.

@@ -812,7 +812,8 @@ TEST(SblSettings, RestoreCubeRescalesTheDefaultsToTheCapture) {
 // broad IRF, with the threshold at the median of the restored pixels' neighbourhood counts:
 // some windows are starved and some not; each starved pixel is restored exactly as the wider
 // neighbourhood with the halved coupling restores it everywhere, every other pixel exactly as
-// the defaults do, and the empty test is the default's. With the threshold 0, nothing is.
+// the rule off restores it, and the empty test is unchanged by the rule. With the threshold
+// 0, nothing is starved.
 TEST(Restoration, PhotonStarvedWindowsLearnOnAWiderNeighbourhood) {
   SimulationSettings sim = paper_letter_settings();
   sim.scan.n = 12;
@@ -820,20 +821,21 @@ TEST(Restoration, PhotonStarvedWindowsLearnOnAWiderNeighbourhood) {
   sim.irf = "gauss:400";
   sim.photons = 2e4;
   const SimulatedCapture capture = simulate_capture(parse_scene("letter:T,depth=0.5,size=0.45"), sim);
-  RestorationSettings defaults;
-  defaults.method = DeconvMethod::Sbl;
-  const RestorationResult alike = restore_cube(capture.noisy, 0, capture.irf, defaults);
+  RestorationSettings rule_off;
+  rule_off.method = DeconvMethod::Sbl;
+  rule_off.sbl.starved_photons = 0;  // every window restored alike
+  const RestorationResult alike = restore_cube(capture.noisy, 0, capture.irf, rule_off);
 
-  const SblSettings wide = sbl_settings_for_starved_windows(sbl_settings_for_bin_width(defaults.sbl, sim.scan.bin_width_s));
+  const SblSettings wide = sbl_settings_for_starved_windows(sbl_settings_for_bin_width(rule_off.sbl, sim.scan.bin_width_s));
   ASSERT_EQ(wide.neighbourhood, 2);
   ASSERT_EQ(wide.coupling_range, 1) << "+-2 bins at 16 ps, halved";
-  RestorationSettings widened = defaults;
+  RestorationSettings widened = rule_off;
   widened.sbl = wide;
   const RestorationResult everywhere = restore_cube(capture.noisy, 0, capture.irf, widened);
 
   const TransientCube& c = capture.noisy;
   ASSERT_GT(static_cast<int>(c.pixel_count()) - alike.empty, 20);
-  RestorationSettings adaptive = defaults;
+  RestorationSettings adaptive = rule_off;
   adaptive.sbl.starved_photons = test::median_profile_photons(c, alike);
   const RestorationResult mixed = restore_cube(capture.noisy, 0, capture.irf, adaptive);
 

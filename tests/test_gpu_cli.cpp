@@ -139,8 +139,8 @@ TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
 // A restoration on the device writes the same per-pixel status files as on the CPU, also when
 // only the pictures come back: the states agree on all but at most 1 pixel in 50 (a pixel that
 // converges in the last iterations before the cap on one backend may reach the cap on the
-// other: float32 against double in the stopping test, as test_gpu_deconv states) and the
-// iterations of pixels in the same state within 3.
+// other: float32 against double in the stopping test, as test_gpu_deconv states), the
+// iterations of pixels in the same state within 3 and their photon-starved marks alike.
 TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
   const std::string dir = test::scratch_dir("gpu_cli_status");
   const std::string input = point_capture(dir, 16, 128);
@@ -167,7 +167,7 @@ TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
       continue;
     }
     EXPECT_NEAR(statuses[0].values[p * c + 1], statuses[1].values[p * c + 1], 3) << "iterations, pixel " << p;
-    EXPECT_EQ(statuses[1].values[p * c + 6], 0.0f) << "no window starved without --sbl-starved-photons, pixel " << p;
+    EXPECT_EQ(statuses[1].values[p * c + 6], statuses[0].values[p * c + 6]) << "starved on one backend only, pixel " << p;
   }
   EXPECT_GT(restored, 0);
   EXPECT_LE(differ * 50, 256) << differ << " pixels in another state";

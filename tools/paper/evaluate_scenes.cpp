@@ -222,6 +222,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, std::ve
   out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
   out.sbl_pixels_deconvolved = sbl_run.converged + sbl_run.not_converged + sbl_run.fallback;
   out.sbl_pixels_at_cap = sbl_run.not_converged;
+  out.sbl_pixels_starved = sbl_run.starved;
   out.sbl_mean_iterations = sbl_run.mean_iterations;
   const ImageMetrics ideal = image_metrics(max_over_depth(lct.run(sim.impulse)), &truth, n, n);
   out.truth_fwhm =
@@ -357,6 +358,7 @@ int main(int argc, char** argv) {
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
       j["sbl_pixels_deconvolved"] = r.sbl_pixels_deconvolved;
       j["sbl_pixels_at_iteration_cap"] = r.sbl_pixels_at_cap;
+      j["sbl_pixels_starved"] = r.sbl_pixels_starved;
       j["sbl_mean_iterations"] = r.sbl_mean_iterations;
       j["sbl_lct_beats_lct"] = r.image_verdict;
       j["sbl_lct_ssim_margin_over_lct"] = r.ssim_margin_over_lct();

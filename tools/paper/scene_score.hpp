@@ -41,6 +41,9 @@ struct SceneScore {
   // decay atoms leave many there, README), and the mean iterations.
   int sbl_pixels_deconvolved = 0, sbl_pixels_at_cap = 0;
   double sbl_mean_iterations = 0;
+  // Pixels restored as photon-starved (--sbl-starved-photons); a scene with none is restored
+  // exactly as without the option.
+  int sbl_pixels_starved = 0;
 
   // The verdicts (decide_verdicts sets them from the figures above).
   bool image_verdict = false;      // SBL-LCT above LCT in SSIM and PSNR
