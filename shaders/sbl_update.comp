@@ -88,8 +88,8 @@ void main() {
     // or with bit 15 as well the two weighted by each bin's certainty.
     int earlier = int(pc.coupling_range & 0x7fffu), later = int((pc.coupling_range >> 16) & 0x7fffu);
     const int n = int(T);
-    // A photon-starved window couples over half the range, rounded, at least 1 bin
-    // (sbl_settings_for_starved_windows: lround(bins / 2) is (bins + 1) / 2 for bins >= 1).
+    // A photon-starved window couples over half the range, rounded half up, by
+    // sbl_settings_for_starved_windows' rule: (bins + 1) / 2, so a range of 1 bin stays 1.
     if ((status[status_index(pixel) + 8u] & kStarvedWindow) != 0u) {
       earlier = (earlier + 1) / 2;
       later = (later + 1) / 2;

@@ -134,7 +134,9 @@ SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
 }
 
 SblSettings sbl_settings_for_starved_windows(SblSettings s) {
-  const auto half = [](int bins) { return std::max(1, static_cast<int>(std::lround(bins * 0.5))); };
+  // Half the bins, rounded half up: lround(bins / 2) for bins >= 1, and 0 stays 0 (no
+  // coupling is not widened). sbl_update.comp halves a starved window's range by the same rule.
+  const auto half = [](int bins) { return (bins + 1) / 2; };
   s.neighbourhood += 1;
   if (s.coupling_range_later >= 0) s.coupling_range_later = half(s.coupling_range_later);
   s.coupling_range = half(s.coupling_range);
