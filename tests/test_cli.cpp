@@ -367,10 +367,11 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   }
 }
 
-// Photon-starved windows: off by default; with a threshold above every neighbourhood's photons
-// each restored pixel is starved, which the report, its summary line and status.npy's last
-// channel say, and the restoration changes; 0 is the default; bad thresholds are refused with
-// one line and nothing written.
+// Photon-starved windows: 200 signal photons by default (the same restoration as the flag
+// given so); 0 marks no window; with a threshold above every neighbourhood's photons each
+// restored pixel is starved, which the report, its summary line and status.npy's last channel
+// say, and the restoration changes; bad thresholds are refused with one line and nothing
+// written.
 TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
   const std::string dir = test::scratch_dir("starved");
   const std::string capture = simulated_capture(dir);
@@ -391,11 +392,13 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
     return at == std::string::npos ? -1 : std::stoi(report.substr(at + key.size() + 4));
   };
   auto restored = [&](const std::string& run) { return read_npy(dir + "/" + run + "/restored.npy").values; };
-  const std::string plain_log = deconv("default", {"--quiet"});
+  deconv("default", {"--quiet"});
+  deconv("given", {"--sbl-starved-photons", "200", "--quiet"});
   const std::string starved_log = deconv("starved", {"--sbl-starved-photons", "1e9"});
   deconv("off", {"--sbl-starved-photons", "0", "--quiet"});
-  EXPECT_NE(report_of("default").find("\"starved_photons\": 0,"), std::string::npos) << report_of("default");
-  EXPECT_EQ(reported("default", "starved"), 0);
+  EXPECT_NE(report_of("default").find("\"starved_photons\": 200,"), std::string::npos) << report_of("default");
+  EXPECT_NE(report_of("off").find("\"starved_photons\": 0,"), std::string::npos) << report_of("off");
+  EXPECT_EQ(reported("off", "starved"), 0);
   EXPECT_NE(report_of("starved").find("\"starved_photons\": 1000000000,"), std::string::npos) << report_of("starved");
   const int restored_pixels = 256 - reported("starved", "skipped_empty");
   ASSERT_GT(restored_pixels, 0);
@@ -408,8 +411,13 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
   int flagged = 0;
   for (std::size_t p = 0; p < 256; ++p) flagged += status.values[p * 7 + 6] == 1.0f ? 1 : 0;
   EXPECT_EQ(flagged, restored_pixels);
-  EXPECT_NE(restored("starved"), restored("default"));
-  EXPECT_EQ(restored("off"), restored("default"));
+  const NpyArray off_status = read_npy(dir + "/off/status.npy");
+  for (std::size_t p = 0; p < 256; ++p) EXPECT_EQ(off_status.values[p * 7 + 6], 0.0f) << "pixel " << p;
+  EXPECT_NE(restored("starved"), restored("off"));
+  EXPECT_EQ(restored("given"), restored("default"));
+  EXPECT_EQ(reported("given", "starved"), reported("default", "starved"));
+  // The default marks some windows or none; where none, it restores as with the rule off.
+  if (reported("default", "starved") == 0) EXPECT_EQ(restored("default"), restored("off"));
   for (const char* bad : {"-5", "many"}) {
     const auto refused = run_nlos({"deconv", capture, "--sbl-starved-photons", bad, "--out", dir + "/bad"});
     EXPECT_EQ(refused.exit_code, 2) << bad;
@@ -545,7 +553,8 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
   EXPECT_GE(at_cap, 0) << json;
   EXPECT_LE(at_cap, deconvolved) << json;
   EXPECT_GT(json_number("sbl_mean_iterations"), 1) << json;
-  EXPECT_EQ(json_number("sbl_pixels_starved"), 0) << "no window starved without --sbl-starved-photons: " << json;
+  EXPECT_GE(json_number("sbl_pixels_starved"), 0) << json;
+  EXPECT_LE(json_number("sbl_pixels_starved"), deconvolved) << "starved pixels are restored pixels: " << json;
   EXPECT_EQ(r.out.find("iteration cap on") != std::string::npos, at_cap > 0) << r.out;
   // The margin over LCT is SBL-LCT's SSIM minus LCT's, and the summary counts the scenes where
   // it reaches the paper's (+0.0431, its F) as the JSON states them.

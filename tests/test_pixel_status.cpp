@@ -71,9 +71,39 @@ TEST(PixelStatus, StateMapShowsEachPixelWhereFrontPngShowsIt) {
   EXPECT_EQ(colour_at(2, 3), pixel_state_colour(PixelState::NotConverged));
   EXPECT_EQ(colour_at(1, 1), pixel_state_colour(PixelState::Converged));
   EXPECT_EQ(colour_at(3, 1), pixel_state_colour(PixelState::Converged)) << "x is flipped, not y";
-  // Five maps and a legend, three to a row.
-  EXPECT_EQ(img.width, 3 * (256 + 6) + 6);
+  // Six maps and a legend, four to a row.
+  EXPECT_EQ(img.width, 4 * (256 + 6) + 6);
   EXPECT_EQ(img.height, 2 * (256 + 22 + 6) + 6);
+}
+
+// The profile map (the second row's second cell) colours each restored pixel by its two
+// flags and empty pixels black, where front.png shows them.
+TEST(PixelStatus, ProfileMapShowsTheDimAndThePhotonStarvedPixels) {
+  PixelStatusGrid g;
+  g.nx = 4;
+  g.ny = 4;
+  g.pixels.assign(16, PixelRestoration{});
+  for (PixelRestoration& p : g.pixels) p.state = PixelState::Converged;
+  g.pixels[0 * 4 + 1].starved = true;                  // x = 0, y = 1
+  g.pixels[2 * 4 + 3].echo_from_neighbourhood = true;  // x = 2, y = 3
+  g.pixels[3 * 4 + 0].starved = true;                  // x = 3, y = 0: both
+  g.pixels[3 * 4 + 0].echo_from_neighbourhood = true;
+  g.pixels[1 * 4 + 2].state = PixelState::Empty;       // x = 1, y = 2
+  const RgbImage img = render_pixel_status(g);
+  constexpr int kLeft = 6 + (256 + 6), kTop = 6 + (256 + 22 + 6) + 22, kBlock = 64;
+  auto colour_at = [&](int cube_x, int cube_y) {
+    RgbImage& im = const_cast<RgbImage&>(img);
+    const std::uint8_t* c = im.pixel(kLeft + (g.nx - 1 - cube_x) * kBlock + kBlock / 2, kTop + cube_y * kBlock + kBlock / 2);
+    return Colour{c[0], c[1], c[2]};
+  };
+  EXPECT_EQ(colour_at(0, 1), pixel_profile_colour(false, true));
+  EXPECT_EQ(colour_at(2, 3), pixel_profile_colour(true, false));
+  EXPECT_EQ(colour_at(3, 0), pixel_profile_colour(true, true));
+  EXPECT_EQ(colour_at(1, 1), pixel_profile_colour(false, false));
+  EXPECT_EQ(colour_at(1, 2), (Colour{0, 0, 0})) << "an empty pixel";
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b)
+      EXPECT_NE(pixel_profile_colour(a & 1, a & 2), pixel_profile_colour(b & 1, b & 2)) << a << " and " << b;
 }
 
 TEST(PixelStatus, EveryStateHasItsOwnColour) {

@@ -99,9 +99,10 @@ struct SblSettings {
   // over half the range (sbl_settings_for_starved_windows). Few photons need more scan points
   // voting on where the returns are; the wider neighbourhood then spreads the shared support
   // over its points' arrival times, which the shorter coupling gives back, so the transients
-  // keep their width. 0 (the default) restores every window alike. 200 was measured on the
-  // photon-starved scenes of the evaluation (README item 15).
-  double starved_photons = 0;
+  // keep their width. 200 was measured on the photon-starved scenes of the evaluation and
+  // made the default after every scene set was run again with it (README item 15); 0
+  // restores every window alike.
+  double starved_photons = 200;
   // The restored window is the posterior mean plus what it leaves unexplained, smoothed at
   // the IRF's width (residual_smoothing.hpp): the low, dense returns of extended surfaces that
   // the sparse prior prunes. false outputs the posterior mean alone (with restoring_beam_bins

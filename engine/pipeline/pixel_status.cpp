@@ -26,6 +26,16 @@ static_assert(static_cast<std::size_t>(PixelState::Restored) + 1 == kPixelStateN
 
 int state_code(PixelState s) { return static_cast<int>(s); }
 
+// The profile map's classes, indexed by echo_from_neighbourhood + 2 * starved: light grey for
+// a window restored on its own profile, purple for one too dim alone (restored on its
+// neighbourhood's echo), teal for a photon-starved one (learned over a wider neighbourhood),
+// plum for both.
+constexpr std::array<Colour, 4> kProfileColours = {Colour{205, 205, 205}, Colour{150, 80, 200}, Colour{0, 165, 160},
+                                                   Colour{120, 40, 90}};
+constexpr std::array<const char*, 4> kProfileLabels = {"OWN PROFILE", "DIM ALONE", "STARVED", "DIM, STARVED"};
+int profile_code(bool echo_from_neighbourhood, bool starved) { return (echo_from_neighbourhood ? 1 : 0) + (starved ? 2 : 0); }
+int profile_code(const PixelRestoration& p) { return profile_code(p.echo_from_neighbourhood, p.starved); }
+
 std::string short_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -62,31 +72,54 @@ Range finite_range(const Image2d& img) {
   return r;
 }
 
-RgbImage state_map(const std::vector<PixelRestoration>& pixels, int nx, int ny) {
+// A map of one colour per pixel, enlarged and oriented like the scalar maps.
+RgbImage class_map(const std::vector<PixelRestoration>& pixels, int nx, int ny, Colour (*colour)(const PixelRestoration&)) {
   const int f = picture_upscale_factor(nx, ny, kMinPictureSize);
   RgbImage img(nx * f, ny * f);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
       const int cube_x = nx - 1 - x / f, cube_y = y / f;
-      const Colour c = kStateColours[state_code(pixels[static_cast<std::size_t>(cube_x) * ny + cube_y].state)];
+      const Colour c = colour(pixels[static_cast<std::size_t>(cube_x) * ny + cube_y]);
       std::copy(c.begin(), c.end(), img.pixel(x, y));
     }
   return img;
 }
 
+RgbImage state_map(const std::vector<PixelRestoration>& pixels, int nx, int ny) {
+  return class_map(pixels, nx, ny, [](const PixelRestoration& p) { return kStateColours[state_code(p.state)]; });
+}
+
+// Empty pixels black, as on the scalar maps: nothing was restored there.
+RgbImage profile_map(const std::vector<PixelRestoration>& pixels, int nx, int ny) {
+  return class_map(pixels, nx, ny, [](const PixelRestoration& p) {
+    return p.state == PixelState::Empty ? Colour{0, 0, 0} : kProfileColours[profile_code(p)];
+  });
+}
+
+// The states' colours with their counts, then the profile classes' (over restored pixels).
 RgbImage legend(const std::vector<PixelRestoration>& pixels, int width, int height) {
-  std::array<int, kPixelStateNames.size()> count{};
-  for (const PixelRestoration& p : pixels) ++count[state_code(p.state)];
+  std::array<int, kPixelStateNames.size()> state_count{};
+  std::array<int, kProfileColours.size()> profile_count{};
+  for (const PixelRestoration& p : pixels) {
+    ++state_count[state_code(p.state)];
+    if (p.state != PixelState::Empty) ++profile_count[profile_code(p)];
+  }
   RgbImage img(width, height);
   std::fill(img.rgb.begin(), img.rgb.end(), 255);
-  constexpr int kRow = 28, kSwatch = 16;
-  for (std::size_t s = 0; s < kStateColours.size(); ++s) {
-    const int top = 8 + static_cast<int>(s) * kRow;
+  constexpr int kRow = 24, kSwatch = 16;
+  int top = 8;
+  auto entry = [&](const Colour& c, const std::string& text) {
     for (int y = top; y < top + kSwatch && y < height; ++y)
-      for (int x = 4; x < 4 + kSwatch && x < width; ++x) std::copy(kStateColours[s].begin(), kStateColours[s].end(), img.pixel(x, y));
-    draw_text(img, 8 + kSwatch, top + 1, std::string(kStateLabels[s]) + " " + std::to_string(count[s]), {0, 0, 0});
-  }
-  draw_text(img, 4, 8 + static_cast<int>(kStateColours.size()) * kRow + 8, "MAPS: BLACK = EMPTY", {0, 0, 0});
+      for (int x = 4; x < 4 + kSwatch && x < width; ++x) std::copy(c.begin(), c.end(), img.pixel(x, y));
+    draw_text(img, 8 + kSwatch, top + 1, text, {0, 0, 0});
+    top += kRow;
+  };
+  for (std::size_t s = 0; s < kStateColours.size(); ++s)
+    entry(kStateColours[s], std::string(kStateLabels[s]) + " " + std::to_string(state_count[s]));
+  draw_text(img, 4, top + 2, "MAPS: BLACK = EMPTY", {0, 0, 0});
+  top += kRow + 4;
+  for (std::size_t k = 0; k < kProfileColours.size(); ++k)
+    entry(kProfileColours[k], std::string(kProfileLabels[k]) + " " + std::to_string(profile_count[k]));
   return img;
 }
 
@@ -146,12 +179,18 @@ RgbImage render_pixel_status(const PixelStatusGrid& grid) {
   }
   captions.push_back(var_caption);
   add_map_from_zero("BACKGROUND", 0.0, [](const PixelRestoration& p) { return p.background; });
+  maps.push_back(profile_map(pixels, nx, ny));
+  captions.push_back("PROFILE");
   maps.push_back(legend(pixels, maps[0].width, maps[0].height));
   captions.push_back("");
-  return labelled_grid(maps, captions, 3);
+  return labelled_grid(maps, captions, 4);
 }
 
 Colour pixel_state_colour(PixelState state) { return kStateColours[state_code(state)]; }
+
+Colour pixel_profile_colour(bool echo_from_neighbourhood, bool starved) {
+  return kProfileColours[profile_code(echo_from_neighbourhood, starved)];
+}
 
 Json pixel_status_report() {
   Json j = Json::object();

@@ -39,12 +39,18 @@ struct PixelStatusGrid {
 std::vector<float> pixel_status_array(const PixelStatusGrid& grid);
 
 // The maps of status.png: state (one colour per PixelState), iterations, active bins, noise
-// variance (log10) and background, each captioned with its range, and a legend with the
-// count of pixels in each state. Throws InputError if the statuses do not fill the grid.
+// variance (log10) and background, each captioned with its range, the profile map (which
+// pixels SBL restored on their neighbourhood's echo or as photon-starved), and a legend with
+// the count of pixels in each state and each profile class. Throws InputError if the statuses
+// do not fill the grid.
 RgbImage render_pixel_status(const PixelStatusGrid& grid);
 
 // The colour of a state in status.png's state map and legend.
 Colour pixel_state_colour(PixelState state);
+
+// The colour of a restored pixel in status.png's profile map and legend, by the two flags of
+// status.npy's last channels (echo_from_neighbourhood, starved).
+Colour pixel_profile_colour(bool echo_from_neighbourhood, bool starved);
 
 // For report.json: the files' layout, channel names and state codes.
 Json pixel_status_report();

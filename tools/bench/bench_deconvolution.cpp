@@ -1,15 +1,18 @@
 // Benchmark of the per-pixel deconvolutions (CPU reference path): wall time, CPU seconds per
 // deconvolved pixel, and the ratio to the paper's figure for SBL (0.016231 s per pixel on a
 // 256-bin window with 4 CPU workers), on a simulated letter behind a broad IRF and on the
-// measured data_s_u capture with the measured IRF. SBL runs seven times: with its defaults,
+// measured data_s_u capture with the measured IRF. SBL runs with its defaults,
 // with every pixel alone, with the earlier prune threshold 1e-6 (its time and how far its
 // restored cube lies from the default's are the evidence for the default 1e-4), with one
 // noise variance per window instead of one per bin (what the per-bin K^T W K costs), with
 // 4-bin decay atoms beside the spikes (what --sbl-decay-atoms costs at the length the README
 // recommends), with the other two averages of the coupled prior, precisions and certainty
-// (what each --sbl-coupling-average costs, and how far its cube lies from the default's), and
-// with 64 ps step atoms in place of the spikes (--sbl-step-atoms 64ps: its cost and its cube's
-// distance from the default's).
+// (what each --sbl-coupling-average costs, and how far its cube lies from the default's),
+// with spikes in place of the 32 ps step atoms (--sbl-step-atoms 0: its cost and its cube's
+// distance from the default's), and with the photon-starved rule off (--sbl-starved-photons 0:
+// what the wider profile of the starved windows costs). A third capture, the same E with a
+// tenth of the photons, times the default against the rule off and the baselines where nearly
+// every window is photon-starved.
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -31,7 +34,9 @@ namespace {
 using namespace nlos;
 constexpr double kPaperSblSecondsPerPixel = 0.016231;
 
-void bench_capture(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf) {
+// every_option: all rows; otherwise the default, the rule off and the baselines only.
+void bench_capture(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf,
+                   bool every_option) {
   std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
   std::printf("%-14s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
   // SBL with its defaults (32 ps step atoms, a shared profile), then each pixel alone (the
@@ -47,10 +52,14 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     double decay_atom_bins = 0;
     CouplingAverage coupling_average = CouplingAverage::Variances;
     std::optional<double> step_atom_bins = std::nullopt;
+    std::optional<double> starved_photons = std::nullopt;
+    bool timed_on_every_capture = false;  // the default, the rule off and the baselines
   };
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
   double spike_seconds = 0, spike_change = 0;  // spikes: wall time, relative L2 from the default's cube
+  double unstarved_seconds = 0, unstarved_change = 0;  // the photon-starved rule off, likewise
+  int starved_pixels = 0, deconvolved_pixels = 0;       // of the default's run
   std::vector<double> default_cube;
   double fine_prune_change = 0;  // relative L2 of the 1e-6 cube against the default's
   // The other coupling averages' wall time and their cubes' relative L2 from the default's.
@@ -66,8 +75,10 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   const double prune = defaults.prune_threshold;
   const NoiseModel noise = defaults.noise;
   const auto variances = CouplingAverage::Variances;
-  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune, noise},
-                         Row{"sbl-alone", DeconvMethod::Sbl, 0, prune, noise},
+  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, std::nullopt, std::nullopt, true},
+                         Row{"sbl-unstarved", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, std::nullopt, 0.0, true},
+                         // Alone means alone: without the rule a starved window would learn over one step.
+                         Row{"sbl-alone", DeconvMethod::Sbl, 0, prune, noise, 0, variances, std::nullopt, 0.0},
                          Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6, noise},
                          Row{"sbl-fixed", DeconvMethod::Sbl, default_neighbourhood, prune, NoiseModel::Fixed},
                          Row{"sbl-precisions", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0,
@@ -76,8 +87,9 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                              CouplingAverage::Certainty},
                          Row{"sbl-spikes", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, 0.0},
                          Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins, variances, 0.0},
-                         Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise},
-                         Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise}}) {
+                         Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise, 0, variances, std::nullopt, std::nullopt, true},
+                         Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise, 0, variances, std::nullopt, std::nullopt, true}}) {
+    if (!every_option && !row.timed_on_every_capture) continue;
     RestorationSettings s;
     s.method = row.method;
     s.sbl.neighbourhood = row.neighbourhood;
@@ -86,6 +98,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.decay_atom_bins = row.decay_atom_bins;
     s.sbl.coupling_average = row.coupling_average;
     if (row.step_atom_bins) s.sbl.step_atom_bins = *row.step_atom_bins;
+    if (row.starved_photons) s.sbl.starved_photons = *row.starved_photons;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -95,7 +108,10 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
     if (row.method != DeconvMethod::Sbl) continue;
-    if (row.coupling_average != defaults.coupling_average) {
+    if (row.starved_photons && row.neighbourhood == default_neighbourhood) {
+      unstarved_seconds = r.seconds;
+      unstarved_change = relative_l2(r.cube.counts, default_cube);
+    } else if (row.coupling_average != defaults.coupling_average) {
       for (AverageFigures& f : averages)
         if (f.average == row.coupling_average) {
           f.seconds = r.seconds;
@@ -114,12 +130,19 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     } else if (row.neighbourhood) {
       shared_seconds = r.seconds;
       default_cube.assign(r.cube.counts.begin(), r.cube.counts.end());
+      starved_pixels = r.starved;
+      deconvolved_pixels = pixels;
     } else {
       alone_seconds = r.seconds;
     }
   }
-  std::printf("shared profile (radius %d) / alone: %.2fx the wall time\n", default_neighbourhood,
-              shared_seconds / alone_seconds);
+  std::printf("photon-starved windows (under %g signal photons; %d of %d pixels) / rule off: %.2fx the wall time; "
+              "restored cubes differ by %.2e (relative L2)\n",
+              defaults.starved_photons, starved_pixels, deconvolved_pixels, shared_seconds / unstarved_seconds,
+              unstarved_change);
+  if (!every_option) return;
+  std::printf("shared profile (radius %d) / alone, both with the rule off: %.2fx the wall time\n", default_neighbourhood,
+              unstarved_seconds / alone_seconds);
   std::printf("prune threshold %g / 1e-6: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", prune,
               shared_seconds / fine_prune_seconds, fine_prune_change);
   std::printf("noise %s / fixed (one variance per window): %.2fx the wall time\n", noise_model_name(noise),
@@ -145,9 +168,12 @@ int main(int argc, char** argv) {
     nlos::bench::print_cpu_build();
     std::printf("%d worker threads; 'cpu s/pixel' = wall time x workers / deconvolved pixels; 'vs paper' > 1 is faster\n",
                 worker_threads());
-    const SimulationSettings s = paper_letter_settings();
+    SimulationSettings s = paper_letter_settings();
     const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
-    bench_capture("simulated E, gauss:500", sim.noisy, 0, sim.irf);
+    bench_capture("simulated E, gauss:500", sim.noisy, 0, sim.irf, true);
+    s.photons /= 10;  // 2e4: the photon-starved letters of the scene sets
+    const SimulatedCapture starved = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
+    bench_capture("simulated E, gauss:500, photon-starved (2e4 photons)", starved.noisy, 0, starved.irf, false);
 
     const std::string su = std::string(NLOS_SOURCE_DIR) + "/assets/data_s_u.mat";
     const std::string irf_path = std::string(NLOS_SOURCE_DIR) + "/assets/spad_jitter_4ps_system.mat";
@@ -156,7 +182,7 @@ int main(int argc, char** argv) {
       job.input = su;
       const PreparedCapture p = read_and_preprocess(job, nullptr, nullptr);
       bench_capture("data_s_u (measured), measured SPAD IRF", p.cube, p.report.trimmed_bins,
-            prepare_irf(load_irf(irf_path), p.cube.bin_width_s));
+            prepare_irf(load_irf(irf_path), p.cube.bin_width_s), true);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "nlos_bench_deconvolution: error: %s\n", e.what());

@@ -107,8 +107,8 @@ int main(int argc, char** argv) {
                 s.scan.nt, sim.irf.length(), static_cast<int>(cr.pixels.size()) - cr.empty);
     std::printf("  gpu %.3f s (%.6f device-s/pixel), cpu %.3f s (%.6f CPU-s/pixel, paper 0.016231); cpu/gpu %.2f\n",
                 gpu_sbl, gr.seconds_per_pixel, cpu_sbl, cr.seconds_per_pixel, cpu_sbl / gpu_sbl);
-    std::printf("  same state on %d of %zu pixels; mean iterations gpu %.1f, cpu %.1f\n", same, cr.pixels.size(),
-                gr.mean_iterations, cr.mean_iterations);
+    std::printf("  same state on %d of %zu pixels; mean iterations gpu %.1f, cpu %.1f; photon-starved pixels gpu %d, cpu %d\n",
+                same, cr.pixels.size(), gr.mean_iterations, cr.mean_iterations, gr.starved, cr.starved);
   } catch (const nlos::InputError& e) {
     std::fprintf(stderr, "nlos_bench_gpu: error: %s\n", e.what());
     return 2;
