@@ -28,6 +28,17 @@ PixelStatusGrid numbered_grid() {
   return g;
 }
 
+// The colour status.png shows for scan point (cube_x, cube_y) of a 4 x 4 grid in the map at
+// grid cell (row, column): each cell a 6-pixel gap and a 22-pixel caption above its map,
+// each scan point a block of 64 x 64 (enlarged to 256), x flipped like front.png.
+Colour colour_in_map(const RgbImage& img, int row, int column, int cube_x, int cube_y) {
+  constexpr int kNx = 4, kBlock = 64;
+  const int left = 6 + column * (256 + 6), top = 6 + row * (256 + 22 + 6) + 22;
+  const std::uint8_t* c = const_cast<RgbImage&>(img).pixel(left + (kNx - 1 - cube_x) * kBlock + kBlock / 2,
+                                                            top + cube_y * kBlock + kBlock / 2);
+  return Colour{c[0], c[1], c[2]};
+}
+
 TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
   const PixelStatusGrid g = numbered_grid();
   const std::vector<float> a = pixel_status_array(g);
@@ -59,14 +70,8 @@ TEST(PixelStatus, StateMapShowsEachPixelWhereFrontPngShowsIt) {
   g.pixels[0 * 4 + 1].state = PixelState::Fallback;      // x = 0, y = 1
   g.pixels[2 * 4 + 3].state = PixelState::NotConverged;  // x = 2, y = 3
   const RgbImage img = render_pixel_status(g);
-  // The state map is the grid's first cell: a 6-pixel gap and a 22-pixel caption above it,
-  // each scan point a block of 64 x 64 (enlarged to 256), x flipped like front.png.
-  constexpr int kLeft = 6, kTop = 6 + 22, kBlock = 64;
-  auto colour_at = [&](int cube_x, int cube_y) {
-    RgbImage& im = const_cast<RgbImage&>(img);
-    const std::uint8_t* c = im.pixel(kLeft + (g.nx - 1 - cube_x) * kBlock + kBlock / 2, kTop + cube_y * kBlock + kBlock / 2);
-    return Colour{c[0], c[1], c[2]};
-  };
+  // The state map is the grid's first cell.
+  auto colour_at = [&](int cube_x, int cube_y) { return colour_in_map(img, 0, 0, cube_x, cube_y); };
   EXPECT_EQ(colour_at(0, 1), pixel_state_colour(PixelState::Fallback));
   EXPECT_EQ(colour_at(2, 3), pixel_state_colour(PixelState::NotConverged));
   EXPECT_EQ(colour_at(1, 1), pixel_state_colour(PixelState::Converged));
@@ -90,12 +95,7 @@ TEST(PixelStatus, ProfileMapShowsTheDimAndThePhotonStarvedPixels) {
   g.pixels[3 * 4 + 0].echo_from_neighbourhood = true;
   g.pixels[1 * 4 + 2].state = PixelState::Empty;       // x = 1, y = 2
   const RgbImage img = render_pixel_status(g);
-  constexpr int kLeft = 6 + (256 + 6), kTop = 6 + (256 + 22 + 6) + 22, kBlock = 64;
-  auto colour_at = [&](int cube_x, int cube_y) {
-    RgbImage& im = const_cast<RgbImage&>(img);
-    const std::uint8_t* c = im.pixel(kLeft + (g.nx - 1 - cube_x) * kBlock + kBlock / 2, kTop + cube_y * kBlock + kBlock / 2);
-    return Colour{c[0], c[1], c[2]};
-  };
+  auto colour_at = [&](int cube_x, int cube_y) { return colour_in_map(img, 1, 1, cube_x, cube_y); };
   EXPECT_EQ(colour_at(0, 1), pixel_profile_colour(false, true));
   EXPECT_EQ(colour_at(2, 3), pixel_profile_colour(true, false));
   EXPECT_EQ(colour_at(3, 0), pixel_profile_colour(true, true));

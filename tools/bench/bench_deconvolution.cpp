@@ -77,7 +77,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   const auto variances = CouplingAverage::Variances;
   for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, std::nullopt, std::nullopt, true},
                          Row{"sbl-unstarved", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, std::nullopt, 0.0, true},
-                         // Alone means alone: without the rule a starved window would learn over one step.
+                         // Alone means alone: with the rule on, a starved window would still learn over one grid step.
                          Row{"sbl-alone", DeconvMethod::Sbl, 0, prune, noise, 0, variances, std::nullopt, 0.0},
                          Row{"sbl-1e-6", DeconvMethod::Sbl, default_neighbourhood, 1e-6, noise},
                          Row{"sbl-fixed", DeconvMethod::Sbl, default_neighbourhood, prune, NoiseModel::Fixed},
