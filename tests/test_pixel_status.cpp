@@ -28,6 +28,16 @@ PixelStatusGrid numbered_grid() {
   return g;
 }
 
+// A 4 x 4 grid of converged pixels, the size colour_in_map reads.
+PixelStatusGrid converged_grid() {
+  PixelStatusGrid g;
+  g.nx = 4;
+  g.ny = 4;
+  g.pixels.assign(16, PixelRestoration{});
+  for (PixelRestoration& p : g.pixels) p.state = PixelState::Converged;
+  return g;
+}
+
 // The colour status.png shows for scan point (cube_x, cube_y) of a 4 x 4 grid in the map at
 // grid cell (row, column): each cell a 6-pixel gap and a 22-pixel caption above its map,
 // each scan point a block of 64 x 64 (enlarged to 256), x flipped like front.png.
@@ -62,11 +72,7 @@ TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
 }
 
 TEST(PixelStatus, StateMapShowsEachPixelWhereFrontPngShowsIt) {
-  PixelStatusGrid g;
-  g.nx = 4;
-  g.ny = 4;
-  g.pixels.assign(16, PixelRestoration{});
-  for (PixelRestoration& p : g.pixels) p.state = PixelState::Converged;
+  PixelStatusGrid g = converged_grid();
   g.pixels[0 * 4 + 1].state = PixelState::Fallback;      // x = 0, y = 1
   g.pixels[2 * 4 + 3].state = PixelState::NotConverged;  // x = 2, y = 3
   const RgbImage img = render_pixel_status(g);
@@ -84,11 +90,7 @@ TEST(PixelStatus, StateMapShowsEachPixelWhereFrontPngShowsIt) {
 // The profile map (the second row's second cell) colours each restored pixel by its two
 // flags and empty pixels black, where front.png shows them.
 TEST(PixelStatus, ProfileMapShowsTheDimAndThePhotonStarvedPixels) {
-  PixelStatusGrid g;
-  g.nx = 4;
-  g.ny = 4;
-  g.pixels.assign(16, PixelRestoration{});
-  for (PixelRestoration& p : g.pixels) p.state = PixelState::Converged;
+  PixelStatusGrid g = converged_grid();
   g.pixels[0 * 4 + 1].starved = true;                  // x = 0, y = 1
   g.pixels[2 * 4 + 3].echo_from_neighbourhood = true;  // x = 2, y = 3
   g.pixels[3 * 4 + 0].starved = true;                  // x = 3, y = 0: both
