@@ -61,6 +61,17 @@ TEST(Cli, InfoDescribesIrf) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("instrument response"), std::string::npos);
   EXPECT_NE(r.out.find("FWHM"), std::string::npos);
+  EXPECT_NE(r.out.find("rise"), std::string::npos);
+}
+
+TEST(Cli, InfoDescribesASyntheticIrfWithItsRiseAndFall) {
+  const auto r = run_nlos({"info", "gauss:300"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("synthetic instrument response"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FWHM          300.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rise          1"), std::string::npos) << r.out;  // 149.6 ps (the samples' grid)
+  EXPECT_NE(r.out.find("fall          1"), std::string::npos) << r.out;
+  EXPECT_NE(run_nlos({"info", "emg:80"}).exit_code, 0) << "an EMG needs its tail";
 }
 
 TEST(Cli, ReconstructWritesAllOutputs) {
@@ -417,7 +428,9 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
   EXPECT_EQ(restored("given"), restored("default"));
   EXPECT_EQ(reported("given", "starved"), reported("default", "starved"));
   // The default marks some windows or none; where none, it restores as with the rule off.
-  if (reported("default", "starved") == 0) EXPECT_EQ(restored("default"), restored("off"));
+  if (reported("default", "starved") == 0) {
+    EXPECT_EQ(restored("default"), restored("off"));
+  }
   for (const char* bad : {"-5", "many"}) {
     const auto refused = run_nlos({"deconv", capture, "--sbl-starved-photons", bad, "--out", dir + "/bad"});
     EXPECT_EQ(refused.exit_code, 2) << bad;

@@ -56,6 +56,41 @@ TEST(IrfModel, MeasuredSpadIrfIsReadyForTheCaptures) {
   }
 }
 
+TEST(IrfModel, ShapeSplitsTheWidthAtHalfMaximumAboutThePeak) {
+  // At the capture's bins, by hand: 0 1 2 3 4 2 0 peaks at sample 4 and crosses half (2) at
+  // samples 2 and 5, so it rises over 2 bins and falls over 1.
+  Irf triangle;
+  triangle.source = "hand-made";
+  triangle.counts = {0, 1, 2, 3, 4, 2, 0};
+  const IrfShape t = irf_shape(triangle, 16e-12);
+  EXPECT_NEAR(t.rise_s, 32e-12, 1e-18);
+  EXPECT_NEAR(t.fall_s, 16e-12, 1e-18);
+  EXPECT_NEAR(t.fwhm_s, 48e-12, 1e-18);
+
+  const IrfShape g = irf_shape(load_irf("gauss:300"), 16e-12);  // sampled every 1 ps
+  EXPECT_NEAR(g.fwhm_s * 1e12, 300, 1);
+  EXPECT_NEAR(g.rise_s * 1e12, 150, 1);
+  EXPECT_NEAR(g.fall_s * 1e12, 150, 1);
+
+  // A narrow peak with a long tail: as wide as a broad Gaussian, but rising at its core's pace.
+  const IrfShape e = irf_shape(load_irf("emg:80,300"), 16e-12);
+  EXPECT_GT(e.fwhm_s * 1e12, 250);
+  EXPECT_LT(e.rise_s * 1e12, 80);
+  EXPECT_GT(e.fall_s, 3 * e.rise_s);
+  EXPECT_NEAR(e.rise_s + e.fall_s, e.fwhm_s, 1e-18);
+  EXPECT_EQ(prepare_irf(load_irf("emg:80,300"), 16e-12).shape.rise_s, e.rise_s) << "prepare_irf keeps the source's shape";
+}
+
+TEST(IrfModel, MeasuredSpadIrfRisesFasterThanItFalls) {
+  REQUIRE_SHARED_DATA();
+  const IrfShape m = irf_shape(load_irf(test::shared_file("spad_jitter_4ps_system.mat")), 16e-12);
+  EXPECT_NEAR(m.fwhm_s * 1e12, 37, 2);
+  EXPECT_GT(m.rise_s * 1e12, 10);
+  EXPECT_LT(m.rise_s * 1e12, 16);
+  EXPECT_GT(m.fall_s, 1.5 * m.rise_s) << "the SPAD's diffusion tail";
+  EXPECT_LT(m.fall_s, 2.25 * m.rise_s);
+}
+
 TEST(IrfModel, RejectsCoarserIrfThanCaptureAndBadSpecs) {
   Irf coarse;
   coarse.source = "coarse.csv";

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "metrics/signal_stats.hpp"
 
 namespace nlos {
 namespace {
@@ -103,6 +104,21 @@ bool is_synthetic_irf_spec(const std::string& spec) {
   return spec.rfind("gauss:", 0) == 0 || spec.rfind("emg:", 0) == 0;
 }
 
+IrfShape irf_shape(const Irf& irf, double bin_width_s) {
+  const double background = estimate_background(irf);
+  std::vector<double> above(irf.counts.size());
+  for (std::size_t i = 0; i < above.size(); ++i) above[i] = std::max(0.0, irf.counts[i] - background);
+  const HalfMaximumCrossings c = half_maximum_crossings(above.data(), above.size());
+  // A fractional sample index as a time: between the sample times, or in capture bins.
+  const auto time_at = [&](double index) {
+    if (!irf.has_times()) return index * bin_width_s;
+    const std::size_t i = std::min(static_cast<std::size_t>(index), irf.time_s.size() - 2);
+    return irf.time_s[i] + (index - i) * (irf.time_s[i + 1] - irf.time_s[i]);
+  };
+  const double peak = time_at(static_cast<double>(c.peak));
+  return IrfShape{time_at(c.after) - time_at(c.before), peak - time_at(c.before), time_at(c.after) - peak};
+}
+
 Irf load_irf(const std::string& spec) { return is_synthetic_irf_spec(spec) ? synthetic(spec) : read_irf(spec); }
 
 PreparedIrf prepare_irf(const Irf& irf, double bin_s, const IrfPrepareSettings& s) {
@@ -165,6 +181,7 @@ PreparedIrf prepare_irf(const Irf& irf, double bin_s, const IrfPrepareSettings& 
   Irf as_bins;
   as_bins.counts = out.h;
   out.fwhm_bins = as_bins.fwhm_samples();
+  out.shape = irf_shape(irf, bin_s);
   return out;
 }
 

@@ -21,12 +21,25 @@ struct IrfPrepareSettings {
   double tail_threshold = 1e-3;     // trailing bins below this fraction of the peak are dropped
 };
 
+// The shape of an IRF at its own sampling, background removed, in seconds (an IRF sampled at
+// the capture's bin width counts samples of `bin_width_s`): its width at half maximum, and
+// how that splits about the peak. A narrow peak with a long tail (a SPAD's exponentially
+// modified Gaussian) rises far faster than its FWHM says; the rise is what bounds how
+// finely a return's onset can be placed.
+struct IrfShape {
+  double fwhm_s = 0;
+  double rise_s = 0;  // from half maximum before the peak to the peak
+  double fall_s = 0;  // from the peak to half maximum after it
+};
+IrfShape irf_shape(const Irf& irf, double bin_width_s);
+
 struct PreparedIrf {
   std::vector<double> h;  // unit sum, one value per capture bin
   int origin = 0;         // index of the bin that holds the IRF's time zero
   int peak = 0;           // index of the maximum
   double bin_width_s = 0;
   double fwhm_bins = 0;
+  IrfShape shape;  // of the source, before binning (irf_shape)
   std::string source;
   int dropped_leading = 0, dropped_tail = 0;  // in capture bins
   double background_fraction = 0;             // background removed, as a fraction of the peak

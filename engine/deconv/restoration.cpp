@@ -135,7 +135,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
                                const RestorationSettings& requested, const PixelProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   RestorationSettings s = requested;
-  s.sbl = sbl_settings_for_bin_width(requested.sbl, cube.bin_width_s);
+  s.sbl = sbl_settings_for_irf(requested.sbl, irf.shape, cube.bin_width_s);
   RestorationResult r;
   r.windows = choose_windows(cube, first_valid_bin, irf, s.windows, s.default_window_bins, &r.window_chosen_by);
   for (const TemporalWindow& w : r.windows)

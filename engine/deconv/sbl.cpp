@@ -133,6 +133,22 @@ SblSettings sbl_settings_for_bin_width(SblSettings s, double bin_width_s) {
   return s;
 }
 
+bool irf_has_narrow_peak_and_long_tail(const SblSettings& s, const IrfShape& shape) {
+  return s.narrow_peak_rise_ps > 0 && shape.rise_s > 0 && shape.rise_s <= s.narrow_peak_rise_ps * 1e-12 &&
+         shape.fall_s >= kSblLongTailFallToRise * shape.rise_s;
+}
+
+bool narrow_peak_rule_applies(const SblSettings& s, const IrfShape& shape) {
+  return s.coupling_range_in_16ps_bins && s.coupling_range_later < 0 && irf_has_narrow_peak_and_long_tail(s, shape);
+}
+
+SblSettings sbl_settings_for_irf(SblSettings s, const IrfShape& shape, double bin_width_s) {
+  if (!(s.narrow_peak_rise_ps >= 0) || !std::isfinite(s.narrow_peak_rise_ps))
+    throw InputError("SBL's narrow-peak rule needs a rise of 0 ps (off) or more");
+  if (narrow_peak_rule_applies(s, shape)) s.coupling_range = kSblNarrowPeakCouplingRange;
+  return sbl_settings_for_bin_width(s, bin_width_s);
+}
+
 SblSettings sbl_settings_for_starved_windows(SblSettings s) {
   // Half the bins, rounded half up: lround(bins / 2) for bins >= 1, and 0 stays 0 (no
   // coupling is not widened). sbl_update.comp halves a starved window's range by the same rule.

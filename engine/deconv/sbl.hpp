@@ -70,6 +70,17 @@ struct SblSettings {
   // focuses those into a bright spot where there is no object (README: the third hold-out's
   // 3 and 8). The default was chosen there and checked on every scene set (README).
   int coupling_range = 2;
+  // Behind an IRF with a narrow peak and a long tail (IrfShape: rising from half maximum to
+  // its peak in at most narrow_peak_rise_ps, and falling from it at least
+  // kSblLongTailFallToRise times as slowly, as a SPAD's exponentially modified Gaussian with a
+  // narrow core does), coupling_range is kSblNarrowPeakCouplingRange bins of 16 ps instead,
+  // wherever the user gave no range (coupling_range_in_16ps_bins). Such an IRF is as wide at
+  // half maximum as a broad Gaussian, but its rise places a return's onset to about its
+  // core's width; coupled over +-2 bins, SBL's returns were then wider than RL's on most such
+  // scenes, over +-1 narrower (README: the nineteenth hold-out set). The broad IRFs and the
+  // measured one (rising in 13 ps and falling in 24) keep +-2, where it was chosen. 0 turns
+  // the rule off.
+  double narrow_peak_rise_ps = 0;
   // Bins later than a bin that share its prior variance, where they differ from the bins
   // earlier (coupling_range); -1 keeps them equal. Fewer bins later than earlier (2 earlier,
   // 1 later) let a return's prior reach further into the time after it than before it: the
@@ -166,6 +177,21 @@ struct SblSettings {
 
 // The bin width coupling_range, restoring_beam_bins and step_atom_bins were chosen at (see SblSettings).
 inline constexpr double kSblReferenceBinSeconds = 16e-12;
+// SblSettings::narrow_peak_rise_ps's test of a long tail, and the range it couples over (in
+// bins of 16 ps). Every narrow-peak EMG of the evaluation falls 2.6-6.5 times as slowly as it
+// rises, every other IRF there (broad EMGs and Gaussians, the measured IRF) at most 1.9 times.
+inline constexpr double kSblLongTailFallToRise = 2.25;
+inline constexpr int kSblNarrowPeakCouplingRange = 1;
+
+// Whether SblSettings::narrow_peak_rise_ps's test holds for an IRF of this shape, and whether
+// the rule then sets the coupling range (it does only where the user gave none).
+bool irf_has_narrow_peak_and_long_tail(const SblSettings& s, const IrfShape& shape);
+bool narrow_peak_rule_applies(const SblSettings& s, const IrfShape& shape);
+
+// What both backends restore with behind an IRF of this shape: the narrow-peak rule applied
+// (where the coupling range is still the default, counted in 16 ps bins), then
+// sbl_settings_for_bin_width.
+SblSettings sbl_settings_for_irf(SblSettings s, const IrfShape& shape, double bin_width_s);
 
 // `s` with coupling_range, restoring_beam_bins and step_atom_bins in bins of `bin_width_s` wherever they were
 // given in 16 ps bins (the coupling range rounded, at least 1 bin); the flags are cleared, so

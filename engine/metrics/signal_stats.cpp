@@ -9,22 +9,27 @@ std::size_t argmax(const double* v, std::size_t n) {
   return best;
 }
 
-double fwhm_samples(const double* v, std::size_t n) {
-  if (n == 0) return 0;
+HalfMaximumCrossings half_maximum_crossings(const double* v, std::size_t n) {
+  HalfMaximumCrossings c;
+  if (n == 0) return c;
   const std::size_t p = argmax(v, n);
   const double half = v[p] / 2;
-  double left = 0, right = static_cast<double>(n - 1);
+  c.peak = p;
+  c.before = 0;
+  c.after = static_cast<double>(n - 1);
   for (std::size_t i = p; i > 0; --i)
     if (v[i - 1] < half) {
-      left = (i - 1) + (half - v[i - 1]) / (v[i] - v[i - 1]);
+      c.before = (i - 1) + (half - v[i - 1]) / (v[i] - v[i - 1]);
       break;
     }
   for (std::size_t i = p; i + 1 < n; ++i)
     if (v[i + 1] < half) {
-      right = i + (v[i] - half) / (v[i] - v[i + 1]);
+      c.after = i + (v[i] - half) / (v[i] - v[i + 1]);
       break;
     }
-  return right - left;
+  return c;
 }
+
+double fwhm_samples(const double* v, std::size_t n) { return half_maximum_crossings(v, n).width(); }
 
 }  // namespace nlos

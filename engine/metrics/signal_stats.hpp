@@ -6,8 +6,19 @@
 namespace nlos {
 
 std::size_t argmax(const double* v, std::size_t n);
-// Full width at half maximum around the global maximum, in samples, with linear
-// interpolation of the half-maximum crossings (the ends of the signal bound it).
+// Where a signal crosses half its global maximum on either side of it, in (fractional)
+// samples, by linear interpolation between samples; the ends of the signal bound it.
+struct HalfMaximumCrossings {
+  double before = 0;     // the last crossing before the peak
+  std::size_t peak = 0;  // the global maximum
+  double after = 0;      // the first crossing after the peak
+  double width() const { return after - before; }
+  double rise() const { return static_cast<double>(peak) - before; }  // half maximum to the peak
+  double fall() const { return after - static_cast<double>(peak); }   // the peak to half maximum
+};
+HalfMaximumCrossings half_maximum_crossings(const double* v, std::size_t n);
+
+// Full width at half maximum around the global maximum, in samples (half_maximum_crossings).
 double fwhm_samples(const double* v, std::size_t n);
 
 }  // namespace nlos

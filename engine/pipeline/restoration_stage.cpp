@@ -59,6 +59,14 @@ PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const Deconvolu
     msg << deconv_method_name(o.settings.method) << ": IRF " << spec << " -> " << irf.length() << " bins of "
         << cube.bin_width_s * 1e12 << " ps, FWHM " << irf.fwhm_bins << " bins";
     progress(msg.str());
+    if (o.settings.method == DeconvMethod::Sbl && narrow_peak_rule_applies(o.settings.sbl, irf.shape)) {
+      std::ostringstream rule;
+      rule.precision(3);
+      rule << "sbl: the IRF rises in " << irf.shape.rise_s * 1e12 << " ps and falls in " << irf.shape.fall_s * 1e12
+           << " (a narrow peak with a long tail): prior coupled over +-" << kSblNarrowPeakCouplingRange * kSblReferenceBinSeconds * 1e12
+           << " ps (--sbl-narrow-peak-rise 0 keeps +-" << o.settings.sbl.coupling_range * kSblReferenceBinSeconds * 1e12 << ")";
+      progress(rule.str());
+    }
     const double coarser_s = o.settings.method == DeconvMethod::Sbl ? suggested_bin_width_s(irf, cube.bin_width_s) : cube.bin_width_s;
     if (coarser_s > cube.bin_width_s) {
       std::ostringstream hint;
@@ -106,6 +114,9 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   ji["origin_bin"] = irf.origin;
   ji["peak_bin"] = irf.peak;
   ji["fwhm_bins"] = irf.fwhm_bins;
+  ji["fwhm_ps"] = irf.shape.fwhm_s * 1e12;  // the source's, before binning
+  ji["rise_ps"] = irf.shape.rise_s * 1e12;  // half maximum to the peak
+  ji["fall_ps"] = irf.shape.fall_s * 1e12;  // the peak to half maximum
   ji["dropped_leading_bins"] = irf.dropped_leading;
   ji["dropped_tail_bins"] = irf.dropped_tail;
   ji["background_removed_fraction_of_peak"] = irf.background_fraction;
@@ -121,7 +132,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   j["windows_chosen_by"] = r.window_chosen_by;
   Json settings = Json::object();
   RestorationSettings s = o.settings;  // as the restoration applied them: in the capture's bins
-  s.sbl = sbl_settings_for_bin_width(o.settings.sbl, irf.bin_width_s);
+  s.sbl = sbl_settings_for_irf(o.settings.sbl, irf.shape, irf.bin_width_s);
   settings["empty_sigma"] = s.empty_sigma;
   settings["nonnegative"] = s.nonnegative;
   if (s.method == DeconvMethod::Sbl) {
@@ -134,6 +145,9 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["coupling"] = s.sbl.coupling;
     settings["coupling_range"] = s.sbl.coupling_range;  // bins earlier than a bin sharing its prior
     settings["coupling_range_later"] = s.sbl.coupling_later();
+    settings["narrow_peak_rise_ps"] = s.sbl.narrow_peak_rise_ps;  // 0: the rule off
+    // Whether the IRF's narrow peak and long tail set the coupling range (SblSettings::narrow_peak_rise_ps).
+    settings["narrow_peak_rule_applied"] = narrow_peak_rule_applies(o.settings.sbl, irf.shape);
     settings["coupling_average"] = coupling_average_name(s.sbl.coupling_average);
     // Which bin counts were defaults given at 16 ps and rescaled to this capture's bin width.
     Json scaled = Json::array();

@@ -166,7 +166,7 @@ GpuRestoration::~GpuRestoration() = default;
 bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, const PreparedIrf& irf,
                              const RestorationSettings& requested, std::string* why_not) {
   RestorationSettings s = requested;  // as restore_cube: bin counts given at 16 ps, in the cube's bins
-  s.sbl = sbl_settings_for_bin_width(requested.sbl, cube.bin_width_s);
+  s.sbl = sbl_settings_for_irf(requested.sbl, irf.shape, cube.bin_width_s);
   if (s.method == DeconvMethod::None) throw DeviceError("GPU restoration prepared without a method");
   if (s.method == DeconvMethod::Sbl && s.sbl.decay_atom_bins > 0) {
     if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "core/constants.hpp"
 #include "core/errors.hpp"
+#include "deconv/irf_model.hpp"
 #include "io/capture_reader.hpp"
 #include "io/file_probe.hpp"
 #include "io/irf_reader.hpp"
@@ -58,22 +59,30 @@ std::string si_counts(double c) {
   return s.str();
 }
 
-void describe_irf(const std::string& path) {
-  const Irf irf = read_irf(path);
+// A measured IRF file or a synthetic one (gauss:/emg:, as --irf takes them), with its shape:
+// the FWHM and how it splits about the peak (deconv/irf_model.hpp: IrfShape).
+void describe_irf(const std::string& spec) {
+  const Irf irf = load_irf(spec);
   const std::size_t peak = irf.peak_index();
-  std::cout << std::left << std::setw(14) << "file" << path << "\n"
-            << std::setw(14) << "kind" << "instrument response (IRF)\n"
+  std::cout << std::left << std::setw(14) << (is_synthetic_irf_spec(spec) ? "irf" : "file") << spec << "\n"
+            << std::setw(14) << "kind" << (is_synthetic_irf_spec(spec) ? "synthetic " : "") << "instrument response (IRF)\n"
             << std::setw(14) << "samples" << irf.counts.size() << "\n";
   if (irf.has_times()) {
     const double step = (irf.time_s.back() - irf.time_s.front()) / (irf.time_s.size() - 1);
+    const IrfShape shape = irf_shape(irf, step);
     std::cout << std::fixed << std::setprecision(3) << std::setw(14) << "time step" << step * 1e12 << " ps (mean)\n"
               << std::setw(14) << "span" << irf.time_s.front() * 1e12 << " to " << irf.time_s.back() * 1e12 << " ps\n"
               << std::setw(14) << "peak" << "sample " << peak << " at t = " << irf.time_s[peak] * 1e12 << " ps\n"
-              << std::setw(14) << "FWHM" << irf.fwhm_samples() * step * 1e12 << " ps\n";
+              << std::setw(14) << "FWHM" << shape.fwhm_s * 1e12 << " ps (background removed)\n"
+              << std::setw(14) << "rise" << shape.rise_s * 1e12 << " ps from half maximum to the peak\n"
+              << std::setw(14) << "fall" << shape.fall_s * 1e12 << " ps from the peak to half maximum\n";
   } else {
+    const IrfShape shape = irf_shape(irf, 1.0);  // in samples
     std::cout << std::fixed << std::setprecision(2) << std::setw(14) << "time step" << "the capture's bin width\n"
               << std::setw(14) << "peak" << "sample " << peak << "\n"
-              << std::setw(14) << "FWHM" << irf.fwhm_samples() << " samples\n";
+              << std::setw(14) << "FWHM" << shape.fwhm_s << " samples (background removed)\n"
+              << std::setw(14) << "rise" << shape.rise_s << " samples from half maximum to the peak\n"
+              << std::setw(14) << "fall" << shape.fall_s << " samples from the peak to half maximum\n";
   }
 }
 
@@ -131,10 +140,12 @@ void describe_capture(const std::string& path, const Arguments& a) {
 }  // namespace
 
 const char* const kInfoUsage =
-    "Usage: nlos info FILE [flags]\n"
+    "Usage: nlos info FILE|gauss:FWHM_PS|emg:FWHM_PS,TAIL_PS [flags]\n"
     "\n"
     "Describes a capture (format, shape, bin width, wall, counts, empty pixels and where the\n"
-    "echoes are) or an instrument response file (.mat t_1/counts_1, two-column CSV, 1-D .npy).\n"
+    "echoes are) or an instrument response: a file (.mat t_1/counts_1, two-column CSV, 1-D\n"
+    ".npy) or a synthetic one as --irf takes it, with its FWHM and how that splits about the\n"
+    "peak (the rise from half maximum to the peak, the fall after it).\n"
     "\n"
     "Flags:\n";
 
@@ -146,7 +157,7 @@ int run_info(const std::vector<std::string>& args) {
   }
   if (a.positional().size() != 1) throw InputError("info takes exactly one FILE (see nlos info --help)");
   const std::string& path = a.positional()[0];
-  if (!a.text("format") && looks_like_irf(path)) describe_irf(path);
+  if (is_synthetic_irf_spec(path) || (!a.text("format") && looks_like_irf(path))) describe_irf(path);
   else describe_capture(path, a);
   return 0;
 }

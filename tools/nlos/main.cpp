@@ -27,8 +27,8 @@ const char* const kUsage =
     "  metrics [--truth ALBEDO.npy --volume NAME=VOLUME.npy ...] [--truth-cube C.npy --cube NAME=C.npy --pixel X,Y ...]\n"
     "                   image and transient quality against ground truth; table and JSON\n"
     "  devices          the Vulkan devices (type, memory and the limits that matter here)\n"
-    "  info FILE        describe a capture (format, shape, bin width, counts, where the echoes\n"
-    "                   are) or an instrument response file\n"
+    "  info FILE|IRF    describe a capture (format, shape, bin width, counts, where the echoes\n"
+    "                   are) or an instrument response (a file, or gauss:/emg: with its rise and fall)\n"
     "\n"
     "Run 'nlos COMMAND --help' for the flags of a command.\n"
     "Exit status: 0 success, 2 bad input (one line on stderr names it), 1 internal error.\n";

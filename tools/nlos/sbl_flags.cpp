@@ -15,6 +15,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-coupling-average", "variances|precisions|certainty", "what the coupled bins of the SBL prior average (default variances; precisions, their harmonic mean, keeps returns narrower and the onset of a tilted surface the tallest part of its run; certainty, the harmonic mean where the posterior determines a bin well and the arithmetic where it does not)"},
       {"sbl-coupling-range", "R[,L]", "bins earlier (R) and later (L, default R) than a bin that share its SBL prior variance (default: the bins within 32 ps, 2 at 16 ps, on both sides; 2,1 lets a return's prior reach further after it than before it, for extended and tilted surfaces)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model, with --sbl-starved-photons 0, or a photon-starved window still learns over one grid step); a window empty alone is tested again on that neighbourhood"},
+      {"sbl-narrow-peak-rise", "PS", "behind an IRF that rises from half maximum to its peak within PS picoseconds and falls at least 2.25 times as slowly (a narrow peak with a long tail, see nlos info IRF), the SBL prior is coupled over +-16 ps instead of +-32 unless --sbl-coupling-range is given; on the device too (default 0 = off)"},
       {"sbl-starved-photons", "N", "SBL restores a window whose shared profile (the pixel and its --sbl-neighbours) holds fewer than N signal photons over one grid step more, with the coupling range halved: for photon-starved captures; on the device too (default 200; 0 restores every window alike)"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps; 0 = as it is, the paper's output with --sbl-residual off)"},
@@ -78,6 +79,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     s.neighbourhood = *r;
   }
   if (auto n = a.number_at_least("sbl-starved-photons", 0)) s.starved_photons = *n;
+  if (auto r = a.number_at_least("sbl-narrow-peak-rise", 0)) s.narrow_peak_rise_ps = *r;
   if (auto r = a.text("sbl-residual")) s.keep_residual = parse_residual_switch(*r);
   if (auto b = a.number_at_least("sbl-beam", 0)) {
     s.restoring_beam_bins = *b;
