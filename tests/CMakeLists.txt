@@ -18,6 +18,7 @@ set(NLOS_TESTS
   test_decay_atoms
   test_step_atoms
   test_sbl_coupling
+  test_narrow_peak_rule
   test_prior_coupling
   test_poisson_noise
   test_simulator
