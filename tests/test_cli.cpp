@@ -384,7 +384,7 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
 // say, and the restoration changes; bad thresholds are refused with one line and nothing
 // written.
 // --sbl-narrow-peak-rise: behind a narrow-peak EMG the rule says so, reports the range it
-// set and restores as --sbl-coupling-range 1 does; behind the capture's own 200 ps Gaussian
+// set and restores as --sbl-coupling-range 1 does, by default as at 150 ps; behind the capture's own 200 ps Gaussian
 // (no tail) it leaves the restoration as with the rule off; bad values are refused.
 TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
   const std::string dir = test::scratch_dir("narrow_peak");
@@ -411,6 +411,9 @@ TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
   EXPECT_EQ(restored("narrow"), restored("one_bin"));
   deconv("narrow_off", "emg:80,300", {"--sbl-narrow-peak-rise", "0", "--quiet"});
   EXPECT_NE(restored("narrow"), restored("narrow_off"));
+  deconv("narrow_default", "emg:80,300", {"--quiet"});  // the rule is on by default, at 150 ps
+  EXPECT_EQ(restored("narrow_default"), restored("narrow"));
+  EXPECT_NE(report_of("narrow_default").find("\"narrow_peak_rise_ps\": 150,"), std::string::npos) << report_of("narrow_default");
   EXPECT_NE(report_of("narrow_off").find("\"narrow_peak_rule_applied\": false"), std::string::npos);
 
   const std::string gaussian = dir + "/t_irf.csv";

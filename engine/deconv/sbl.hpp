@@ -77,10 +77,12 @@ struct SblSettings {
   // wherever the user gave no range (coupling_range_in_16ps_bins). Such an IRF is as wide at
   // half maximum as a broad Gaussian, but its rise places a return's onset to about its
   // core's width; coupled over +-2 bins, SBL's returns were then wider than RL's on most such
-  // scenes, over +-1 narrower (README: the nineteenth hold-out set). The broad IRFs and the
-  // measured one (rising in 13 ps and falling in 24) keep +-2, where it was chosen. 0 turns
-  // the rule off.
-  double narrow_peak_rise_ps = 0;
+  // scenes, over +-1 narrower (README: the nineteenth hold-out set). 150 ps was made the
+  // default after the twentieth set, written for the rule, was run blind with it and without
+  // (README: item 16 of Transient restoration). The broad IRFs and the measured one (rising
+  // in 13 ps and falling in 24) keep +-2, where it was chosen; behind the measured IRF +-1
+  // changed no verdict of 59 draws either. 0 turns the rule off.
+  double narrow_peak_rise_ps = 150;
   // Bins later than a bin that share its prior variance, where they differ from the bins
   // earlier (coupling_range); -1 keeps them equal. Fewer bins later than earlier (2 earlier,
   // 1 later) let a return's prior reach further into the time after it than before it: the
