@@ -12,7 +12,10 @@
 // distance from the default's), and with the photon-starved rule off (--sbl-starved-photons 0:
 // what the wider profile of the starved windows costs). A third capture, the same E with a
 // tenth of the photons, times the default against the rule off and the baselines where nearly
-// every window is photon-starved.
+// every window is photon-starved. A fourth, the E behind a narrow-peak EMG (emg:90,350), times
+// the default (the narrow-peak rule: the prior coupled over +-16 ps) against the rule off
+// (+-32 ps) and the baselines, each with its transients' mean peak shift and FWHM over the 64
+// brightest pixels against the truth's: what the rule's narrower returns cost.
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
@@ -27,6 +30,7 @@
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
 #include "metrics/metrics.hpp"
+#include "metrics/transient_summary.hpp"
 #include "pipeline/reconstruction.hpp"
 #include "sim/capture_simulator.hpp"
 
@@ -156,6 +160,42 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                 f.seconds / shared_seconds, f.change);
 }
 
+// The narrow-peak rule's capture: time against the transients' error, with the rule (the
+// default) and without it, and the baselines.
+void bench_narrow_peak(const char* label, const SimulatedCapture& sim) {
+  const TransientCube& cube = sim.noisy;
+  const std::size_t nt = static_cast<std::size_t>(cube.nt);
+  const auto pixels = brightest_pixels(sim.impulse.counts, nt, 64);
+  std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f; rises in %.0f ps, falls in %.0f)\n", label, cube.nx, cube.ny,
+              cube.nt, sim.irf.length(), sim.irf.fwhm_bins, sim.irf.shape.rise_s * 1e12, sim.irf.shape.fall_s * 1e12);
+  std::printf("%-14s %10s %10s %14s %12s %12s %12s\n", "method", "wall s", "iters", "cpu s/pixel", "vs paper", "|shift| bins",
+              "FWHM bins");
+  struct Row {
+    const char* name;
+    DeconvMethod method;
+    double narrow_peak_rise_ps;
+  };
+  const SblSettings defaults;
+  double rule_seconds = 0, off_seconds = 0;
+  for (const Row& row : {Row{"sbl", DeconvMethod::Sbl, defaults.narrow_peak_rise_ps}, Row{"sbl-32ps", DeconvMethod::Sbl, 0.0},
+                         Row{"rl", DeconvMethod::RichardsonLucy, 0.0}, Row{"tikhonov", DeconvMethod::Tikhonov, 0.0}}) {
+    RestorationSettings s;
+    s.method = row.method;
+    s.sbl.narrow_peak_rise_ps = row.narrow_peak_rise_ps;
+    const RestorationResult r = restore_cube(cube, 0, sim.irf, s);
+    const TransientSummary t = summarise_transients(r.cube.counts, sim.impulse.counts, nt, pixels, 0, cube.nt);
+    std::printf("%-14s %10.3f %10.1f %14.6f", row.name, r.seconds, r.mean_iterations, r.seconds_per_pixel);
+    if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
+    else std::printf(" %12s", "");
+    std::printf(" %12.2f %12.2f\n", t.mean_abs_shift, t.mean_fwhm);
+    if (row.method == DeconvMethod::Sbl && row.narrow_peak_rise_ps > 0) rule_seconds = r.seconds;
+    if (row.method == DeconvMethod::Sbl && row.narrow_peak_rise_ps == 0) off_seconds = r.seconds;
+  }
+  const TransientSummary truth = summarise_transients(sim.impulse.counts, sim.impulse.counts, nt, pixels, 0, cube.nt);
+  std::printf("%-14s %10s %10s %14s %12s %12.2f %12.2f\n", "truth", "", "", "", "", truth.mean_abs_shift, truth.mean_fwhm);
+  std::printf("narrow-peak rule (+-16 ps, the default) / rule off (+-32 ps): %.2fx the wall time\n", rule_seconds / off_seconds);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,6 +214,10 @@ int main(int argc, char** argv) {
     s.photons /= 10;  // 2e4: the photon-starved letters of the scene sets
     const SimulatedCapture starved = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
     bench_capture("simulated E, gauss:500, photon-starved (2e4 photons)", starved.noisy, 0, starved.irf, false);
+    s.photons *= 10;
+    s.irf = "emg:90,350";  // a narrow peak with a long tail: the nineteenth hold-out set's R
+    bench_narrow_peak("simulated E, emg:90,350 (a narrow peak with a long tail)",
+                      simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s));
 
     const std::string su = std::string(NLOS_SOURCE_DIR) + "/assets/data_s_u.mat";
     const std::string irf_path = std::string(NLOS_SOURCE_DIR) + "/assets/spad_jitter_4ps_system.mat";
