@@ -378,71 +378,34 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   }
 }
 
+// One `nlos deconv` of `capture` into dir/out with `flags`, expected to succeed: its log
+// (stdout and stderr together), and the report.json it wrote, as text.
+std::string deconv_into(const std::string& capture, const std::string& dir, const std::string& out,
+                        const std::vector<std::string>& flags) {
+  std::vector<std::string> args = {"deconv", capture, "--out", dir + "/" + out};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const auto r = run_nlos(args);
+  EXPECT_EQ(r.exit_code, 0) << out << ": " << r.err;
+  return r.out + r.err;
+}
+std::string report_text(const std::string& dir, const std::string& run) {
+  std::ifstream f(dir + "/" + run + "/report.json");
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
 // Photon-starved windows: 200 signal photons by default (the same restoration as the flag
 // given so); 0 marks no window; with a threshold above every neighbourhood's photons each
 // restored pixel is starved, which the report, its summary line and status.npy's last channel
 // say, and the restoration changes; bad thresholds are refused with one line and nothing
 // written.
-// --sbl-narrow-peak-rise: behind a narrow-peak EMG the rule says so, reports the range it
-// set and restores as --sbl-coupling-range 1 does, by default as at 150 ps; behind the capture's own 200 ps Gaussian
-// (no tail) it leaves the restoration as with the rule off; bad values are refused.
-TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
-  const std::string dir = test::scratch_dir("narrow_peak");
-  const std::string capture = simulated_capture(dir);
-  auto deconv = [&](const std::string& out, const std::string& irf, std::vector<std::string> flags) {
-    std::vector<std::string> args = {"deconv", capture, "--irf", irf, "--out", dir + "/" + out};
-    args.insert(args.end(), flags.begin(), flags.end());
-    const auto r = run_nlos(args);
-    EXPECT_EQ(r.exit_code, 0) << out << ": " << r.err;
-    return r.out + r.err;
-  };
-  auto report_of = [&](const std::string& run) {
-    std::ifstream f(dir + "/" + run + "/report.json");
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  };
-  auto restored = [&](const std::string& run) { return read_npy(dir + "/" + run + "/restored.npy").values; };
-  const std::string log = deconv("narrow", "emg:80,300", {"--sbl-narrow-peak-rise", "150"});
-  EXPECT_NE(log.find("a narrow peak with a long tail"), std::string::npos) << log;
-  const std::string report = report_of("narrow");
-  EXPECT_NE(report.find("\"narrow_peak_rule_applied\": true"), std::string::npos) << report;
-  EXPECT_NE(report.find("\"coupling_range\": 1,"), std::string::npos) << report;
-  EXPECT_NE(report.find("\"rise_ps\": 65."), std::string::npos) << report;  // emg:80,300 rises in 65.6 ps
-  deconv("one_bin", "emg:80,300", {"--sbl-coupling-range", "1", "--quiet"});
-  EXPECT_EQ(restored("narrow"), restored("one_bin"));
-  deconv("narrow_off", "emg:80,300", {"--sbl-narrow-peak-rise", "0", "--quiet"});
-  EXPECT_NE(restored("narrow"), restored("narrow_off"));
-  deconv("narrow_default", "emg:80,300", {"--quiet"});  // the rule is on by default, at 150 ps
-  EXPECT_EQ(restored("narrow_default"), restored("narrow"));
-  EXPECT_NE(report_of("narrow_default").find("\"narrow_peak_rise_ps\": 150,"), std::string::npos) << report_of("narrow_default");
-  EXPECT_NE(report_of("narrow_off").find("\"narrow_peak_rule_applied\": false"), std::string::npos);
-
-  const std::string gaussian = dir + "/t_irf.csv";
-  const std::string broad_log = deconv("broad", gaussian, {"--sbl-narrow-peak-rise", "150"});
-  EXPECT_EQ(broad_log.find("narrow peak"), std::string::npos) << broad_log;
-  EXPECT_NE(report_of("broad").find("\"narrow_peak_rule_applied\": false"), std::string::npos) << report_of("broad");
-  deconv("broad_off", gaussian, {"--sbl-narrow-peak-rise", "0", "--quiet"});
-  EXPECT_EQ(restored("broad"), restored("broad_off"));
-  for (const char* bad : {"-5", "fast"}) {
-    const auto refused = run_nlos({"deconv", capture, "--sbl-narrow-peak-rise", bad, "--out", dir + "/bad"});
-    EXPECT_EQ(refused.exit_code, 2) << bad;
-    EXPECT_NE(refused.err.find("sbl-narrow-peak-rise"), std::string::npos) << refused.err;
-  }
-}
-
 TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
   const std::string dir = test::scratch_dir("starved");
   const std::string capture = simulated_capture(dir);
   auto deconv = [&](const std::string& out, std::vector<std::string> flags) {
-    std::vector<std::string> args = {"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/" + out};
-    args.insert(args.end(), flags.begin(), flags.end());
-    const auto r = run_nlos(args);
-    EXPECT_EQ(r.exit_code, 0) << out << ": " << r.err;
-    return r.out + r.err;
+    flags.insert(flags.begin(), {"--irf", dir + "/t_irf.csv"});
+    return deconv_into(capture, dir, out, flags);
   };
-  auto report_of = [&](const std::string& run) {
-    std::ifstream f(dir + "/" + run + "/report.json");
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  };
+  auto report_of = [&](const std::string& run) { return report_text(dir, run); };
   auto reported = [&](const std::string& run, const std::string& key) {
     const std::string report = report_of(run);
     const auto at = report.find("\"" + key + "\": ");
@@ -481,6 +444,49 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
     const auto refused = run_nlos({"deconv", capture, "--sbl-starved-photons", bad, "--out", dir + "/bad"});
     EXPECT_EQ(refused.exit_code, 2) << bad;
     EXPECT_NE(refused.err.find("sbl-starved-photons"), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
+// --sbl-narrow-peak-rise: behind a narrow-peak EMG the rule says so, reports the range it
+// set and restores as --sbl-coupling-range 1 does, by default as at 150 ps; behind the
+// capture's own 200 ps Gaussian (no tail) it leaves the restoration as with the rule off; bad
+// values are refused.
+TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
+  const std::string dir = test::scratch_dir("narrow_peak");
+  const std::string capture = simulated_capture(dir);
+  auto deconv = [&](const std::string& out, const std::string& irf, std::vector<std::string> flags) {
+    flags.insert(flags.begin(), {"--irf", irf});
+    return deconv_into(capture, dir, out, flags);
+  };
+  auto report_of = [&](const std::string& run) { return report_text(dir, run); };
+  auto restored = [&](const std::string& run) { return read_npy(dir + "/" + run + "/restored.npy").values; };
+  const std::string log = deconv("narrow", "emg:80,300", {"--sbl-narrow-peak-rise", "150"});
+  EXPECT_NE(log.find("a narrow peak with a long tail"), std::string::npos) << log;
+  const std::string report = report_of("narrow");
+  EXPECT_NE(report.find("\"narrow_peak_rule_applied\": true"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"coupling_range\": 1,"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"rise_ps\": 65."), std::string::npos) << report;  // emg:80,300 rises in 65.6 ps
+  deconv("one_bin", "emg:80,300", {"--sbl-coupling-range", "1", "--quiet"});
+  EXPECT_EQ(restored("narrow"), restored("one_bin"));
+  deconv("narrow_off", "emg:80,300", {"--sbl-narrow-peak-rise", "0", "--quiet"});
+  EXPECT_NE(restored("narrow"), restored("narrow_off"));
+  deconv("narrow_default", "emg:80,300", {"--quiet"});  // the rule is on by default, at 150 ps
+  EXPECT_EQ(restored("narrow_default"), restored("narrow"));
+  EXPECT_NE(report_of("narrow_default").find("\"narrow_peak_rise_ps\": 150,"), std::string::npos) << report_of("narrow_default");
+  EXPECT_NE(report_of("narrow_off").find("\"narrow_peak_rule_applied\": false"), std::string::npos);
+
+  const std::string gaussian = dir + "/t_irf.csv";
+  const std::string broad_log = deconv("broad", gaussian, {"--sbl-narrow-peak-rise", "150"});
+  EXPECT_EQ(broad_log.find("narrow peak"), std::string::npos) << broad_log;
+  EXPECT_NE(report_of("broad").find("\"narrow_peak_rule_applied\": false"), std::string::npos) << report_of("broad");
+  deconv("broad_off", gaussian, {"--sbl-narrow-peak-rise", "0", "--quiet"});
+  EXPECT_EQ(restored("broad"), restored("broad_off"));
+  for (const char* bad : {"-5", "fast"}) {
+    const auto refused = run_nlos({"deconv", capture, "--sbl-narrow-peak-rise", bad, "--out", dir + "/bad"});
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find("sbl-narrow-peak-rise"), std::string::npos) << refused.err;
     EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
     EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
   }
