@@ -180,8 +180,9 @@ struct SblSettings {
 // The bin width coupling_range, restoring_beam_bins and step_atom_bins were chosen at (see SblSettings).
 inline constexpr double kSblReferenceBinSeconds = 16e-12;
 // SblSettings::narrow_peak_rise_ps's test of a long tail, and the range it couples over (in
-// bins of 16 ps). Every narrow-peak EMG of the evaluation falls 2.6-6.5 times as slowly as it
-// rises, every other IRF there (broad EMGs and Gaussians, the measured IRF) at most 1.9 times.
+// bins of 16 ps). Every narrow-peak EMG of the sets before the twentieth falls 2.6-6.5 times
+// as slowly as it rises, every other IRF there (broad EMGs and Gaussians, the measured IRF)
+// at most 1.9 times.
 inline constexpr double kSblLongTailFallToRise = 2.25;
 inline constexpr int kSblNarrowPeakCouplingRange = 1;
 

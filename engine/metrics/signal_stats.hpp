@@ -13,8 +13,6 @@ struct HalfMaximumCrossings {
   std::size_t peak = 0;  // the global maximum
   double after = 0;      // the first crossing after the peak
   double width() const { return after - before; }
-  double rise() const { return static_cast<double>(peak) - before; }  // half maximum to the peak
-  double fall() const { return after - static_cast<double>(peak); }   // the peak to half maximum
 };
 HalfMaximumCrossings half_maximum_crossings(const double* v, std::size_t n);
 
