@@ -131,6 +131,19 @@ std::string simulated_capture(const std::string& dir) {
   return dir + "/t.mat";
 }
 
+// `nlos deconv CAPTURE FLAG VALUE` is refused for each of `values`: exit 2, one line naming
+// the flag, and nothing written.
+void expect_deconv_flag_refused(const std::string& capture, const std::string& dir, const std::string& flag,
+                                const std::vector<std::string>& values) {
+  for (const std::string& bad : values) {
+    const auto refused = run_nlos({"deconv", capture, "--" + flag, bad, "--out", dir + "/bad"});
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find(flag), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
 TEST(Cli, SimulateWritesCaptureAndGroundTruth) {
   const std::string dir = test::scratch_dir("sim");
   simulated_capture(dir);
@@ -369,13 +382,7 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   EXPECT_NE(report_of("decays").find("\"decay_atom_bins\": 6"), std::string::npos) << report_of("decays");
   EXPECT_NE(read_npy(dir + "/decays/restored.npy").values, read_npy(dir + "/spikes/restored.npy").values)
       << "the atoms change the restoration of a letter behind a broad IRF";
-  for (const char* bad : {"-2", "long"}) {
-    const auto refused = run_nlos({"deconv", capture, "--sbl-decay-atoms", bad, "--out", dir + "/bad"});
-    EXPECT_EQ(refused.exit_code, 2) << bad;
-    EXPECT_NE(refused.err.find("sbl-decay-atoms"), std::string::npos) << refused.err;
-    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
-    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
-  }
+  expect_deconv_flag_refused(capture, dir, "sbl-decay-atoms", {"-2", "long"});
 }
 
 // One `nlos deconv` of `capture` into dir/out with `flags`, expected to succeed: its log
@@ -440,13 +447,7 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
   if (reported("default", "starved") == 0) {
     EXPECT_EQ(restored("default"), restored("off"));
   }
-  for (const char* bad : {"-5", "many"}) {
-    const auto refused = run_nlos({"deconv", capture, "--sbl-starved-photons", bad, "--out", dir + "/bad"});
-    EXPECT_EQ(refused.exit_code, 2) << bad;
-    EXPECT_NE(refused.err.find("sbl-starved-photons"), std::string::npos) << refused.err;
-    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
-    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
-  }
+  expect_deconv_flag_refused(capture, dir, "sbl-starved-photons", {"-5", "many"});
 }
 
 // --sbl-narrow-peak-rise: behind a narrow-peak EMG the rule says so, reports the range it
@@ -483,13 +484,7 @@ TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
   EXPECT_NE(report_of("broad").find("\"narrow_peak_rule_applied\": false"), std::string::npos) << report_of("broad");
   deconv("broad_off", gaussian, {"--sbl-narrow-peak-rise", "0", "--quiet"});
   EXPECT_EQ(restored("broad"), restored("broad_off"));
-  for (const char* bad : {"-5", "fast"}) {
-    const auto refused = run_nlos({"deconv", capture, "--sbl-narrow-peak-rise", bad, "--out", dir + "/bad"});
-    EXPECT_EQ(refused.exit_code, 2) << bad;
-    EXPECT_NE(refused.err.find("sbl-narrow-peak-rise"), std::string::npos) << refused.err;
-    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
-    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
-  }
+  expect_deconv_flag_refused(capture, dir, "sbl-narrow-peak-rise", {"-5", "fast"});
 }
 
 // Step atoms: the default (32 ps) in the report, spikes with --sbl-step-atoms 0, a length in
