@@ -353,17 +353,20 @@ TEST_F(GpuRestore, SblRescalesItsBinCountsTo32And24psCapturesLikeTheCpu) {
 }
 
 // Behind an IRF with a narrow peak and a long tail the narrow-peak rule (SblSettings::
-// narrow_peak_rise_ps) couples the prior over +-1 bin of 16 ps on the device as on the CPU
-// (both pass their settings through sbl_settings_for_irf). Behind such an IRF SBL converges
-// slowly: pixels reach the iteration cap or meet the stopping test at iterations a few apart
-// on the two backends (float32 against double, with a relative change per iteration near
-// the 1e-3 tolerance), so the tolerance here is kNarrowPeakCubeTolerance on the cube
-// (measured 4.0e-3, the same with the rule off) and kNarrowPeakPixelTolerance on a pixel
-// (measured at most 3.0e-2, on pixels at the cap), not the rendered cube's 1e-4; the rule
-// itself moves the cube by 0.12, thirty times the backends' difference.
-constexpr double kNarrowPeakCubeTolerance = 1e-2;
-constexpr double kNarrowPeakPixelTolerance = 5e-2;
-TEST_F(GpuRestore, SblNarrowPeakRuleCouplesOverOneBinOnTheDeviceLikeTheCpu) {
+// narrow_peak_rise_ps) couples the prior over +-1 bin of 16 ps and leaves out the restoring
+// beam on the device as on the CPU (both pass their settings through sbl_settings_for_irf).
+// Behind such an IRF SBL converges slowly: some pixels reach the iteration cap or meet the
+// stopping test at iterations a few apart on the two backends (float32 against double, with
+// a relative change per iteration near the 1e-3 tolerance), and without the beam their
+// unsettled spikes show as they are. So a pixel that converged at the same iteration on both
+// must match to kNarrowPeakSettledTolerance (measured at most 3e-4, on 57 of the 64 pixels),
+// any other to kNarrowPeakUnsettledTolerance (measured at most 0.13, on a pixel at the cap
+// whose active sets differ by a bin), and the cube to kNarrowPeakCubeTolerance (measured
+// 1.7e-2); the rule itself moves the cube by far more (checked below).
+constexpr double kNarrowPeakSettledTolerance = 1e-3;
+constexpr double kNarrowPeakUnsettledTolerance = 0.25;
+constexpr double kNarrowPeakCubeTolerance = 3e-2;
+TEST_F(GpuRestore, SblNarrowPeakRuleCouplesOverOneBinWithoutTheBeamOnTheDeviceLikeTheCpu) {
   SimulationSettings sim_settings = paper_letter_settings();
   sim_settings.irf = "emg:50,150";  // rises in 39 ps, falls in 115 (short enough for lavapipe's loop limit)
   sim_settings.scan.n = 8;
@@ -372,20 +375,26 @@ TEST_F(GpuRestore, SblNarrowPeakRuleCouplesOverOneBinOnTheDeviceLikeTheCpu) {
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
   s.sbl.narrow_peak_rise_ps = 150;
-  ASSERT_TRUE(narrow_peak_rule_applies(s.sbl, sim.irf.shape));
+  ASSERT_TRUE(narrow_peak_rule_sets_coupling(s.sbl, sim.irf.shape));
+  ASSERT_TRUE(narrow_peak_rule_drops_beam(s.sbl, sim.irf.shape));
   const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
   const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
   EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << gpu().report().dump();
   EXPECT_GT(cpu.converged, cpu.pixels.size() / 2) << "the scene must give SBL work to do";
   const std::size_t nt = static_cast<std::size_t>(cpu.cube.nt);
+  std::size_t settled = 0;
   for (std::size_t p = 0; p < cpu.pixels.size(); ++p) {
-    const bool same = g.pixels[p].state == cpu.pixels[p].state || split_at_cap(cpu.pixels[p], g.pixels[p], s.sbl.max_iterations);
-    EXPECT_TRUE(same) << "pixel " << p << ": cpu state " << static_cast<int>(cpu.pixels[p].state) << ", gpu "
-                      << static_cast<int>(g.pixels[p].state);
+    const PixelRestoration &c = cpu.pixels[p], &d = g.pixels[p];
+    const bool same = d.state == c.state || split_at_cap(c, d, s.sbl.max_iterations);
+    EXPECT_TRUE(same) << "pixel " << p << ": cpu state " << static_cast<int>(c.state) << ", gpu " << static_cast<int>(d.state);
+    const bool converged_alike = c.state == PixelState::Converged && d.state == PixelState::Converged && c.iterations == d.iterations;
+    settled += converged_alike;
     const std::vector<double> ref(cpu.cube.counts.begin() + p * nt, cpu.cube.counts.begin() + (p + 1) * nt);
     const std::vector<float> got(g.cube.counts.begin() + p * nt, g.cube.counts.begin() + (p + 1) * nt);
-    EXPECT_LE(relative_l2(got, ref), kNarrowPeakPixelTolerance) << "pixel " << p;
+    EXPECT_LE(relative_l2(got, ref), converged_alike ? kNarrowPeakSettledTolerance : kNarrowPeakUnsettledTolerance)
+        << "pixel " << p << ": cpu " << c.iterations << " iterations, gpu " << d.iterations;
   }
+  EXPECT_GT(settled, 3 * cpu.pixels.size() / 4) << "most pixels converge at the same iteration on both";
   const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
   EXPECT_LE(relative_l2(g.cube.counts, ref), kNarrowPeakCubeTolerance);
   RestorationSettings off = s;

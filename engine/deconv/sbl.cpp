@@ -138,14 +138,24 @@ bool irf_has_narrow_peak_and_long_tail(const SblSettings& s, const IrfShape& sha
          shape.fall_s >= kSblLongTailFallToRise * shape.rise_s;
 }
 
-bool narrow_peak_rule_applies(const SblSettings& s, const IrfShape& shape) {
+bool narrow_peak_rule_sets_coupling(const SblSettings& s, const IrfShape& shape) {
   return s.coupling_range_in_16ps_bins && s.coupling_range_later < 0 && irf_has_narrow_peak_and_long_tail(s, shape);
+}
+
+bool narrow_peak_rule_drops_beam(const SblSettings& s, const IrfShape& shape) {
+  return s.restoring_beam_in_16ps_bins && irf_has_narrow_peak_and_long_tail(s, shape);
+}
+
+bool narrow_peak_rule_applies(const SblSettings& s, const IrfShape& shape) {
+  return narrow_peak_rule_sets_coupling(s, shape) || narrow_peak_rule_drops_beam(s, shape);
 }
 
 SblSettings sbl_settings_for_irf(SblSettings s, const IrfShape& shape, double bin_width_s) {
   if (!(s.narrow_peak_rise_ps >= 0) || !std::isfinite(s.narrow_peak_rise_ps))
     throw InputError("SBL's narrow-peak rule needs a rise of 0 ps (off) or more");
-  if (narrow_peak_rule_applies(s, shape)) s.coupling_range = kSblNarrowPeakCouplingRange;
+  const bool drop_beam = narrow_peak_rule_drops_beam(s, shape);
+  if (narrow_peak_rule_sets_coupling(s, shape)) s.coupling_range = kSblNarrowPeakCouplingRange;
+  if (drop_beam) s.restoring_beam_bins = 0;
   return sbl_settings_for_bin_width(s, bin_width_s);
 }
 

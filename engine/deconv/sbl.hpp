@@ -81,7 +81,13 @@ struct SblSettings {
   // default after the twentieth set, written for the rule, was run blind with it and without
   // (README: item 16 of Transient restoration). The broad IRFs and the measured one (rising
   // in 13 ps and falling in 24) keep +-2, where it was chosen; behind the measured IRF +-1
-  // changed no verdict of 59 draws either. 0 turns the rule off.
+  // changed no verdict of 59 draws either. Behind such an IRF the rule also leaves out the
+  // restoring beam (restoring_beam_bins = 0) wherever the user gave none: the beam was
+  // chosen behind the measured IRF, 2.3 bins wide, where which bin takes a return is the
+  // restoration's largest error; behind a narrow peak coupled over +-1 it only widened the
+  // returns, by 0.5-1.7 bins, and left the pictures within 0.002 SSIM but for the four
+  // points (+0.007), while behind broad IRFs leaving it out won no verdict (README: item 16
+  // of Transient restoration). 0 turns the rule off.
   double narrow_peak_rise_ps = 150;
   // Bins later than a bin that share its prior variance, where they differ from the bins
   // earlier (coupling_range); -1 keeps them equal. Fewer bins later than earlier (2 earlier,
@@ -186,14 +192,17 @@ inline constexpr double kSblReferenceBinSeconds = 16e-12;
 inline constexpr double kSblLongTailFallToRise = 2.25;
 inline constexpr int kSblNarrowPeakCouplingRange = 1;
 
-// Whether SblSettings::narrow_peak_rise_ps's test holds for an IRF of this shape, and whether
-// the rule then sets the coupling range (it does only where the user gave none).
+// Whether SblSettings::narrow_peak_rise_ps's test holds for an IRF of this shape; whether the
+// rule then sets the coupling range and leaves out the restoring beam (each only where the
+// user gave none); and whether it does either.
 bool irf_has_narrow_peak_and_long_tail(const SblSettings& s, const IrfShape& shape);
+bool narrow_peak_rule_sets_coupling(const SblSettings& s, const IrfShape& shape);
+bool narrow_peak_rule_drops_beam(const SblSettings& s, const IrfShape& shape);
 bool narrow_peak_rule_applies(const SblSettings& s, const IrfShape& shape);
 
 // What both backends restore with behind an IRF of this shape: the narrow-peak rule applied
-// (where the coupling range is still the default, counted in 16 ps bins), then
-// sbl_settings_for_bin_width.
+// (to the coupling range and the restoring beam, each where it is still the default, counted
+// in 16 ps bins), then sbl_settings_for_bin_width.
 SblSettings sbl_settings_for_irf(SblSettings s, const IrfShape& shape, double bin_width_s);
 
 // `s` with coupling_range, restoring_beam_bins and step_atom_bins in bins of `bin_width_s` wherever they were

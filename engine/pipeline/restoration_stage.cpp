@@ -63,8 +63,14 @@ PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const Deconvolu
       std::ostringstream rule;
       rule.precision(3);
       rule << "sbl: the IRF rises in " << irf.shape.rise_s * 1e12 << " ps and falls in " << irf.shape.fall_s * 1e12
-           << " (a narrow peak with a long tail): prior coupled over +-" << kSblNarrowPeakCouplingRange * kSblReferenceBinSeconds * 1e12
-           << " ps (--sbl-narrow-peak-rise 0 keeps +-" << o.settings.sbl.coupling_range * kSblReferenceBinSeconds * 1e12 << ")";
+           << " (a narrow peak with a long tail):";
+      if (narrow_peak_rule_sets_coupling(o.settings.sbl, irf.shape))
+        rule << " prior coupled over +-" << kSblNarrowPeakCouplingRange * kSblReferenceBinSeconds * 1e12 << " ps (not +-"
+             << o.settings.sbl.coupling_range * kSblReferenceBinSeconds * 1e12 << ")";
+      if (narrow_peak_rule_drops_beam(o.settings.sbl, irf.shape))
+        rule << (narrow_peak_rule_sets_coupling(o.settings.sbl, irf.shape) ? "," : "") << " no restoring beam (not "
+             << o.settings.sbl.restoring_beam_bins * kSblReferenceBinSeconds * 1e12 << " ps)";
+      rule << "; --sbl-narrow-peak-rise 0 turns this off";
       progress(rule.str());
     }
     const double coarser_s = o.settings.method == DeconvMethod::Sbl ? suggested_bin_width_s(irf, cube.bin_width_s) : cube.bin_width_s;
@@ -146,7 +152,8 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["coupling_range"] = s.sbl.coupling_range;  // bins earlier than a bin sharing its prior
     settings["coupling_range_later"] = s.sbl.coupling_later();
     settings["narrow_peak_rise_ps"] = s.sbl.narrow_peak_rise_ps;  // 0: the rule off
-    // Whether the IRF's narrow peak and long tail set the coupling range (SblSettings::narrow_peak_rise_ps).
+    // Whether the IRF's narrow peak and long tail set the coupling range or left out the
+    // restoring beam (SblSettings::narrow_peak_rise_ps); the values applied are beside it.
     settings["narrow_peak_rule_applied"] = narrow_peak_rule_applies(o.settings.sbl, irf.shape);
     settings["coupling_average"] = coupling_average_name(s.sbl.coupling_average);
     // Which bin counts were defaults given at 16 ps and rescaled to this capture's bin width.
