@@ -450,10 +450,10 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
   expect_deconv_flag_refused(capture, dir, "sbl-starved-photons", {"-5", "many"});
 }
 
-// --sbl-narrow-peak-rise: behind a narrow-peak EMG the rule says so, reports the range it
-// set and restores as --sbl-coupling-range 1 does, by default as at 150 ps; behind the
-// capture's own 200 ps Gaussian (no tail) it leaves the restoration as with the rule off; bad
-// values are refused.
+// --sbl-narrow-peak-rise: behind a narrow-peak EMG the rule says so, reports the range and the
+// beam it set and restores as --sbl-coupling-range 1 --sbl-beam 0 does, by default as at
+// 150 ps, keeping a beam the user gave; behind the capture's own 200 ps Gaussian (no tail) it
+// leaves the restoration as with the rule off; bad values are refused.
 TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
   const std::string dir = test::scratch_dir("narrow_peak");
   const std::string capture = simulated_capture(dir);
@@ -468,9 +468,15 @@ TEST(Cli, SblNarrowPeakRuleIsReportedAndTakesOnlyNarrowPeaksWithLongTails) {
   const std::string report = report_of("narrow");
   EXPECT_NE(report.find("\"narrow_peak_rule_applied\": true"), std::string::npos) << report;
   EXPECT_NE(report.find("\"coupling_range\": 1,"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"restoring_beam_applied_bins\": 0,"), std::string::npos) << report;
   EXPECT_NE(report.find("\"rise_ps\": 65."), std::string::npos) << report;  // emg:80,300 rises in 65.6 ps
-  deconv("one_bin", "emg:80,300", {"--sbl-coupling-range", "1", "--quiet"});
+  EXPECT_NE(log.find("no restoring beam"), std::string::npos) << log;
+  deconv("one_bin", "emg:80,300", {"--sbl-coupling-range", "1", "--sbl-beam", "0", "--quiet"});
   EXPECT_EQ(restored("narrow"), restored("one_bin"));
+  const std::string beam_log = deconv("beam_given", "emg:80,300", {"--sbl-beam", "1"});
+  EXPECT_EQ(beam_log.find("no restoring beam"), std::string::npos) << beam_log;
+  EXPECT_NE(report_of("beam_given").find("\"restoring_beam_applied_bins\": 1,"), std::string::npos) << report_of("beam_given");
+  EXPECT_NE(restored("beam_given"), restored("narrow"));
   deconv("narrow_off", "emg:80,300", {"--sbl-narrow-peak-rise", "0", "--quiet"});
   EXPECT_NE(restored("narrow"), restored("narrow_off"));
   deconv("narrow_default", "emg:80,300", {"--quiet"});  // the rule is on by default, at 150 ps
