@@ -13,8 +13,8 @@
 // what the wider profile of the starved windows costs). A third capture, the same E with a
 // tenth of the photons, times the default against the rule off and the baselines where nearly
 // every window is photon-starved. A fourth, the E behind a narrow-peak EMG (emg:90,350), times
-// the default (the narrow-peak rule: the prior coupled over +-16 ps) against the rule off
-// (+-32 ps) and the baselines, each with its transients' mean peak shift and FWHM over the 64
+// the default (the narrow-peak rule: the prior coupled over +-16 ps, no restoring beam)
+// against the rule off (+-32 ps, the 16 ps beam) and the baselines, each with its transients' mean peak shift and FWHM over the 64
 // brightest pixels against the truth's: what the rule's narrower returns cost.
 //
 //   nlos_bench_deconvolution [--threads N]
@@ -193,7 +193,8 @@ void bench_narrow_peak(const char* label, const SimulatedCapture& sim) {
   }
   const TransientSummary truth = summarise_transients(sim.impulse.counts, sim.impulse.counts, nt, pixels, 0, cube.nt);
   std::printf("%-14s %10s %10s %14s %12s %12.2f %12.2f\n", "truth", "", "", "", "", truth.mean_abs_shift, truth.mean_fwhm);
-  std::printf("narrow-peak rule (+-16 ps, the default) / rule off (+-32 ps): %.2fx the wall time\n", rule_seconds / off_seconds);
+  std::printf("narrow-peak rule (+-16 ps, no beam: the default) / rule off (+-32 ps, the 16 ps beam): %.2fx the wall time\n",
+              rule_seconds / off_seconds);
 }
 
 }  // namespace
