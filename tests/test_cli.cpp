@@ -64,6 +64,8 @@ TEST(Cli, InfoDescribesIrf) {
   EXPECT_NE(r.out.find("rise"), std::string::npos);
 }
 
+// nlos info on a synthetic IRF: its shape, and whether SBL's narrow-peak rule takes it (not
+// a Gaussian, which has no tail; a narrow-peak EMG).
 TEST(Cli, InfoDescribesASyntheticIrfWithItsRiseAndFall) {
   const auto r = run_nlos({"info", "gauss:300"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -71,6 +73,12 @@ TEST(Cli, InfoDescribesASyntheticIrfWithItsRiseAndFall) {
   EXPECT_NE(r.out.find("FWHM          300.0"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rise          1"), std::string::npos) << r.out;  // 149.6 ps (the samples' grid)
   EXPECT_NE(r.out.find("fall          1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("narrow-peak rule does not apply"), std::string::npos) << r.out << "a Gaussian has no tail";
+  const auto narrow = run_nlos({"info", "emg:80,300"});
+  ASSERT_EQ(narrow.exit_code, 0) << narrow.err;
+  EXPECT_NE(narrow.out.find("narrow-peak rule applies (rises in 65.6 ps, within 150 ps; falls 3.41 times as slowly"),
+            std::string::npos) << narrow.out;
+  EXPECT_NE(narrow.out.find("no restoring beam"), std::string::npos) << narrow.out;
   EXPECT_NE(run_nlos({"info", "emg:80"}).exit_code, 0) << "an EMG needs its tail";
 }
 

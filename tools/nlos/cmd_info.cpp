@@ -10,6 +10,7 @@
 #include "core/constants.hpp"
 #include "core/errors.hpp"
 #include "deconv/irf_model.hpp"
+#include "deconv/sbl.hpp"
 #include "io/capture_reader.hpp"
 #include "io/file_probe.hpp"
 #include "io/irf_reader.hpp"
@@ -59,6 +60,20 @@ std::string si_counts(double c) {
   return s.str();
 }
 
+// Whether SBL's narrow-peak rule (SblSettings::narrow_peak_rise_ps, at its default) takes an
+// IRF of this shape, and what it then restores with, so a user can see it before a run.
+void describe_narrow_peak_rule(const IrfShape& shape) {
+  const SblSettings defaults;
+  const bool applies = irf_has_narrow_peak_and_long_tail(defaults, shape);
+  const double fall_to_rise = shape.rise_s > 0 ? shape.fall_s / shape.rise_s : 0;
+  std::cout << std::setw(14) << "sbl" << "narrow-peak rule " << (applies ? "applies" : "does not apply") << std::setprecision(1)
+            << " (rises in " << shape.rise_s * 1e12 << " ps, " << (shape.rise_s <= defaults.narrow_peak_rise_ps * 1e-12 ? "within " : "over ")
+            << std::setprecision(0) << defaults.narrow_peak_rise_ps << " ps; falls " << std::setprecision(2) << fall_to_rise << " times as slowly, "
+            << (fall_to_rise >= kSblLongTailFallToRise ? "at least " : "under ") << kSblLongTailFallToRise << "): "
+            << (applies ? "prior coupled over +-16 ps, no restoring beam" : "prior coupled over +-32 ps, the 16 ps restoring beam")
+            << " (nlos deconv --sbl-narrow-peak-rise)\n";
+}
+
 // A measured IRF file or a synthetic one (gauss:/emg:, as --irf takes them), with its shape:
 // the FWHM and how it splits about the peak (deconv/irf_model.hpp: IrfShape).
 void describe_irf(const std::string& spec) {
@@ -76,6 +91,7 @@ void describe_irf(const std::string& spec) {
               << std::setw(14) << "FWHM" << shape.fwhm_s * 1e12 << " ps (background removed)\n"
               << std::setw(14) << "rise" << shape.rise_s * 1e12 << " ps from half maximum to the peak\n"
               << std::setw(14) << "fall" << shape.fall_s * 1e12 << " ps from the peak to half maximum\n";
+    describe_narrow_peak_rule(shape);
   } else {
     const IrfShape shape = irf_shape(irf, 1.0);  // in samples
     std::cout << std::fixed << std::setprecision(2) << std::setw(14) << "time step" << "the capture's bin width\n"
@@ -145,7 +161,8 @@ const char* const kInfoUsage =
     "Describes a capture (format, shape, bin width, wall, counts, empty pixels and where the\n"
     "echoes are) or an instrument response: a file (.mat t_1/counts_1, two-column CSV, 1-D\n"
     ".npy) or a synthetic one as --irf takes it, with its FWHM and how that splits about the\n"
-    "peak (the rise from half maximum to the peak, the fall after it).\n"
+    "peak (the rise from half maximum to the peak, the fall after it) and whether SBL's\n"
+    "narrow-peak rule takes it.\n"
     "\n"
     "Flags:\n";
 
