@@ -153,9 +153,8 @@ bool narrow_peak_rule_applies(const SblSettings& s, const IrfShape& shape) {
 SblSettings sbl_settings_for_irf(SblSettings s, const IrfShape& shape, double bin_width_s) {
   if (!(s.narrow_peak_rise_ps >= 0) || !std::isfinite(s.narrow_peak_rise_ps))
     throw InputError("SBL's narrow-peak rule needs a rise of 0 ps (off) or more");
-  const bool drop_beam = narrow_peak_rule_drops_beam(s, shape);
   if (narrow_peak_rule_sets_coupling(s, shape)) s.coupling_range = kSblNarrowPeakCouplingRange;
-  if (drop_beam) s.restoring_beam_bins = 0;
+  if (narrow_peak_rule_drops_beam(s, shape)) s.restoring_beam_bins = 0;
   return sbl_settings_for_bin_width(s, bin_width_s);
 }
 

@@ -85,7 +85,7 @@ struct SblSettings {
   // restoring beam (restoring_beam_bins = 0) wherever the user gave none: the beam was
   // chosen behind the measured IRF, 2.3 bins wide, where which bin takes a return is the
   // restoration's largest error; behind a narrow peak coupled over +-1 it only widened the
-  // returns, by 0.5-1.7 bins, and left the pictures within 0.002 SSIM but for the four
+  // returns, by 0.5-1.7 bins, and left the pictures within 0.0025 SSIM but for the four
   // points (+0.007), while behind broad IRFs leaving it out won no verdict (README: item 16
   // of Transient restoration). 0 turns the rule off.
   double narrow_peak_rise_ps = 150;

@@ -64,11 +64,12 @@ PreparedIrf prepare_deconvolution_irf(const TransientCube& cube, const Deconvolu
       rule.precision(3);
       rule << "sbl: the IRF rises in " << irf.shape.rise_s * 1e12 << " ps and falls in " << irf.shape.fall_s * 1e12
            << " (a narrow peak with a long tail):";
-      if (narrow_peak_rule_sets_coupling(o.settings.sbl, irf.shape))
+      const bool sets_coupling = narrow_peak_rule_sets_coupling(o.settings.sbl, irf.shape);
+      if (sets_coupling)
         rule << " prior coupled over +-" << kSblNarrowPeakCouplingRange * kSblReferenceBinSeconds * 1e12 << " ps (not +-"
              << o.settings.sbl.coupling_range * kSblReferenceBinSeconds * 1e12 << ")";
       if (narrow_peak_rule_drops_beam(o.settings.sbl, irf.shape))
-        rule << (narrow_peak_rule_sets_coupling(o.settings.sbl, irf.shape) ? "," : "") << " no restoring beam (not "
+        rule << (sets_coupling ? "," : "") << " no restoring beam (not "
              << o.settings.sbl.restoring_beam_bins * kSblReferenceBinSeconds * 1e12 << " ps)";
       rule << "; --sbl-narrow-peak-rise 0 turns this off";
       progress(rule.str());

@@ -14,8 +14,9 @@
 // tenth of the photons, times the default against the rule off and the baselines where nearly
 // every window is photon-starved. A fourth, the E behind a narrow-peak EMG (emg:90,350), times
 // the default (the narrow-peak rule: the prior coupled over +-16 ps, no restoring beam)
-// against the rule off (+-32 ps, the 16 ps beam) and the baselines, each with its transients' mean peak shift and FWHM over the 64
-// brightest pixels against the truth's: what the rule's narrower returns cost.
+// against the rule off (+-32 ps, the 16 ps beam) and the baselines, each with its transients'
+// mean peak shift and FWHM over the 64 brightest pixels against the truth's: what the rule's
+// narrower returns cost.
 //
 //   nlos_bench_deconvolution [--threads N]
 #include <cstdio>
