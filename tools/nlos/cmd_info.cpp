@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 #include "arguments.hpp"
 #include "commands.hpp"
@@ -66,11 +67,16 @@ void describe_narrow_peak_rule(const IrfShape& shape) {
   const SblSettings defaults;
   const bool applies = irf_has_narrow_peak_and_long_tail(defaults, shape);
   const double fall_to_rise = shape.rise_s > 0 ? shape.fall_s / shape.rise_s : 0;
+  // What SBL restores with, from the settings the restoration itself derives (at 16 ps bins,
+  // where the coupling range and the beam count the picoseconds they are given in).
+  const SblSettings applied = sbl_settings_for_irf(defaults, shape, kSblReferenceBinSeconds);
+  const auto ps = [](double bins) { return std::to_string(std::lround(bins * kSblReferenceBinSeconds * 1e12)) + " ps"; };
+  const std::string beam = applied.restoring_beam_bins > 0 ? "the " + ps(applied.restoring_beam_bins) + " restoring beam" : "no restoring beam";
   std::cout << std::setw(14) << "sbl" << "narrow-peak rule " << (applies ? "applies" : "does not apply") << std::setprecision(1)
             << " (rises in " << shape.rise_s * 1e12 << " ps, " << (shape.rise_s <= defaults.narrow_peak_rise_ps * 1e-12 ? "within " : "over ")
             << std::setprecision(0) << defaults.narrow_peak_rise_ps << " ps; falls " << std::setprecision(2) << fall_to_rise << " times as slowly, "
             << (fall_to_rise >= kSblLongTailFallToRise ? "at least " : "under ") << kSblLongTailFallToRise << "): "
-            << (applies ? "prior coupled over +-16 ps, no restoring beam" : "prior coupled over +-32 ps, the 16 ps restoring beam")
+            << "prior coupled over +-" << ps(applied.coupling_range) << ", " << beam
             << " (nlos deconv --sbl-narrow-peak-rise)\n";
 }
 
