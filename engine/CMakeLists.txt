@@ -7,6 +7,7 @@ add_library(nlos_engine STATIC
   deconv/irf_model.cpp
   deconv/photon_noise.cpp
   deconv/prior_coupling.cpp
+  deconv/profile_alignment.cpp
   deconv/restoration.cpp
   deconv/temporal_gating.cpp
   deconv/banded_posterior.cpp

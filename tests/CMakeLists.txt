@@ -20,6 +20,7 @@ set(NLOS_TESTS
   test_sbl_coupling
   test_narrow_peak_rule
   test_prior_coupling
+  test_profile_alignment
   test_poisson_noise
   test_simulator
   test_metrics

@@ -393,6 +393,25 @@ TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
   expect_deconv_flag_refused(capture, dir, "sbl-decay-atoms", {"-2", "long"});
 }
 
+TEST(Cli, SblAlignedProfileIsReportedAndBadShiftsRefused) {
+  const std::string dir = test::scratch_dir("align_neighbours");
+  const std::string capture = simulated_capture(dir);
+  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/pooled", "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-align-neighbours", "8", "--out",
+                              dir + "/aligned", "--quiet"});
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  auto report_of = [&](const std::string& run) {
+    std::ifstream f(dir + "/" + run + "/report.json");
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(report_of("pooled").find("\"align_neighbours_bins\": 0"), std::string::npos) << "off by default";
+  EXPECT_NE(report_of("aligned").find("\"align_neighbours_bins\": 8"), std::string::npos) << report_of("aligned");
+  EXPECT_NE(read_npy(dir + "/aligned/restored.npy").values, read_npy(dir + "/pooled/restored.npy").values)
+      << "aligning the neighbours changes the restoration of a letter behind a broad IRF";
+  expect_deconv_flag_refused(capture, dir, "sbl-align-neighbours", {"-1", "2000", "wide"});
+}
+
 // One `nlos deconv` of `capture` into dir/out with `flags`, expected to succeed: its log
 // (stdout and stderr together), and the report.json it wrote, as text.
 std::string deconv_into(const std::string& capture, const std::string& dir, const std::string& out,

@@ -480,6 +480,22 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   EXPECT_EQ(g.converged, cpu.converged);
 }
 
+// SBL's aligned shared profile has no device kernel either: a device run with it restores on
+// the CPU, gives the CPU's cube exactly, and says why in the report.
+TEST_F(GpuRestore, SblWithTheAlignedProfileRunsOnTheCpuAndSaysWhy) {
+  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  s.sbl.align_neighbours_bins = 8;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  const std::string report = gpu().report().dump();
+  EXPECT_NE(report.find("SBL's aligned shared profile (--sbl-align-neighbours) has no device kernel"), std::string::npos)
+      << report;
+  EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
+  EXPECT_EQ(g.converged, cpu.converged);
+}
+
 // SBL's photon-starved windows (SblSettings::starved_photons) on the device: restore_
 // neighbourhood marks them, sbl_init gathers the wider profile and sbl_update halves the
 // coupling. On a letter of 1.5e4 photons behind gauss:300 (8 x 8 scan points), with the

@@ -19,7 +19,7 @@ struct Scores {
 
 Scores score(const std::string& scene, double photons, std::uint64_t seed, const std::string& irf = "",
              double background = 0.01, double beam = SblSettings{}.restoring_beam_bins,
-             double step_atom_bins = SblSettings{}.step_atom_bins) {
+             double step_atom_bins = SblSettings{}.step_atom_bins, int align_neighbours_bins = 0) {
   SimulationSettings s = paper_letter_settings();
   s.seed = seed;
   s.photons = photons;
@@ -36,6 +36,7 @@ Scores score(const std::string& scene, double photons, std::uint64_t seed, const
   rs.method = DeconvMethod::Sbl;
   rs.sbl.restoring_beam_bins = beam;
   rs.sbl.step_atom_bins = step_atom_bins;
+  rs.sbl.align_neighbours_bins = align_neighbours_bins;
   const RestorationResult restored = restore_cube(sim.noisy, 0, sim.irf, rs);
   return {image_metrics(max_over_depth(lct.run(sim.noisy)), &truth, 32, 32),
           image_metrics(max_over_depth(lct.run(restored.cube)), &truth, 32, 32)};
@@ -77,6 +78,21 @@ TEST(SblLct, BeatsLctBehindTheMeasuredIrfWithBackground) {
   const Scores spikes_on_whole_bins = score(scene, 2e5, 1, irf, 0.1, 0.0, 0.0);
   EXPECT_GT(*spikes.sbl_lct.ssim, *r.lct.ssim) << "spikes: SSIM " << *spikes.sbl_lct.ssim;
   EXPECT_GT(*spikes.sbl_lct.ssim, *spikes_on_whole_bins.sbl_lct.ssim) << "with spikes the beam is what makes the difference";
+}
+
+// The aligned shared profile (--sbl-align-neighbours): a point returns several bins apart at
+// neighbouring scan points, so the unaligned profile pools shifted returns and spreads each
+// pixel's posterior over their union. Measured on the scene file's three points (seed 1):
+// SBL-LCT 0.114 unaligned, 0.144 aligned within 8 bins. Here two points (seed 3) measured
+// 0.182 and 0.196, and the aligned profile must keep at least half that gain.
+TEST(SblLct, AligningTheSharedProfileLiftsPointsBehindABroadIrf) {
+  const std::string scene = "point,depth=0.5,x=-0.2+point,depth=0.7,x=0.15,y=0.1";
+  const SblSettings d;
+  const Scores pooled = score(scene, 2e5, 3, "", 0.01, d.restoring_beam_bins, d.step_atom_bins, 0);
+  const Scores aligned = score(scene, 2e5, 3, "", 0.01, d.restoring_beam_bins, d.step_atom_bins, 8);
+  EXPECT_GT(*aligned.sbl_lct.ssim, *pooled.sbl_lct.ssim + 0.007)
+      << "SSIM aligned " << *aligned.sbl_lct.ssim << " against " << *pooled.sbl_lct.ssim;
+  EXPECT_GT(*aligned.sbl_lct.ssim, *aligned.lct.ssim);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "deconv/profile_alignment.hpp"
 
 namespace nlos {
 namespace {
@@ -188,13 +189,17 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
   };
   // The background-free windows of pixel p's neighbours within `within` grid steps, stored
   // in `store`.
-  auto neighbour_windows = [&](std::size_t p, int within, const TemporalWindow& w, std::vector<std::vector<double>>& store) {
+  // With SblSettings::align_neighbours_bins each is shifted onto `own`, pixel p's.
+  auto neighbour_windows = [&](std::size_t p, int within, const TemporalWindow& w, const std::vector<double>& own,
+                               std::vector<std::vector<double>>& store) {
     SharedProfile shared;
     store.clear();
+    const int max_lag = s.method == DeconvMethod::Sbl ? s.sbl.align_neighbours_bins : 0;
     for_each_neighbour(cube, within, p, [&](std::size_t q) {
       const float* in = cube.counts.data() + q * cube.nt;
       std::vector<double>& v = store.emplace_back(w.length);
       for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - facts.background[q];
+      if (max_lag > 0) shift_window(v, onset_lag(own.data(), v.data(), w.length, max_lag));
     });
     for (const std::vector<double>& v : store) {
       shared.transients.push_back(v.data());
@@ -250,7 +255,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
             const bool few_photons = starved(p, k);
             const SblDeconvolver& sbl = few_photons ? starved_deconvolvers[k] : deconvolvers[k];
             const SharedProfile shared =
-                neighbour_windows(p, few_photons ? starved_settings.neighbourhood : radius, w, neighbour_taus);
+                neighbour_windows(p, few_photons ? starved_settings.neighbourhood : radius, w, tau, neighbour_taus);
             const SblStatus status = sbl.run(tau.data(), variance, y.data(), shared, bg);
             if (few_photons) st.starved = true;
             iterations = status.iterations;

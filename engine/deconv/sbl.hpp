@@ -122,6 +122,11 @@ struct SblSettings {
   // made the default after every scene set was run again with it (README item 15); 0
   // restores every window alike.
   double starved_photons = 200;
+  // The shared profile aligned in time (--sbl-align-neighbours BINS, an option; CPU only):
+  // each profile neighbour's window is shifted, by at most this many of the capture's bins,
+  // so that its onset falls on the pixel's before its evidence is pooled
+  // (profile_alignment.hpp). 0 pools the windows as they are (the default).
+  int align_neighbours_bins = 0;
   // The restored window is the posterior mean plus what it leaves unexplained, smoothed at
   // the IRF's width (residual_smoothing.hpp): the low, dense returns of extended surfaces that
   // the sparse prior prunes. false outputs the posterior mean alone (with restoring_beam_bins

@@ -174,6 +174,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["prune_threshold"] = s.sbl.prune_threshold;
     settings["model_error"] = s.sbl.model_error;  // sigma >= this x the window's largest count
     settings["decay_atom_bins"] = s.sbl.decay_atom_bins;  // 0: spikes alone
+    settings["align_neighbours_bins"] = s.sbl.align_neighbours_bins;  // 0: the profile pooled as it is
     settings["step_atom_bins"] = s.sbl.step_atom_bins;    // 0: spikes; as applied, in the capture's bins
   } else if (s.method == DeconvMethod::RichardsonLucy) {
     settings["iterations"] = s.rl.iterations;

@@ -172,6 +172,10 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";
     return false;
   }
+  if (s.method == DeconvMethod::Sbl && s.sbl.align_neighbours_bins > 0) {
+    if (why_not) *why_not = "SBL's aligned shared profile (--sbl-align-neighbours) has no device kernel";
+    return false;
+  }
   settings_ = s;
   irf_ = irf;
   kernel_irf_ = irf;
