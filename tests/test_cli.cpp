@@ -374,42 +374,37 @@ TEST(Cli, SblBinCountsFollowTheCapturesBinWidthUnlessGiven) {
   EXPECT_NE(rescaled(given).find("\"restoring_beam_bins\""), std::string::npos) << rescaled(given);
 }
 
-TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
-  const std::string dir = test::scratch_dir("decay_atoms");
+// An SBL option of `nlos deconv` taking a number: its report.json key reads `off` without the
+// flag and `value` with it, the flag changes the restoration of a letter behind a broad IRF,
+// and each of `bad` is refused.
+void expect_sbl_option_reported_and_used(const std::string& name, const std::string& flag, const std::string& value,
+                                         const std::string& key, const std::string& off,
+                                         const std::vector<std::string>& bad) {
+  const std::string dir = test::scratch_dir(name);
   const std::string capture = simulated_capture(dir);
-  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/spikes", "--quiet"});
+  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/off", "--quiet"});
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-decay-atoms", "6", "--out",
-                              dir + "/decays", "--quiet"});
+  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--" + flag, value, "--out",
+                              dir + "/on", "--quiet"});
   ASSERT_EQ(with.exit_code, 0) << with.err;
   auto report_of = [&](const std::string& run) {
     std::ifstream f(dir + "/" + run + "/report.json");
     return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   };
-  EXPECT_NE(report_of("spikes").find("\"decay_atom_bins\": 0"), std::string::npos) << "spikes alone by default";
-  EXPECT_NE(report_of("decays").find("\"decay_atom_bins\": 6"), std::string::npos) << report_of("decays");
-  EXPECT_NE(read_npy(dir + "/decays/restored.npy").values, read_npy(dir + "/spikes/restored.npy").values)
-      << "the atoms change the restoration of a letter behind a broad IRF";
-  expect_deconv_flag_refused(capture, dir, "sbl-decay-atoms", {"-2", "long"});
+  EXPECT_NE(report_of("off").find("\"" + key + "\": " + off), std::string::npos) << "by default: " << report_of("off");
+  EXPECT_NE(report_of("on").find("\"" + key + "\": " + value), std::string::npos) << report_of("on");
+  EXPECT_NE(read_npy(dir + "/on/restored.npy").values, read_npy(dir + "/off/restored.npy").values)
+      << "--" << flag << " changes the restoration of a letter behind a broad IRF";
+  expect_deconv_flag_refused(capture, dir, flag, bad);
+}
+
+TEST(Cli, SblDecayAtomsAreReportedAndBadLengthsRefused) {
+  expect_sbl_option_reported_and_used("decay_atoms", "sbl-decay-atoms", "6", "decay_atom_bins", "0", {"-2", "long"});
 }
 
 TEST(Cli, SblAlignedProfileIsReportedAndBadShiftsRefused) {
-  const std::string dir = test::scratch_dir("align_neighbours");
-  const std::string capture = simulated_capture(dir);
-  const auto plain = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/pooled", "--quiet"});
-  ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  const auto with = run_nlos({"deconv", capture, "--irf", dir + "/t_irf.csv", "--sbl-align-neighbours", "8", "--out",
-                              dir + "/aligned", "--quiet"});
-  ASSERT_EQ(with.exit_code, 0) << with.err;
-  auto report_of = [&](const std::string& run) {
-    std::ifstream f(dir + "/" + run + "/report.json");
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  };
-  EXPECT_NE(report_of("pooled").find("\"align_neighbours_bins\": 0"), std::string::npos) << "off by default";
-  EXPECT_NE(report_of("aligned").find("\"align_neighbours_bins\": 8"), std::string::npos) << report_of("aligned");
-  EXPECT_NE(read_npy(dir + "/aligned/restored.npy").values, read_npy(dir + "/pooled/restored.npy").values)
-      << "aligning the neighbours changes the restoration of a letter behind a broad IRF";
-  expect_deconv_flag_refused(capture, dir, "sbl-align-neighbours", {"-1", "2000", "wide"});
+  expect_sbl_option_reported_and_used("align_neighbours", "sbl-align-neighbours", "8", "align_neighbours_bins", "0",
+                                      {"-1", "2000", "wide"});
 }
 
 // One `nlos deconv` of `capture` into dir/out with `flags`, expected to succeed: its log

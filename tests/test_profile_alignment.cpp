@@ -24,13 +24,15 @@ TEST(ProfileAlignment, TheOnsetIsWhereTheFirstFifthOfThePositiveCountsHasArrived
 TEST(ProfileAlignment, TheLagOfAShiftedCopyIsItsShiftWithinTheLargestAllowed) {
   std::vector<double> own(40, 0.0);
   for (int t = 10; t < 20; ++t) own[t] = 20 - t;  // a step at bin 10 that decays
+  const int own_onset = window_onset_bin(own.data(), 40);
+  EXPECT_EQ(own_onset, 11) << "10 + 9 = 19 of 55 counts by bin 11, a fifth being 11";
   for (int shift : {-6, -1, 0, 3, 7}) {
     std::vector<double> other(40, 0.0);
     for (int t = 0; t < 40; ++t)
       if (t - shift >= 0 && t - shift < 40) other[t] = own[t - shift];
-    EXPECT_EQ(onset_lag(own.data(), other.data(), 40, 8), shift) << shift;
-    EXPECT_EQ(onset_lag(own.data(), other.data(), 40, 2), std::clamp(shift, -2, 2)) << "clamped: " << shift;
-    shift_window(other, onset_lag(own.data(), other.data(), 40, 8));
+    EXPECT_EQ(onset_lag(own_onset, other.data(), 40, 8), shift) << shift;
+    EXPECT_EQ(onset_lag(own_onset, other.data(), 40, 2), std::clamp(shift, -2, 2)) << "clamped: " << shift;
+    shift_window(other, onset_lag(own_onset, other.data(), 40, 8));
     EXPECT_EQ(other, own) << "shifted back onto the pixel's: " << shift;
   }
 }

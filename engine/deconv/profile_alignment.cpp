@@ -16,8 +16,8 @@ int window_onset_bin(const double* values, int n) {
   return n - 1;
 }
 
-int onset_lag(const double* own, const double* other, int n, int max_lag) {
-  return std::clamp(window_onset_bin(other, n) - window_onset_bin(own, n), -max_lag, max_lag);
+int onset_lag(int own_onset, const double* other, int n, int max_lag) {
+  return std::clamp(window_onset_bin(other, n) - own_onset, -max_lag, max_lag);
 }
 
 void shift_window(std::vector<double>& values, int lag) {

@@ -28,8 +28,9 @@ inline constexpr double kOnsetFraction = 0.2;
 // kOnsetFraction of their total; 0 when nothing is positive.
 int window_onset_bin(const double* values, int n);
 
-// How many bins later `other`'s onset falls than `own`'s, clamped to [-max_lag, max_lag].
-int onset_lag(const double* own, const double* other, int n, int max_lag);
+// How many bins later `other`'s onset falls than `own_onset` (the pixel's window_onset_bin,
+// found once for all its neighbours), clamped to [-max_lag, max_lag].
+int onset_lag(int own_onset, const double* other, int n, int max_lag);
 
 // values[t] <- values[t + lag] for t in [0, n), zero where t + lag leaves the window: a
 // window whose onset is `lag` bins late moved onto the pixel's.

@@ -188,18 +188,18 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     return signal < s.sbl.starved_photons;
   };
   // The background-free windows of pixel p's neighbours within `within` grid steps, stored
-  // in `store`.
-  // With SblSettings::align_neighbours_bins each is shifted onto `own`, pixel p's.
+  // in `store`; with SblSettings::align_neighbours_bins each shifted onto `own`, pixel p's.
   auto neighbour_windows = [&](std::size_t p, int within, const TemporalWindow& w, const std::vector<double>& own,
                                std::vector<std::vector<double>>& store) {
     SharedProfile shared;
     store.clear();
     const int max_lag = s.method == DeconvMethod::Sbl ? s.sbl.align_neighbours_bins : 0;
+    const int own_onset = max_lag > 0 ? window_onset_bin(own.data(), w.length) : 0;
     for_each_neighbour(cube, within, p, [&](std::size_t q) {
       const float* in = cube.counts.data() + q * cube.nt;
       std::vector<double>& v = store.emplace_back(w.length);
       for (int t = 0; t < w.length; ++t) v[t] = in[w.start + t] - facts.background[q];
-      if (max_lag > 0) shift_window(v, onset_lag(own.data(), v.data(), w.length, max_lag));
+      if (max_lag > 0) shift_window(v, onset_lag(own_onset, v.data(), w.length, max_lag));
     });
     for (const std::vector<double>& v : store) {
       shared.transients.push_back(v.data());
