@@ -193,7 +193,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
                                std::vector<std::vector<double>>& store) {
     SharedProfile shared;
     store.clear();
-    const int max_lag = s.method == DeconvMethod::Sbl ? s.sbl.align_neighbours_bins : 0;
+    const int max_lag = s.sbl.align_neighbours_bins;  // only SBL pools a profile
     const int own_onset = max_lag > 0 ? window_onset_bin(own.data(), w.length) : 0;
     for_each_neighbour(cube, within, p, [&](std::size_t q) {
       const float* in = cube.counts.data() + q * cube.nt;

@@ -17,7 +17,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model, with --sbl-starved-photons 0, or a photon-starved window still learns over one grid step); a window empty alone is tested again on that neighbourhood"},
       {"sbl-narrow-peak-rise", "PS", "behind an IRF that rises from half maximum to its peak within PS picoseconds and falls at least 2.25 times as slowly (a narrow peak with a long tail, see nlos info IRF), the SBL prior is coupled over +-16 ps instead of +-32 unless --sbl-coupling-range is given, and the restoring beam is left out unless --sbl-beam is given; on the device too (default 150; 0 = off)"},
       {"sbl-starved-photons", "N", "SBL restores a window whose shared profile (the pixel and its --sbl-neighbours) holds fewer than N signal photons over one grid step more, with the coupling range halved: for photon-starved captures; on the device too (default 200; 0 restores every window alike)"},
-      {"sbl-align-neighbours", "BINS", "SBL shifts each profile neighbour's window, by at most BINS of the capture's bins, so that its onset (where the first fifth of its counts has arrived) falls on the pixel's before pooling their evidence: for points, tilted surfaces and photon-starved captures, whose returns arrive at different bins at neighbouring scan points; CPU only (default 0: pooled as they are)"},
+      {"sbl-align-neighbours", "BINS", "SBL shifts each profile neighbour's window, by at most BINS of the capture's bins, so that its onset (where the first fifth of its counts has arrived) falls on the pixel's before pooling their evidence: for points and other small objects, whose returns arrive at different bins at neighbouring scan points; CPU only (default 0: pooled as they are)"},
       {"sbl-residual", "on|off", "SBL adds back what its sparse prior left unexplained, smoothed at the IRF's width (default on; off = the posterior mean alone, the paper's output)"},
       {"sbl-beam", "BINS", "SBL renders its posterior mean with a Gaussian of BINS bins (standard deviation), at most the IRF's own (default: 16 ps, 1 bin at 16 ps, none behind a narrow peak with a long tail, see --sbl-narrow-peak-rise; 0 = as it is, the paper's output with --sbl-residual off)"},
       {"sbl-decay-atoms", "BINS", "SBL's dictionary also holds, at every bin, a causal exponential decay of BINS bins (e-folding): the step-and-decay return of an extended or tilted surface; CPU only, and beside spikes in place of the default step atoms (default 0: none)"},
@@ -80,11 +80,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
     s.neighbourhood = *r;
   }
   if (auto n = a.number_at_least("sbl-starved-photons", 0)) s.starved_photons = *n;
-  if (auto b = a.integer("sbl-align-neighbours")) {
-    if (*b < 0 || *b > 1024)
-      throw InputError("--sbl-align-neighbours expects a largest shift of 0 to 1024 bins, got '" + *a.text("sbl-align-neighbours") + "'");
-    s.align_neighbours_bins = *b;
-  }
+  if (auto b = a.integer_between("sbl-align-neighbours", 0, 1024)) s.align_neighbours_bins = *b;
   if (auto r = a.number_at_least("sbl-narrow-peak-rise", 0)) s.narrow_peak_rise_ps = *r;
   if (auto r = a.text("sbl-residual")) s.keep_residual = parse_residual_switch(*r);
   if (auto b = a.number_at_least("sbl-beam", 0)) {
