@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "io/json_reader.hpp"
 #include "io/mat_file.hpp"
 #include "io/npy.hpp"
 #include "sim/confocal_forward.hpp"
@@ -756,13 +757,13 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
     char tail[256];
     std::snprintf(tail, sizeof tail,
                   ", \"ideal-LCT\": {\"ssim\": %g, \"psnr_db\": %g}, \"gated-LCT\": {\"ssim\": %g, \"psnr_db\": %g}, "
-                  "\"truth_mean_fwhm_bins\": %g, \"sbl_cpu_seconds_per_pixel\": 0.005}",
+                  "\"truth_mean_fwhm_bins\": %g, \"capture\": {\"bin_ps\": 16}, \"sbl_cpu_seconds_per_pixel\": 0.005}",
                   ideal_ssim, ideal_psnr, gated_ssim, gated_psnr, truth_fwhm);
     return j + tail;
   };
   const std::string won = scene("letter:L,depth=0.6", "gauss:500",
-                                {method(0.20, 12, 9, 4, 3, 0.6), method(0.26, 13, 3, 8, 2, 0.9), method(0.25, 12.8, 4, 12, 6, 0.8),
-                                 method(0.22, 12.5, 5, 20, 14, 0.7)},
+                                {method(0.20, 12, 9, 4, 3, 0.6), method(0.26, 13, 3, 8, 2, 0.9), method(0.25, 12.8, 14, 12, 6, 0.8),
+                                 method(0.22, 12.5, 15, 20, 14, 0.7)},
                                 0.32, 14, 0.2, 12, 6);
   const std::string bound = scene("letter:6,depth=0.3", "measured",
                                   {method(0.30, 16.5, 3, 8, 3, 0.88), method(0.29, 16.4, 2.0, 8, 3.3, 0.9),
@@ -783,6 +784,19 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
                           "| behind the measured IRF | 1 | 0 | 1 | 0 | 0 | 0 | 0 | 0 | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 0 |",
                           "| behind other IRFs | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 2 | 0 | 2 | 2 | 2 | 2 | 2 | 2 |"})
     EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
+  // The paper's Table 2 margins, in ps of the 16 ps bins: the letter's SBL is 11 bins closer
+  // than RL (176 ps, the paper's 144 reached, RL's 14 bins leaving room for it) and 4 bins
+  // narrower (64 ps, the paper's 55.68 reached, RL 6 bins wider than the truth leaving room;
+  // the ratio 1.5, short of 3.74); the 6's SBL is 0.2 bins farther than RL's and 5.9 bins wider
+  // than Tikhonov's, with room for neither. Columns: scenes, closest, shift margin reached, room,
+  // reached there, median shift margin, narrowest, FWHM margin reached, room, reached there,
+  // median FWHM margin, FWHM ratio reached.
+  for (const char* row : {"| setA | 2 | 1 | 1 | 1 | 1 | +86 | 1 | 1 | 1 | 1 | -15.2 | 0 |",
+                          "| setB | 1 | 1 | 1 | 1 | 1 | +176 | 1 | 1 | 1 | 1 | +64.0 | 0 |",
+                          "| all 2 runs | 3 | 2 | 2 | 2 | 2 | +176 | 2 | 2 | 2 | 2 | +64.0 | 0 |",
+                          "| behind the measured IRF | 1 | 0 | 0 | 0 | 0 | -3 | 0 | 0 | 0 | 0 | -94.4 | 0 |",
+                          "| behind other IRFs | 2 | 2 | 2 | 2 | 2 | +176 | 2 | 2 | 2 | 2 | +64.0 | 0 |"})
+    EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
   EXPECT_EQ(r.out.find("| regime |"), std::string::npos) << "the regime table only with --by-regime";
   // By regime, every run's scenes together: the letter of both runs is one flat object behind a
   // broad IRF (margin 0.26 - 0.20, half of ideal-LCT's room of 0.12), the 6 behind the measured IRF
@@ -798,10 +812,14 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
   std::ofstream(dir + "/broken.json") << "[" << won << ", {\"name\": \"x\"";
   std::ofstream(dir + "/short.json") << "[{\"name\": \"x\", \"irf\": \"measured\"}]";
   std::ofstream(dir + "/empty.json") << "[]";
+  // The transient margins are in picoseconds: a scene without its capture's bin width is named.
+  std::string no_bin = won;
+  no_bin.replace(no_bin.find("\"bin_ps\": 16"), 12, "\"bins\": 512");
+  std::ofstream(dir + "/no_bin.json") << "[" << no_bin << "]";
   fs::create_directories(dir + "/no_run");
   for (const auto& [arg, says] : {std::pair{dir + "/absent", "no scenes.json"}, {dir + "/no_run", "no scenes.json in this folder"},
                                   {dir + "/broken.json", "not JSON at line 1"}, {dir + "/short.json", "scene 1: no \"LCT\""},
-                                  {dir + "/empty.json", "holds no scene"}}) {
+                                  {dir + "/empty.json", "holds no scene"}, {dir + "/no_bin.json", "scene 1 capture: no \"bin_ps\""}}) {
     const auto bad = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/setA", arg});
     EXPECT_EQ(bad.exit_code, 2) << arg;
     EXPECT_NE(bad.err.find(says), std::string::npos) << bad.err;
@@ -839,6 +857,21 @@ TEST(Cli, EvaluateScenesSimulatesTheCaptureAScenesLineAsks) {
   const int deconvolved = std::stoi(json.substr(k + 27));
   EXPECT_GT(deconvolved, 0);
   EXPECT_LE(deconvolved, 16 * 16) << "the 16 x 16 grid, not the default 32 x 32";
+  // The paper's Table 2 margins are in picoseconds of this capture's 32 ps bins: SBL's mean
+  // |shift| and FWHM under the better of RL's and Tikhonov's, times 32.
+  const Json scene = (*nlos::read_json_file(dir + "/out/scenes.json").items())[0];
+  auto figure = [&](const char* method, const char* key) { return *scene.find(method)->find(key)->number(); };
+  auto best_baseline = [&](const char* key) { return std::min(figure("RL-LCT", key), figure("TK-LCT", key)); };
+  const double shift_margin = (best_baseline("mean_abs_shift_bins") - figure("SBL-LCT", "mean_abs_shift_bins")) * 32;
+  const double fwhm_margin = (best_baseline("mean_fwhm_bins") - figure("SBL-LCT", "mean_fwhm_bins")) * 32;
+  EXPECT_NEAR(*scene.find("sbl_shift_margin_ps")->number(), shift_margin, 1e-6);
+  EXPECT_NEAR(*scene.find("sbl_fwhm_margin_ps")->number(), fwhm_margin, 1e-6);
+  EXPECT_NEAR(*scene.find("sbl_fwhm_ratio")->number(), best_baseline("mean_fwhm_bins") / figure("SBL-LCT", "mean_fwhm_bins"), 1e-9);
+  EXPECT_EQ(*scene.find("sbl_reaches_papers_shift_margin")->boolean(), shift_margin >= 144);
+  EXPECT_EQ(*scene.find("sbl_reaches_papers_fwhm_margin")->boolean(), fwhm_margin >= 55.68);
+  EXPECT_EQ(*scene.find("ideal_leaves_papers_shift_margin")->boolean(), best_baseline("mean_abs_shift_bins") * 32 >= 144);
+  EXPECT_EQ(*scene.find("ideal_leaves_papers_fwhm_margin")->boolean(),
+            (best_baseline("mean_fwhm_bins") - *scene.find("truth_mean_fwhm_bins")->number()) * 32 >= 55.68);
   // --seed-offset draws the same scenes again with every seed moved: another capture.
   const auto again = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/again", "--seed-offset", "2"});
   ASSERT_EQ(again.exit_code, 0) << again.err;

@@ -236,6 +236,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, std::ve
   out.gated_psnr_db = *gated.psnr_db;
 
   out.measured_irf = c.irf == "measured";
+  out.bin_ps = c.scan.bin_width_s * 1e12;
   decide_verdicts(out);
   return out;
 }
@@ -371,6 +372,14 @@ int main(int argc, char** argv) {
       j["ideal_lct_beats_lct"] = r.ideal_beats_lct();
       j["ideal_lct_leaves_papers_margin"] = r.ideal_leaves_papers_margin();
       j["truth_narrower_than_rl_and_tk"] = r.truth_narrower_than_baselines();
+      const TransientMargins margins = r.transient_margins_over_baselines();
+      j["sbl_shift_margin_ps"] = margins.shift_ps;
+      j["sbl_fwhm_margin_ps"] = margins.fwhm_ps;
+      j["sbl_fwhm_ratio"] = margins.fwhm_ratio;
+      j["sbl_reaches_papers_shift_margin"] = margins.reaches_shift();
+      j["sbl_reaches_papers_fwhm_margin"] = margins.reaches_fwhm();
+      j["ideal_leaves_papers_shift_margin"] = r.ideal_leaves_papers_shift_margin();
+      j["ideal_leaves_papers_fwhm_margin"] = r.ideal_leaves_papers_fwhm_margin();
       results.push_back(j);
       for (std::size_t k = 0; k < kPictureLabels.size(); ++k) {
         pictures.push_back(scene_pictures[k]);
@@ -386,7 +395,13 @@ int main(int argc, char** argv) {
        << ". Where a perfect restoration would win: ideal-LCT is above LCT in SSIM and PSNR on " << tally.ideal_image_wins
        << " scenes and SBL-LCT on " << tally.image_wins_there << " of them; ideal-LCT leaves the paper's margin on " << tally.ideal_margin_room
        << " and SBL-LCT reaches it on " << tally.margin_wins_there << " of them; the truth's transients are narrower than RL's and Tikhonov's on "
-       << tally.truth_narrowest << " and SBL's on " << tally.narrowest_wins_there << " of them (a perfect restoration is always closest). ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
+       << tally.truth_narrowest << " and SBL's on " << tally.narrowest_wins_there << " of them (a perfect restoration is always closest). "
+       << "The paper's Table 2 margins (SBL over the better of RL and Tikhonov, " << fixed_digits(kPaperShiftMarginPs, 0)
+       << " ps of shift and " << fixed_digits(kPaperFwhmMarginPs, 2) << " ps of FWHM, 9 and 3.48 of its 16 ps bins): the shift's reached on "
+       << tally.shift_margin_wins << ", room for it on " << tally.shift_margin_room << " and reached on " << tally.shift_margin_wins_there
+       << " of them; the FWHM's reached on " << tally.fwhm_margin_wins << ", room for it on " << tally.fwhm_margin_room
+       << " and reached on " << tally.fwhm_margin_wins_there << " of them; the FWHM ratio at least the paper's "
+       << fixed_digits(kPaperFwhmRatio, 2) << " on " << tally.fwhm_ratio_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     {

@@ -12,10 +12,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "arguments.hpp"
 #include "core/errors.hpp"
+#include "papers_margins.hpp"
 #include "report_format.hpp"
 #include "core/parallel.hpp"
 #include "deconv/restoration.hpp"
@@ -76,8 +78,12 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   std::ostringstream t2;
   t2 << "| " << letter << " | Method | Peak location | Shift | FWHM | BG_STD | SNR (dB) | SSIM |\n|---|---|---|---|---|---|---|---|\n";
   Json j2 = Json::object();
+  // |shift| and FWHM of SBL, RL and Tikhonov (in that order) on the pixel and over 64 pixels,
+  // for the margins against the paper's Table 2.
+  std::vector<std::pair<double, double>> on_pixel, over_64;
   auto row2 = [&](const char* name, const std::vector<double>& trace) {
     const TransientMetrics m = transient_metrics(trace, &truth_trace);
+    on_pixel.emplace_back(std::abs(*m.shift), m.fwhm);
     t2 << "| | " << name << " | " << m.peak + w.start << " | " << *m.shift << " | " << fixed_digits(m.fwhm, 2) << " | " << fixed_digits(m.bg_std, 5)
        << " | " << fixed_digits(m.snr_db, 2) << " | " << fixed_digits(*m.ssim, 4) << " |\n";
     Json j = Json::object();
@@ -99,6 +105,7 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   Json jm = Json::object();
   auto mean_row = [&](const char* name, const TransientCube& c) {
     const TransientSummary m = summarise_transients(c.counts, sim.impulse.counts, c.nt, bright, w.start, w.length);
+    over_64.emplace_back(m.mean_abs_shift, m.mean_fwhm);
     t2 << "| | " << name << " | " << fixed_digits(m.mean_abs_shift, 2) << " | " << fixed_digits(m.mean_fwhm, 2) << " | " << fixed_digits(m.mean_ssim, 4) << " |\n";
     Json j = Json::object();
     j["mean_abs_shift_bins"] = m.mean_abs_shift;
@@ -110,6 +117,28 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   mean_row("Raw", noisy);
   for (const Restored& r : restored) mean_row(r.name, r.result.cube);
   out.json["table2_mean_over_64_pixels"] = jm;
+  // The paper's transient margins: SBL over the better of RL and Tikhonov (papers_margins.hpp).
+  // on_pixel and over_64 hold GT and Raw first, then SBL, RL, TK.
+  const double bin_ps = noisy.bin_width_s * 1e12;
+  Json jmargins = Json::object();
+  t2 << "\nSBL's margins over the better of RL and Tikhonov (the paper's: " << fixed_digits(kPaperShiftMarginPs / kPaperBinPs, 0)
+     << " bins of shift, " << fixed_digits(kPaperFwhmMarginPs / kPaperBinPs, 2) << " bins of FWHM, the FWHM ratio "
+     << fixed_digits(kPaperFwhmRatio, 2) << ", in its 16 ps bins):";
+  for (const auto& [label, key, rows] : {std::tuple{"on this pixel", "pixel", &on_pixel}, {"over the 64 brightest pixels", "mean_over_64_pixels", &over_64}}) {
+    const auto& v = *rows;
+    const TransientMargins m = transient_margins(v[2].first, v[2].second, v[3].first, v[3].second, v[4].first, v[4].second, bin_ps);
+    t2 << " " << label << " shift " << fixed_digits(m.shift_ps / bin_ps, 2) << " bins, FWHM " << fixed_digits(m.fwhm_ps / bin_ps, 2)
+       << " bins (ratio " << fixed_digits(m.fwhm_ratio, 2) << "), the paper's shift margin " << (m.reaches_shift() ? "reached" : "not reached")
+       << ", its FWHM margin " << (m.reaches_fwhm() ? "reached" : "not reached") << (key[0] == 'p' ? ";" : ".\n");
+    Json j = Json::object();
+    j["shift_margin_bins"] = m.shift_ps / bin_ps;
+    j["fwhm_margin_bins"] = m.fwhm_ps / bin_ps;
+    j["fwhm_ratio"] = m.fwhm_ratio;
+    j["reaches_papers_shift_margin"] = m.reaches_shift();
+    j["reaches_papers_fwhm_margin"] = m.reaches_fwhm();
+    jmargins[key] = j;
+  }
+  out.json["table2_margins"] = jmargins;
   out.table2 = t2.str();
   out.json["pixel"] = Json(Json::Array{static_cast<int>(best / n), static_cast<int>(best % n)});
   out.json["table2"] = j2;

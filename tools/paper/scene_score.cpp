@@ -55,6 +55,7 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
   s.gated_ssim = number_of(gated, "ssim", where + " gated-LCT");
   s.gated_psnr_db = number_of(gated, "psnr_db", where + " gated-LCT");
   s.truth_fwhm = number_of(scene, "truth_mean_fwhm_bins", where);
+  s.bin_ps = number_of(member(scene, "capture", where), "bin_ps", where + " capture");
   const std::string* irf = member(scene, "irf", where).text();
   if (!irf) throw InputError(where + ": \"irf\" is not a string");
   s.measured_irf = *irf == "measured";
@@ -80,11 +81,19 @@ void SceneTally::add(const SceneScore& s) {
   margin_wins_there += s.ideal_leaves_papers_margin() && s.reaches_papers_margin();
   truth_narrowest += s.truth_narrower_than_baselines();
   narrowest_wins_there += s.truth_narrower_than_baselines() && s.narrowest;
+  const TransientMargins m = s.transient_margins_over_baselines();
+  shift_margin_wins += m.reaches_shift();
+  shift_margin_room += s.ideal_leaves_papers_shift_margin();
+  shift_margin_wins_there += s.ideal_leaves_papers_shift_margin() && m.reaches_shift();
+  fwhm_margin_wins += m.reaches_fwhm();
+  fwhm_margin_room += s.ideal_leaves_papers_fwhm_margin();
+  fwhm_margin_wins_there += s.ideal_leaves_papers_fwhm_margin() && m.reaches_fwhm();
+  fwhm_ratio_wins += m.reaches_fwhm_ratio();
 }
 
 // Every count of the tally, summed: a count added to SceneTally belongs here as well.
 void SceneTally::add(const SceneTally& t) {
-  const std::array<std::pair<int*, int>, 16> sums = {{{&scenes, t.scenes},
+  const std::array<std::pair<int*, int>, 23> sums = {{{&scenes, t.scenes},
                                                       {&image_wins, t.image_wins},
                                                       {&over_gated_wins, t.over_gated_wins},
                                                       {&margin_wins, t.margin_wins},
@@ -99,7 +108,14 @@ void SceneTally::add(const SceneTally& t) {
                                                       {&ideal_margin_room, t.ideal_margin_room},
                                                       {&margin_wins_there, t.margin_wins_there},
                                                       {&truth_narrowest, t.truth_narrowest},
-                                                      {&narrowest_wins_there, t.narrowest_wins_there}}};
+                                                      {&narrowest_wins_there, t.narrowest_wins_there},
+                                                      {&shift_margin_wins, t.shift_margin_wins},
+                                                      {&shift_margin_room, t.shift_margin_room},
+                                                      {&shift_margin_wins_there, t.shift_margin_wins_there},
+                                                      {&fwhm_margin_wins, t.fwhm_margin_wins},
+                                                      {&fwhm_margin_room, t.fwhm_margin_room},
+                                                      {&fwhm_margin_wins_there, t.fwhm_margin_wins_there},
+                                                      {&fwhm_ratio_wins, t.fwhm_ratio_wins}}};
   for (const auto& [sum, part] : sums) *sum += part;
 }
 

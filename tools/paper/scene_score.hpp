@@ -9,13 +9,9 @@
 
 #include "io/json_writer.hpp"
 #include "metrics/transient_summary.hpp"
+#include "papers_margins.hpp"
 
 namespace nlos {
-
-// The paper's SSIM margin of SBL-LCT over LCT (its Table 3): 0.1471 - 0.1040 on its F, the
-// smaller of its two letters (0.2005 - 0.1472 on its E). "Margins at least as large as the
-// paper's" is counted against it.
-constexpr double kPaperSsimMarginOverLct = 0.1471 - 0.1040;
 
 struct MethodScore {
   std::string name;
@@ -35,6 +31,7 @@ struct SceneScore {
   // The truth's own mean FWHM over the same pixels and window: an extended surface returns
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
+  double bin_ps = 0;          // the capture's bin width: the transient margins are in picoseconds
   bool measured_irf = false;  // behind the bundled measured IRF (the tallies split on it)
   double sbl_cpu_seconds_per_pixel = 0;
   // SBL's convergence: the pixels it deconvolved, those stopped at the iteration cap (the
@@ -70,6 +67,21 @@ struct SceneScore {
   bool truth_narrower_than_baselines() const {
     return truth_fwhm < std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm);
   }
+  // SBL's transient margins over the better of RL and Tikhonov, against the paper's Table 2
+  // (papers_margins.hpp), and where a perfect restoration would reach them: its shift is 0
+  // and its width the truth's.
+  TransientMargins transient_margins_over_baselines() const {
+    const TransientSummary &sbl = methods[1].transients, &rl = methods[2].transients, &tk = methods[3].transients;
+    return transient_margins(sbl.mean_abs_shift, sbl.mean_fwhm, rl.mean_abs_shift, rl.mean_fwhm, tk.mean_abs_shift,
+                             tk.mean_fwhm, bin_ps);
+  }
+  bool ideal_leaves_papers_shift_margin() const {
+    return std::min(methods[2].transients.mean_abs_shift, methods[3].transients.mean_abs_shift) * bin_ps >= kPaperShiftMarginPs;
+  }
+  bool ideal_leaves_papers_fwhm_margin() const {
+    return (std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm) - truth_fwhm) * bin_ps >=
+           kPaperFwhmMarginPs;
+  }
   bool baseline_picture_higher() const { return std::max(methods[2].ssim, methods[3].ssim) > methods[1].ssim; }
 };
 
@@ -87,6 +99,10 @@ struct SceneTally {
   // The same verdicts where a perfect restoration would win them (SceneScore::ideal_beats_lct).
   int ideal_image_wins = 0, image_wins_there = 0, ideal_margin_room = 0, margin_wins_there = 0, truth_narrowest = 0,
       narrowest_wins_there = 0;
+  // The paper's Table 2 margins (SceneScore::transient_margins_over_baselines): reached, where
+  // a perfect restoration would reach them, and reached there; the width's also as a ratio.
+  int shift_margin_wins = 0, shift_margin_room = 0, shift_margin_wins_there = 0, fwhm_margin_wins = 0, fwhm_margin_room = 0,
+      fwhm_margin_wins_there = 0, fwhm_ratio_wins = 0;
   void add(const SceneScore& s);
   void add(const SceneTally& t);
 };

@@ -2,6 +2,8 @@
 // nlos_evaluate_scenes --out DIR wrote) and prints one Markdown row per run and the totals,
 // split by IRF (the measured one, the others), with the verdicts decided again from the
 // figures (scene_score.hpp), so runs written before a count was added are counted alike.
+// A second table holds the paper's Table 2 margins (papers_margins.hpp): SBL's peak shift and
+// FWHM over the better of RL and Tikhonov, in picoseconds, against the paper's.
 // With --by-regime it also prints the scenes of every run together by regime (the IRF, then
 // the kind of scene, from each scene's spec, photons and background). The README's tables of
 // the hold-out sets are its output.
@@ -61,9 +63,23 @@ struct RegimeRows {
   std::vector<double> margin_over_lct, margin_over_gated, share_of_room;
 };
 
+// SBL's transient margins over the baselines (ps), gathered for their medians.
+struct MarginList {
+  std::vector<double> shift_ps, fwhm_ps;
+  void add(const TransientMargins& m) {
+    shift_ps.push_back(m.shift_ps);
+    fwhm_ps.push_back(m.fwhm_ps);
+  }
+  void add(const MarginList& o) {
+    shift_ps.insert(shift_ps.end(), o.shift_ps.begin(), o.shift_ps.end());
+    fwhm_ps.insert(fwhm_ps.end(), o.fwhm_ps.begin(), o.fwhm_ps.end());
+  }
+};
+
 struct Run {
   std::string label;
   SceneTally all, measured, other;  // every scene, those behind the measured IRF, the rest
+  MarginList all_margins, measured_margins, other_margins;
   std::array<RegimeRows, kRegimes.size()> regimes;
 };
 
@@ -87,6 +103,8 @@ Run read_run(const std::string& arg, bool by_regime) {
     const SceneScore s = scene_score_from_json((*scenes)[i], where);
     run.all.add(s);
     (s.measured_irf ? run.measured : run.other).add(s);
+    run.all_margins.add(s.transient_margins_over_baselines());
+    (s.measured_irf ? run.measured_margins : run.other_margins).add(s.transient_margins_over_baselines());
     if (!by_regime) continue;
     RegimeRows& r = run.regimes[regime_of((*scenes)[i], s.measured_irf, where)];
     r.tally.add(s);
@@ -108,6 +126,48 @@ void print_row(const std::string& label, const SceneTally& t) {
   std::printf("| %s |", label.c_str());
   for (int v : c) std::printf(" %d |", v);
   std::printf("\n");
+}
+
+// The median of v with `format`, "-" when v is empty.
+std::string median_text(std::vector<double> v, const char* format) {
+  if (v.empty()) return "-";
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  char b[32];
+  std::snprintf(b, sizeof b, format, v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]));
+  return b;
+}
+
+void print_margin_row(const std::string& label, const SceneTally& t, const MarginList& m) {
+  std::printf("| %s | %d | %d | %d | %d | %d | %s | %d | %d | %d | %d | %s | %d |\n", label.c_str(), t.scenes, t.closest_wins,
+              t.shift_margin_wins, t.shift_margin_room, t.shift_margin_wins_there, median_text(m.shift_ps, "%+.0f").c_str(),
+              t.narrowest_wins, t.fwhm_margin_wins, t.fwhm_margin_room, t.fwhm_margin_wins_there,
+              median_text(m.fwhm_ps, "%+.1f").c_str(), t.fwhm_ratio_wins);
+}
+
+void print_margins(const std::vector<Run>& runs) {
+  std::printf(
+      "\nThe paper's Table 2 margins: SBL's mean |peak shift| and mean FWHM over the better of RL and Tikhonov, in ps "
+      "(the paper's: %.0f ps of shift, %.2f ps of FWHM, 9 and 3.48 of its 16 ps bins; its FWHM ratio %.2f). Room: where a "
+      "perfect restoration (shift 0, the truth's width) would reach it.\n\n"
+      "| run | scenes | SBL closest | shift margin at least the paper's | room for it | reached there | median shift margin "
+      "(ps) | SBL narrowest | FWHM margin at least the paper's | room for it | reached there | median FWHM margin (ps) | "
+      "FWHM ratio at least the paper's |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      kPaperShiftMarginPs, kPaperFwhmMarginPs, kPaperFwhmRatio);
+  SceneTally all, measured, other;
+  MarginList all_m, measured_m, other_m;
+  for (const Run& r : runs) {
+    print_margin_row(r.label, r.all, r.all_margins);
+    all.add(r.all);
+    measured.add(r.measured);
+    other.add(r.other);
+    all_m.add(r.all_margins);
+    measured_m.add(r.measured_margins);
+    other_m.add(r.other_margins);
+  }
+  if (runs.size() > 1) print_margin_row("all " + std::to_string(runs.size()) + " runs", all, all_m);
+  print_margin_row("behind the measured IRF", measured, measured_m);
+  print_margin_row("behind other IRFs", other, other_m);
 }
 
 std::string range_text(std::vector<double> v, double scale, const char* format, const char* unit) {
@@ -176,6 +236,7 @@ int main(int argc, char** argv) {
     if (runs.size() > 1) print_row("all " + std::to_string(runs.size()) + " runs", all);
     print_row("behind the measured IRF", measured);
     print_row("behind other IRFs", other);
+    print_margins(runs);
     if (by_regime) print_regimes(runs);
     std::printf(
         "\nideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect restoration would "
