@@ -124,12 +124,13 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   t2 << "\nSBL's margins over the better of RL and Tikhonov (the paper's: " << fixed_digits(kPaperShiftMarginPs / kPaperBinPs, 0)
      << " bins of shift, " << fixed_digits(kPaperFwhmMarginPs / kPaperBinPs, 2) << " bins of FWHM, the FWHM ratio "
      << fixed_digits(kPaperFwhmRatio, 2) << ", in its 16 ps bins):";
-  for (const auto& [label, key, rows] : {std::tuple{"on this pixel", "pixel", &on_pixel}, {"over the 64 brightest pixels", "mean_over_64_pixels", &over_64}}) {
+  for (const auto& [label, key, rows, end] : {std::tuple{"on this pixel", "pixel", &on_pixel, ";"},
+                                              {"over the 64 brightest pixels", "mean_over_64_pixels", &over_64, ".\n"}}) {
     const auto& v = *rows;
     const TransientMargins m = transient_margins(v[2].first, v[2].second, v[3].first, v[3].second, v[4].first, v[4].second, bin_ps);
     t2 << " " << label << " shift " << fixed_digits(m.shift_ps / bin_ps, 2) << " bins, FWHM " << fixed_digits(m.fwhm_ps / bin_ps, 2)
        << " bins (ratio " << fixed_digits(m.fwhm_ratio, 2) << "), the paper's shift margin " << (m.reaches_shift() ? "reached" : "not reached")
-       << ", its FWHM margin " << (m.reaches_fwhm() ? "reached" : "not reached") << (key[0] == 'p' ? ";" : ".\n");
+       << ", its FWHM margin " << (m.reaches_fwhm() ? "reached" : "not reached") << end;
     Json j = Json::object();
     j["shift_margin_bins"] = m.shift_ps / bin_ps;
     j["fwhm_margin_bins"] = m.fwhm_ps / bin_ps;
