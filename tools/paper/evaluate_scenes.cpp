@@ -397,7 +397,9 @@ int main(int argc, char** argv) {
        << " and SBL-LCT reaches it on " << tally.margin_wins_there << " of them; the truth's transients are narrower than RL's and Tikhonov's on "
        << tally.truth_narrowest << " and SBL's on " << tally.narrowest_wins_there << " of them (a perfect restoration is always closest). "
        << "The paper's Table 2 margins (SBL over the better of RL and Tikhonov, " << fixed_digits(kPaperShiftMarginPs, 0)
-       << " ps of shift and " << fixed_digits(kPaperFwhmMarginPs, 2) << " ps of FWHM, 9 and 3.48 of its 16 ps bins): the shift's reached on "
+       << " ps of shift and " << fixed_digits(kPaperFwhmMarginPs, 2) << " ps of FWHM, " << fixed_digits(kPaperShiftMarginPs / kPaperBinPs, 0)
+       << " and " << fixed_digits(kPaperFwhmMarginPs / kPaperBinPs, 2) << " of its " << fixed_digits(kPaperBinPs, 0)
+       << " ps bins): the shift's reached on "
        << tally.shift_margin_wins << ", room for it on " << tally.shift_margin_room << " and reached on " << tally.shift_margin_wins_there
        << " of them; the FWHM's reached on " << tally.fwhm_margin_wins << ", room for it on " << tally.fwhm_margin_room
        << " and reached on " << tally.fwhm_margin_wins_there << " of them; the FWHM ratio at least the paper's "

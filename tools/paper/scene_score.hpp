@@ -64,9 +64,10 @@ struct SceneScore {
   bool ideal_leaves_papers_margin() const {
     return ideal_beats_lct() && ideal_ssim - methods[0].ssim >= kPaperSsimMarginOverLct;
   }
-  bool truth_narrower_than_baselines() const {
-    return truth_fwhm < std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm);
-  }
+  // The better of RL's and Tikhonov's transients: the nearer mean |shift|, the narrower mean FWHM.
+  double best_baseline_shift() const { return std::min(methods[2].transients.mean_abs_shift, methods[3].transients.mean_abs_shift); }
+  double best_baseline_fwhm() const { return std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm); }
+  bool truth_narrower_than_baselines() const { return truth_fwhm < best_baseline_fwhm(); }
   // SBL's transient margins over the better of RL and Tikhonov, against the paper's Table 2
   // (papers_margins.hpp), and where a perfect restoration would reach them: its shift is 0
   // and its width the truth's.
@@ -75,13 +76,8 @@ struct SceneScore {
     return transient_margins(sbl.mean_abs_shift, sbl.mean_fwhm, rl.mean_abs_shift, rl.mean_fwhm, tk.mean_abs_shift,
                              tk.mean_fwhm, bin_ps);
   }
-  bool ideal_leaves_papers_shift_margin() const {
-    return std::min(methods[2].transients.mean_abs_shift, methods[3].transients.mean_abs_shift) * bin_ps >= kPaperShiftMarginPs;
-  }
-  bool ideal_leaves_papers_fwhm_margin() const {
-    return (std::min(methods[2].transients.mean_fwhm, methods[3].transients.mean_fwhm) - truth_fwhm) * bin_ps >=
-           kPaperFwhmMarginPs;
-  }
+  bool ideal_leaves_papers_shift_margin() const { return best_baseline_shift() * bin_ps >= kPaperShiftMarginPs; }
+  bool ideal_leaves_papers_fwhm_margin() const { return (best_baseline_fwhm() - truth_fwhm) * bin_ps >= kPaperFwhmMarginPs; }
   bool baseline_picture_higher() const { return std::max(methods[2].ssim, methods[3].ssim) > methods[1].ssim; }
 };
 

@@ -76,10 +76,37 @@ struct MarginList {
   }
 };
 
+// Some scenes: their counts, and their transient margins for the margins table.
+struct SceneGroup {
+  SceneTally tally;
+  MarginList margins;
+  void add(const SceneScore& s) {
+    tally.add(s);
+    margins.add(s.transient_margins_over_baselines());
+  }
+  void add(const SceneGroup& g) {
+    tally.add(g.tally);
+    margins.add(g.margins);
+  }
+};
+
+// The groups both tables print: every scene, those behind the measured IRF, the rest.
+struct ByIrf {
+  SceneGroup all, measured, other;
+  void add(const SceneScore& s) {
+    all.add(s);
+    (s.measured_irf ? measured : other).add(s);
+  }
+  void add(const ByIrf& b) {
+    all.add(b.all);
+    measured.add(b.measured);
+    other.add(b.other);
+  }
+};
+
 struct Run {
   std::string label;
-  SceneTally all, measured, other;  // every scene, those behind the measured IRF, the rest
-  MarginList all_margins, measured_margins, other_margins;
+  ByIrf scenes;
   std::array<RegimeRows, kRegimes.size()> regimes;
 };
 
@@ -101,10 +128,7 @@ Run read_run(const std::string& arg, bool by_regime) {
   for (std::size_t i = 0; i < scenes->size(); ++i) {
     const std::string where = file.string() + ": scene " + std::to_string(i + 1);
     const SceneScore s = scene_score_from_json((*scenes)[i], where);
-    run.all.add(s);
-    (s.measured_irf ? run.measured : run.other).add(s);
-    run.all_margins.add(s.transient_margins_over_baselines());
-    (s.measured_irf ? run.measured_margins : run.other_margins).add(s.transient_margins_over_baselines());
+    run.scenes.add(s);
     if (!by_regime) continue;
     RegimeRows& r = run.regimes[regime_of((*scenes)[i], s.measured_irf, where)];
     r.tally.add(s);
@@ -138,36 +162,29 @@ std::string median_text(std::vector<double> v, const char* format) {
   return b;
 }
 
-void print_margin_row(const std::string& label, const SceneTally& t, const MarginList& m) {
+void print_margin_row(const std::string& label, const SceneGroup& g) {
+  const SceneTally& t = g.tally;
+  const MarginList& m = g.margins;
   std::printf("| %s | %d | %d | %d | %d | %d | %s | %d | %d | %d | %d | %s | %d |\n", label.c_str(), t.scenes, t.closest_wins,
               t.shift_margin_wins, t.shift_margin_room, t.shift_margin_wins_there, median_text(m.shift_ps, "%+.0f").c_str(),
               t.narrowest_wins, t.fwhm_margin_wins, t.fwhm_margin_room, t.fwhm_margin_wins_there,
               median_text(m.fwhm_ps, "%+.1f").c_str(), t.fwhm_ratio_wins);
 }
 
-void print_margins(const std::vector<Run>& runs) {
+void print_margins(const std::vector<Run>& runs, const ByIrf& totals) {
   std::printf(
       "\nThe paper's Table 2 margins: SBL's mean |peak shift| and mean FWHM over the better of RL and Tikhonov, in ps "
-      "(the paper's: %.0f ps of shift, %.2f ps of FWHM, 9 and 3.48 of its 16 ps bins; its FWHM ratio %.2f). Room: where a "
+      "(the paper's: %.0f ps of shift, %.2f ps of FWHM, %.0f and %.2f of its %.0f ps bins; its FWHM ratio %.2f). Room: where a "
       "perfect restoration (shift 0, the truth's width) would reach it.\n\n"
       "| run | scenes | SBL closest | shift margin at least the paper's | room for it | reached there | median shift margin "
       "(ps) | SBL narrowest | FWHM margin at least the paper's | room for it | reached there | median FWHM margin (ps) | "
       "FWHM ratio at least the paper's |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-      kPaperShiftMarginPs, kPaperFwhmMarginPs, kPaperFwhmRatio);
-  SceneTally all, measured, other;
-  MarginList all_m, measured_m, other_m;
-  for (const Run& r : runs) {
-    print_margin_row(r.label, r.all, r.all_margins);
-    all.add(r.all);
-    measured.add(r.measured);
-    other.add(r.other);
-    all_m.add(r.all_margins);
-    measured_m.add(r.measured_margins);
-    other_m.add(r.other_margins);
-  }
-  if (runs.size() > 1) print_margin_row("all " + std::to_string(runs.size()) + " runs", all, all_m);
-  print_margin_row("behind the measured IRF", measured, measured_m);
-  print_margin_row("behind other IRFs", other, other_m);
+      kPaperShiftMarginPs, kPaperFwhmMarginPs, kPaperShiftMarginPs / kPaperBinPs, kPaperFwhmMarginPs / kPaperBinPs, kPaperBinPs,
+      kPaperFwhmRatio);
+  for (const Run& r : runs) print_margin_row(r.label, r.scenes.all);
+  if (runs.size() > 1) print_margin_row("all " + std::to_string(runs.size()) + " runs", totals.all);
+  print_margin_row("behind the measured IRF", totals.measured);
+  print_margin_row("behind other IRFs", totals.other);
 }
 
 std::string range_text(std::vector<double> v, double scale, const char* format, const char* unit) {
@@ -226,17 +243,15 @@ int main(int argc, char** argv) {
         kPaperSsimMarginOverLct);
     for (int k = 0; k < 16; ++k) std::printf("---|");
     std::printf("\n");
-    SceneTally all, measured, other;
+    ByIrf totals;
     for (const Run& r : runs) {
-      print_row(r.label, r.all);
-      all.add(r.all);
-      measured.add(r.measured);
-      other.add(r.other);
+      print_row(r.label, r.scenes.all.tally);
+      totals.add(r.scenes);
     }
-    if (runs.size() > 1) print_row("all " + std::to_string(runs.size()) + " runs", all);
-    print_row("behind the measured IRF", measured);
-    print_row("behind other IRFs", other);
-    print_margins(runs);
+    if (runs.size() > 1) print_row("all " + std::to_string(runs.size()) + " runs", totals.all.tally);
+    print_row("behind the measured IRF", totals.measured.tally);
+    print_row("behind other IRFs", totals.other.tally);
+    print_margins(runs, totals);
     if (by_regime) print_regimes(runs);
     std::printf(
         "\nideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect restoration would "
