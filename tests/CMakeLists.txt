@@ -13,6 +13,8 @@ set(NLOS_TESTS
   test_lct
   test_fk
   test_cli
+  test_cli_sbl
+  test_cli_evaluation
   test_irf_model
   test_deconv
   test_decay_atoms

@@ -1,0 +1,35 @@
+// Captures and checks shared by the command-line tests (test_cli, test_cli_sbl): a small
+// simulated scene, and a flag of `nlos deconv` refused as the bad-input rule asks.
+#pragma once
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace nlos::test {
+
+// A small simulated scene shared by the workflow tests: simulate -> deconv / reconstruct -> metrics.
+inline std::string simulated_capture(const std::string& dir) {
+  const auto r = run_nlos({"simulate", "--scene", "letter:T,depth=0.35,size=0.4", "--grid", "16", "--bins", "256",
+                           "--wall-width", "0.3", "--irf", "gauss:200", "--photons", "1e5", "--out", dir + "/t.mat"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir + "/t.mat";
+}
+
+// `nlos deconv CAPTURE FLAG VALUE` is refused for each of `values`: exit 2, one line naming
+// the flag, and nothing written.
+inline void expect_deconv_flag_refused(const std::string& capture, const std::string& dir, const std::string& flag,
+                                       const std::vector<std::string>& values) {
+  for (const std::string& bad : values) {
+    const auto refused = run_nlos({"deconv", capture, "--" + flag, bad, "--out", dir + "/bad"});
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find(flag), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
+}  // namespace nlos::test
