@@ -58,7 +58,9 @@ struct RestorationPush {
   std::uint32_t noise_half_width;  // photon_noise_variance's smoothing
   std::uint32_t band_in_shared;    // SBL: small bands in shared memory (sbl_common.glsl)
   // SBL's shared sparsity profile: the scan grid, the radius (SblSettings::neighbourhood) and,
-  // for sbl_shared, which neighbour it solves for.
+  // for sbl_shared, which neighbour it solves for; for restore_facts and sbl_init, the
+  // aligned profile's largest shift in bins (SblSettings::align_neighbours_bins, 0 = pooled as
+  // they are).
   std::uint32_t grid_nx, grid_ny, neighbourhood, neighbour;
   // sbl_finish: the Gaussian (bins) that smooths the residual added back, 0 = the posterior
   // mean alone (SblSettings::keep_residual), and the restoring beam the posterior mean is
@@ -84,8 +86,9 @@ static_assert(sizeof(ProjectionPush) == 32);
 
 // Words per (window, pixel) in the restoration status buffer (restoration_common.glsl):
 // state, iterations, active bins, sigma^2, background, window counts, positive signal, echo
-// from the neighbourhood, and SBL's shared profile (its radius | kStarvedWindow).
-constexpr std::uint32_t kRestorationStatusWords = 9;
+// from the neighbourhood, SBL's shared profile (its radius | kStarvedWindow), and the
+// window's onset bin where the profile is aligned.
+constexpr std::uint32_t kRestorationStatusWords = 10;
 // Status word 8's flag: the window was restored as photon-starved (SblSettings::starved_photons).
 constexpr std::uint32_t kStarvedWindow = 1u << 16;
 

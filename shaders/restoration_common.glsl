@@ -4,14 +4,15 @@
 //   5 window counts (float bits), 6 sum of max(0, counts - background) (float bits), 7 1 when
 //   the window was empty alone and restored on its neighbourhood's echo (SBL), 8 the radius of
 //   SBL's shared profile for the window, | kStarvedWindow where it was restored as
-//   photon-starved (one grid step wider, the coupling range halved).
+//   photon-starved (one grid step wider, the coupling range halved), 9 the window's onset bin
+//   where SBL aligns its shared profile (profile_alignment.hpp's window_onset_bin; else 0).
 // The tau buffer holds the window's background-subtracted counts, pixel-major (T per pixel);
 // kernels that restore bin by bin dispatch one invocation per (pixel, bin).
 // lavapipe ends every shader invocation after 65535 loop iterations in total (all loops
 // together; gallivm's LP_MAX_TGSI_LOOP_ITERATIONS), silently: per-invocation loops here are
 // kept to one window or one IRF length.
 const uint kEmpty = 0u, kConverged = 1u, kNotConverged = 2u, kFallback = 3u, kRestored = 4u;
-const uint kStatusWords = 9u;
+const uint kStatusWords = 10u;
 const uint kStarvedWindow = 1u << 16;
 
 uint status_index(uint pixel) { return pc.status_offset + pixel * kStatusWords; }

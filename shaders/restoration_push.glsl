@@ -9,7 +9,7 @@ layout(push_constant) uniform Push {
   float empty_sigma, tolerance, prune_threshold, coupling;
   float noise_floor, param;                                // param: RL iterations / filter length / SBL iteration / sbl_finish: step atoms' bins
   uint noise_half_width, band_in_shared;                   // band_in_shared: SBL may keep small bands in shared memory
-  uint grid_nx, grid_ny, neighbourhood, neighbour;         // SBL's shared profile: scan grid, radius, which neighbour
+  uint grid_nx, grid_ny, neighbourhood, neighbour;         // SBL's shared profile: scan grid, radius, which neighbour (restore_facts, sbl_init: the largest alignment shift)
   float residual_sigma, beam_sigma;                        // sbl_finish: residual smoothing and restoring beam in bins, 0 = off
   uint coupling_range;                                     // sbl_update: bins earlier | bins later << 16 sharing prior variance, | 1 << 31: precisions
   float bin_variance_floor;                                // SBL: per-bin (Poisson) variance floor, 0 = one per window

@@ -6,7 +6,10 @@
 // count where the photons are: photon_noise_variance in engine/deconv/restoration),
 // tau = counts - background into the tau buffer, and for an empty window its gated,
 // background-free counts straight into the restored cube (SBL's sbl_finish overwrites them
-// if restore_neighbourhood.comp then finds an echo in the window's neighbourhood).
+// if restore_neighbourhood.comp then finds an echo in the window's neighbourhood). Where SBL
+// aligns its shared profile (pc.neighbour: the largest shift), also the window's onset: the
+// first bin by which the positive part of tau has gathered kOnsetFraction of its sum
+// (profile_alignment.hpp's window_onset_bin).
 #include "common.glsl"
 
 layout(std430, binding = 0) readonly buffer Cube { float cube[]; };
@@ -16,6 +19,9 @@ layout(std430, binding = 3) writeonly buffer Status { uint status[]; };
 
 #include "restoration_push.glsl"
 #include "restoration_common.glsl"
+
+// profile_alignment.hpp's kOnsetFraction.
+const float kOnsetFraction = 0.2;
 
 float background_of(uint base) {
   float bg = 0.0;
@@ -48,6 +54,18 @@ void main() {
   const bool empty = !holds_echo(counts, expected);
   if (empty)
     for (uint t = 0u; t < pc.window_bins; ++t) restored[w0 + t] = max(0.0, cube[w0 + t] - bg);
+  uint onset = 0u;
+  if (pc.neighbour > 0u && positive > 0.0) {
+    onset = uint(n - 1);
+    float gathered = 0.0;
+    for (int t = 0; t < n; ++t) {
+      gathered += max(0.0, cube[w0 + uint(t)] - bg);
+      if (gathered >= kOnsetFraction * positive) {
+        onset = uint(t);
+        break;
+      }
+    }
+  }
   const uint s = status_index(pixel);
   status[s] = empty ? kEmpty : kRestored;
   status[s + 1u] = 0u;
@@ -58,4 +76,5 @@ void main() {
   status[s + 6u] = floatBitsToUint(positive);
   status[s + 7u] = 0u;  // restore_neighbourhood may set it
   status[s + 8u] = pc.neighbourhood;  // the shared profile's radius; restore_neighbourhood may widen it
+  status[s + 9u] = onset;
 }

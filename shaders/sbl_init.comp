@@ -80,16 +80,23 @@ void main() {
   }
   // The profile neighbours (next_profile_neighbour, in restore_cube's order) within the
   // window's radius (status word 8: pc.neighbourhood, the widest, sizes the scratch): their
-  // K^T tau, scaled like this pixel's.
+  // K^T tau, scaled like this pixel's. With the aligned profile (pc.neighbour: the largest
+  // shift) each neighbour's window is read shifted by its onset's lag behind this pixel's
+  // (status word 9, restore_facts), zero where the shift leaves the window: shift_window.
   uint neighbours = 0u;
   const int r = int(status[s + 8u] & 0xffffu);
+  const int max_lag = int(pc.neighbour), own_onset = int(status[s + 9u]);
   for (ivec2 q = next_profile_neighbour(pixel, r, ivec2(-1)); q.x >= 0; q = next_profile_neighbour(pixel, r, q)) {
     const uint nb = grid_pixel(q) * T;
+    const int lag = clamp(int(status[status_index(grid_pixel(q)) + 9u]) - own_onset, -max_lag, max_lag);
     for (uint ui = tid; ui < T; ui += gl_WorkGroupSize.x) {
       const int i = int(ui);
       float acc = 0.0;
       const int k_lo = max(0, o - i), k_hi = min(L, n - i + o);
-      for (int k = k_lo; k < k_hi; ++k) acc += irf[k] * tau_in[nb + uint(i + k - o)] * DATA_WEIGHT(uint(i + k - o));
+      for (int k = k_lo; k < k_hi; ++k) {
+        const int t = i + k - o, from = t + lag;
+        if (from >= 0 && from < n) acc += irf[k] * tau_in[nb + uint(from)] * DATA_WEIGHT(uint(t));
+      }
       NB_KT(neighbours, ui) = acc / scale;
     }
     ++neighbours;

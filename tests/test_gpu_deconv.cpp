@@ -13,8 +13,8 @@
 // SBL is compared with its shared sparsity profile at radius 0 (the paper's lone pixels), 1
 // (the default) and 2, its prior coupled over 1, 2 (the default) and 3 bins, and with a noise
 // variance per bin (the default) and one per window, and with step atoms in place of the
-// spikes. With decay atoms, which have no device kernel, SBL runs on the CPU: the cube
-// exactly the CPU's, and the report says why.
+// spikes, and with the shared profile aligned in time. With decay atoms, which have no device
+// kernel, SBL runs on the CPU: the cube exactly the CPU's, and the report says why.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -480,20 +480,43 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   EXPECT_EQ(g.converged, cpu.converged);
 }
 
-// SBL's aligned shared profile has no device kernel either: a device run with it restores on
-// the CPU, gives the CPU's cube exactly, and says why in the report.
-TEST_F(GpuRestore, SblWithTheAlignedProfileRunsOnTheCpuAndSaysWhy) {
-  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
-  RestorationSettings s;
-  s.method = DeconvMethod::Sbl;
-  s.sbl.align_neighbours_bins = 8;
-  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
-  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
-  const std::string report = gpu().report().dump();
-  EXPECT_NE(report.find("SBL's aligned shared profile (--sbl-align-neighbours) has no device kernel"), std::string::npos)
-      << report;
-  EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
-  EXPECT_EQ(g.converged, cpu.converged);
+// SBL's aligned shared profile (SblSettings::align_neighbours_bins, profile_alignment.hpp) on
+// the device: restore_facts finds every window's onset and sbl_init reads each neighbour's
+// window shifted onto the pixel's, by at most 8 bins. Behind gauss:300 on a 10 x 10 scan, of
+// a K and of two points (whose returns arrive tens of bins apart at neighbouring scan points,
+// so most shifts reach the bound), the device matches the CPU pixel by pixel (state, peak bin,
+// peak amplitude) and over the whole cube, and SBL ran on the device; the aligned cube differs
+// from the pooled one by far more than the backends do, so a device that ignored the shifts
+// would fail.
+TEST_F(GpuRestore, SblWithTheAlignedProfileMatchesTheCpu) {
+  SimulationSettings points = paper_letter_settings();
+  points.irf = "gauss:300";
+  points.scan.n = 10;
+  points.seed = 3;
+  for (const auto& [label, sim] :
+       {std::pair{std::string("the K"), letter_capture("gauss:300", 10, 3)},
+        std::pair{std::string("two points"),
+                  simulate_capture(parse_scene("point,depth=0.5,x=-0.15+point,depth=0.7,x=0.15,y=0.1"), points)}}) {
+    RestorationSettings s;
+    s.method = DeconvMethod::Sbl;
+    s.sbl.max_iterations = 40;
+    const RestorationResult pooled = restore_cube(sim.noisy, 0, sim.irf, s);
+    s.sbl.align_neighbours_bins = 8;
+    const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+    const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+    EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << label << ": SBL ran on the device";
+    const Compared c = compare_restorations(cpu, g, s.sbl.max_iterations);
+    EXPECT_LE(c.split_at_cap * 50, c.pixels) << label;
+    EXPECT_EQ(c.same_state, c.pixels) << label;
+    EXPECT_EQ(c.same_peak, c.pixels) << label;
+    EXPECT_EQ(c.close_amplitude, c.pixels) << label;
+    const std::vector<double> ref(cpu.cube.counts.begin(), cpu.cube.counts.end());
+    EXPECT_LE(relative_l2(g.cube.counts, ref), kBroadIrfRenderedCubeTolerance) << label;
+    EXPECT_GT(relative_l2(pooled.cube.counts, ref), 10 * kBroadIrfRenderedCubeTolerance)
+        << label << ": the alignment must matter here";
+    EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
+        << label << ": the scene must give SBL work to do";
+  }
 }
 
 // SBL's photon-starved windows (SblSettings::starved_photons) on the device: restore_

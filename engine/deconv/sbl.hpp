@@ -122,7 +122,7 @@ struct SblSettings {
   // made the default after every scene set was run again with it (README item 15); 0
   // restores every window alike.
   double starved_photons = 200;
-  // The shared profile aligned in time (--sbl-align-neighbours BINS, an option; CPU only):
+  // The shared profile aligned in time (--sbl-align-neighbours BINS, an option; on the device too):
   // each profile neighbour's window is shifted, by at most this many of the capture's bins,
   // so that its onset falls on the pixel's before its evidence is pooled
   // (profile_alignment.hpp). 0 pools the windows as they are (the default).

@@ -89,8 +89,15 @@ std::size_t sbl_loop_budget(std::size_t t, std::size_t p, std::size_t wg, std::s
   return std::max({init, posterior, shared, update, finish});
 }
 // restore_facts's loop iterations for a window of t bins with a background range of
-// `background` bins: the pixel's background, its window and the running sums.
-std::size_t facts_loop_budget(std::size_t t, std::size_t background) { return background + 4 * t; }
+// `background` bins: the pixel's background, its window and the running sums, and where SBL
+// aligns its shared profile (`onsets`) the scan for the window's onset.
+std::size_t facts_loop_budget(std::size_t t, std::size_t background, bool onsets) {
+  return background + (onsets ? 5 : 4) * t;
+}
+// restore_facts and sbl_init: the aligned profile's largest shift (pc.neighbour), 0 = none.
+std::uint32_t alignment_shift(const RestorationSettings& s) {
+  return s.method == DeconvMethod::Sbl ? static_cast<std::uint32_t>(std::max(0, s.sbl.align_neighbours_bins)) : 0;
+}
 // restore_neighbourhood's: the walk over the (2r + 1)^2 box around the pixel and a read per
 // neighbour.
 std::size_t neighbourhood_loop_budget(int r) {
@@ -172,10 +179,6 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";
     return false;
   }
-  if (s.method == DeconvMethod::Sbl && s.sbl.align_neighbours_bins > 0) {
-    if (why_not) *why_not = "SBL's aligned shared profile (--sbl-align-neighbours) has no device kernel";
-    return false;
-  }
   settings_ = s;
   irf_ = irf;
   kernel_irf_ = irf;
@@ -213,7 +216,7 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
   if (is_lavapipe(ctx_.info()))
     for (const TemporalWindow& w : windows_) {
       const std::size_t background = background_.valid ? background_.end - background_.begin : 0;
-      if (facts_loop_budget(w.length, background) > kLavapipeLoopLimit) {
+      if (facts_loop_budget(w.length, background, alignment_shift(s) > 0) > kLavapipeLoopLimit) {
         if (why_not)
           *why_not = "the empty test of a " + std::to_string(w.length) + "-bin window with a " +
                      std::to_string(background) + "-bin background range exceeds lavapipe's 65535 loop iterations per invocation";
@@ -305,6 +308,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
     p.grid_ny = static_cast<std::uint32_t>(grid_ny_);
     p.neighbourhood =
         settings_.method == DeconvMethod::Sbl ? static_cast<std::uint32_t>(settings_.sbl.neighbourhood) : 0;
+    p.neighbour = alignment_shift(settings_);  // restore_facts finds the onsets where SBL aligns
     const KernelBindings& facts = rec.hold(std::make_unique<KernelBindings>(
         ctx_, facts_, std::vector<BufferRange>{{&cube}, {&restored}, {&t.tau}, {&status_}}));
     rec.dispatch_items(facts_, facts, p, pixels_);
@@ -352,6 +356,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
       for (std::size_t first = 0; first < pixels_; first += t.sbl_batch) {
         p.pixel_offset = static_cast<std::uint32_t>(first);
         p.pixel_count = static_cast<std::uint32_t>(std::min(t.sbl_batch, pixels_ - first));
+        p.neighbour = alignment_shift(settings_);  // sbl_init: the aligned profile's largest shift
         rec.dispatch_groups(kernels.init, b, p, p.pixel_count);
         rec.barrier();
         for (int it = 1; it <= settings_.sbl.max_iterations; ++it) {
