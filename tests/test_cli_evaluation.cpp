@@ -357,31 +357,25 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
-  const auto flag = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--first", "two", "--out", dir + "/out"});
-  EXPECT_EQ(flag.exit_code, 2);
-  EXPECT_NE(flag.err.find("--first expects"), std::string::npos) << flag.err;
-  const auto radius = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-neighbours", "-1", "--out", dir + "/out"});
-  EXPECT_EQ(radius.exit_code, 2);
-  EXPECT_NE(radius.err.find("--sbl-neighbours expects"), std::string::npos) << radius.err;
-  // Numbers are parsed whole: a typo must not run the minutes of a scene file with a 0.
-  const auto coupling = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-coupling", "8x", "--out", dir + "/out"});
-  EXPECT_EQ(coupling.exit_code, 2);
-  EXPECT_NE(coupling.err.find("--sbl-coupling expects a number, got '8x'"), std::string::npos) << coupling.err;
-  const auto unknown = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-couplng", "8", "--out", dir + "/out"});
-  EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_NE(unknown.err.find("unknown flag --sbl-couplng"), std::string::npos) << unknown.err;
-  const auto prune = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-prune", "2", "--out", dir + "/out"});
-  EXPECT_EQ(prune.exit_code, 2);
-  EXPECT_NE(prune.err.find("--sbl-prune expects"), std::string::npos) << prune.err;
-  const auto beam = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-beam", "-0.5", "--out", dir + "/out"});
-  EXPECT_EQ(beam.exit_code, 2);
-  EXPECT_NE(beam.err.find("--sbl-beam"), std::string::npos) << beam.err;
-  const auto model_error = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-model-error", "1", "--out", dir + "/out"});
-  EXPECT_EQ(model_error.exit_code, 2);
-  EXPECT_NE(model_error.err.find("--sbl-model-error expects a fraction"), std::string::npos) << model_error.err;
-  const auto residual = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--sbl-residual", "yes", "--out", dir + "/out"});
-  EXPECT_EQ(residual.exit_code, 2);
-  EXPECT_NE(residual.err.find("--sbl-residual expects on or off"), std::string::npos) << residual.err;
+  // Bad flags; numbers are parsed whole: a typo must not run the minutes of a scene file with a 0.
+  const struct {
+    std::vector<std::string> flag;
+    std::string message;
+  } flags[] = {{{"--first", "two"}, "--first expects"},
+               {{"--sbl-neighbours", "-1"}, "--sbl-neighbours expects"},
+               {{"--sbl-coupling", "8x"}, "--sbl-coupling expects a number, got '8x'"},
+               {{"--sbl-couplng", "8"}, "unknown flag --sbl-couplng"},
+               {{"--sbl-prune", "2"}, "--sbl-prune expects"},
+               {{"--sbl-beam", "-0.5"}, "--sbl-beam"},
+               {{"--sbl-model-error", "1"}, "--sbl-model-error expects a fraction"},
+               {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"}};
+  for (const auto& f : flags) {
+    std::vector<std::string> args = f.flag;
+    args.insert(args.end(), {"--out", dir + "/out"});
+    const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, args);
+    EXPECT_EQ(r.exit_code, 2) << f.flag[0];
+    EXPECT_NE(r.err.find(f.message), std::string::npos) << r.err;
+  }
   EXPECT_EQ(test::count_files(dir + "/out"), 0) << "nothing written on bad input";
 }
 
