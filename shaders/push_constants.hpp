@@ -54,6 +54,8 @@ struct RestorationPush {
   std::uint32_t pixel_offset, pixel_count, max_iterations, update;
   std::uint32_t learned_noise, nonnegative, stride, status_offset;
   float empty_sigma, tolerance, prune_threshold, coupling;
+  // param: RL's iterations, the Tikhonov filter's length, sbl_posterior's iteration number,
+  // sbl_update's certainty power (SblSettings::certainty_power), sbl_finish's step atoms' bins.
   float noise_floor, param;
   std::uint32_t noise_half_width;  // photon_noise_variance's smoothing
   std::uint32_t band_in_shared;    // SBL: small bands in shared memory (sbl_common.glsl)

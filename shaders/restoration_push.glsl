@@ -7,7 +7,7 @@ layout(push_constant) uniform Push {
   uint pixel_offset, pixel_count, max_iterations, update;  // update: 0 mm, 1 mackay, 2 em
   uint learned_noise, nonnegative, stride, status_offset;  // stride: scratch floats per invocation
   float empty_sigma, tolerance, prune_threshold, coupling;
-  float noise_floor, param;                                // param: RL iterations / filter length / SBL iteration / sbl_finish: step atoms' bins
+  float noise_floor, param;                                // param: RL iterations / filter length / SBL iteration / sbl_update: certainty power / sbl_finish: step atoms' bins
   uint noise_half_width, band_in_shared;                   // band_in_shared: SBL may keep small bands in shared memory
   uint grid_nx, grid_ny, neighbourhood, neighbour;         // SBL's shared profile: scan grid, radius, which neighbour (restore_facts, sbl_init: the largest alignment shift)
   float residual_sigma, beam_sigma;                        // sbl_finish: residual smoothing and restoring beam in bins, 0 = off

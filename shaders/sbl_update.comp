@@ -144,7 +144,9 @@ void main() {
             if (d <= earlier && int(i) - d >= 0) variances += MU_PREV(i - uint(d));
             if (d <= later && int(i) + d < n) variances += MU_PREV(i + uint(d));
           }
-          const float weight = most_certain > 0.0 ? MU2(i) / most_certain : 0.0;
+          // pc.param: SblSettings::certainty_power (prior_coupling.cpp's sharpened weight).
+          const float relative = most_certain > 0.0 ? MU2(i) / most_certain : 0.0;
+          const float weight = pc.param == 1.0 || relative <= 0.0 ? relative : pow(relative, pc.param);
           g = weight * g + (1.0 - weight) * (MU_PREV(i) + beta * variances) / norm;
         }
       } else {

@@ -280,5 +280,41 @@ TEST(Cli, SblStepAtomsAreReportedAndBadSettingsRefused) {
   }
 }
 
+// The certainty weight's power: reported with the certainty average (and not without it), it
+// changes the restoration of a letter behind a broad IRF, and a power out of (0, 16] or one
+// given without the certainty average is refused with one line and nothing written.
+TEST(Cli, SblCertaintyPowerIsReportedAndBadPowersRefused) {
+  const std::string dir = test::scratch_dir("sharp_weight");
+  const std::string capture = simulated_capture(dir);
+  const std::vector<std::string> certainty = {"--irf", dir + "/t_irf.csv", "--sbl-coupling-average", "certainty", "--quiet"};
+  auto with = [&](std::vector<std::string> flags) {
+    flags.insert(flags.begin(), certainty.begin(), certainty.end());
+    return flags;
+  };
+  deconv_into(capture, dir, "plain", {"--irf", dir + "/t_irf.csv", "--quiet"});
+  deconv_into(capture, dir, "weight", with({}));
+  deconv_into(capture, dir, "sharp", with({"--sbl-certainty-power", "4"}));
+  EXPECT_EQ(report_text(dir, "plain").find("certainty_power"), std::string::npos) << "only beside the certainty average";
+  EXPECT_NE(report_text(dir, "weight").find("\"certainty_power\": 1"), std::string::npos) << report_text(dir, "weight");
+  EXPECT_NE(report_text(dir, "sharp").find("\"certainty_power\": 4"), std::string::npos) << report_text(dir, "sharp");
+  EXPECT_NE(read_npy(dir + "/sharp/restored.npy").values, read_npy(dir + "/weight/restored.npy").values)
+      << "the power changes the restoration of a letter behind a broad IRF";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refusals = {
+      {with({"--sbl-certainty-power", "0"}), "sbl-certainty-power"},
+      {with({"--sbl-certainty-power", "-2"}), "sbl-certainty-power"},
+      {with({"--sbl-certainty-power", "17"}), "sbl-certainty-power"},
+      {with({"--sbl-certainty-power", "sharp"}), "sbl-certainty-power"},
+      {{"--irf", dir + "/t_irf.csv", "--sbl-certainty-power", "4"}, "--sbl-coupling-average certainty"}};
+  for (const auto& [flags, message] : refusals) {
+    std::vector<std::string> args = {"deconv", capture, "--out", dir + "/bad"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto refused = run_nlos(args);
+    EXPECT_EQ(refused.exit_code, 2) << flags.back();
+    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
 }  // namespace
 }  // namespace nlos

@@ -238,16 +238,31 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
 // default does (with the measured IRF and 2 bins earlier and 1 later: the test above).
 TEST_F(GpuRestore, SblCoupledOnPrecisionsOrByCertaintyMatchesTheCpu) {
   const SimulatedCapture capture = letter_capture("gauss:300", 10, 3);
-  for (CouplingAverage average : {CouplingAverage::Precisions, CouplingAverage::Certainty}) {
+  struct Case {
+    CouplingAverage average;
+    double certainty_power;  // SblSettings::certainty_power: sbl_update's pc.param
+  };
+  std::vector<std::vector<float>> cubes;  // the CPU's, case by case
+  for (const Case c : {Case{CouplingAverage::Precisions, 1}, Case{CouplingAverage::Certainty, 1},
+                       Case{CouplingAverage::Certainty, 4}}) {
     RestorationSettings s;
     s.method = DeconvMethod::Sbl;
-    s.sbl.coupling_average = average;
+    s.sbl.coupling_average = c.average;
+    s.sbl.certainty_power = c.certainty_power;
     s.sbl.max_iterations = 40;
-    const RestorationResult cpu =
-        expect_sbl_matches_cpu(capture, s, std::string("gauss:300, +-2, averaging ") + coupling_average_name(average));
+    const RestorationResult cpu = expect_sbl_matches_cpu(
+        capture, s,
+        std::string("gauss:300, +-2, averaging ") + coupling_average_name(c.average) + ", certainty power " +
+            std::to_string(c.certainty_power));
     EXPECT_GT(cpu.converged + cpu.not_converged, static_cast<int>(cpu.pixels.size()) / 4)
         << "the scene must give SBL work to do";
+    cubes.emplace_back(cpu.cube.counts.begin(), cpu.cube.counts.end());
   }
+  // The power must change the restoration by far more than the match's tolerance, or a
+  // device that ignored it would pass.
+  const double changed = relative_l2(cubes[2], std::vector<double>(cubes[1].begin(), cubes[1].end()));
+  std::printf("certainty power 4 against 1: relative L2 %.3g\n", changed);
+  EXPECT_GT(changed, 10 * kRenderedCubeTolerance) << "the certainty power must matter here";
 }
 
 // The residual SBL adds back (deconv/residual_smoothing.hpp), on a photon-starved letter

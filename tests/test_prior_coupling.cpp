@@ -22,10 +22,10 @@ namespace nlos {
 namespace {
 
 std::vector<double> coupled(const std::vector<double>& fresh, const CouplingShape& c, CouplingAverage average,
-                            const std::vector<double>& certainty = {}) {
+                            const std::vector<double>& certainty = {}, double certainty_power = 1) {
   std::vector<double> work(fresh.size()), gamma(fresh.size(), -7.0);
   couple_prior(fresh.data(), static_cast<int>(fresh.size()), c, average, work.data(), gamma.data(),
-               certainty.empty() ? nullptr : certainty.data());
+               certainty.empty() ? nullptr : certainty.data(), certainty_power);
   return gamma;
 }
 
@@ -65,6 +65,29 @@ TEST(PriorCoupling, CertaintyWeighsTheTwoMeansBinByBin) {
     EXPECT_NEAR(none[i], arithmetic[i], 1e-12) << i;
   }
   EXPECT_THROW(coupled(fresh, c, CouplingAverage::Certainty), std::logic_error);
+}
+
+// SblSettings::certainty_power sharpens the weight: squared, the run above weighs its bins 1,
+// 1/4 and 1/16 on the harmonic mean, so the least certain bin is nearly the arithmetic mean.
+TEST(PriorCoupling, ACertaintyPowerSharpensTheWeight) {
+  const double a = 6.0;
+  const std::vector<double> fresh = {0, 0, a, a, a, 0, 0};
+  const std::vector<double> certainty = {0, 0, 0.8, 0.4, 0.2, 0, 0};
+  const CouplingShape c{1.0, 1, 1, 1};
+  const std::vector<double> g = coupled(fresh, c, CouplingAverage::Certainty, certainty, 2.0);
+  const std::vector<double> expected = {0, a / 3, 6 * a / 11, 0.25 * 3 * a / 4 + 0.75 * a,
+                                        6 * a / 11 / 16 + 15.0 / 16 * 2 * a / 3, a / 3, 0};
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(g[i], expected[i], 1e-12) << i;
+  // A power of 1 is item 13's weight, and a large one leaves the harmonic mean to the most
+  // certain bin alone.
+  const std::vector<double> plain = coupled(fresh, c, CouplingAverage::Certainty, certainty);
+  const std::vector<double> one = coupled(fresh, c, CouplingAverage::Certainty, certainty, 1.0);
+  const std::vector<double> sharp = coupled(fresh, c, CouplingAverage::Certainty, certainty, 16.0);
+  const std::vector<double> arithmetic = coupled(fresh, c, CouplingAverage::Variances);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(one[i], plain[i]) << i;
+  EXPECT_NEAR(sharp[2], 6 * a / 11, 1e-12);
+  EXPECT_NEAR(sharp[3], arithmetic[3], 1e-4 * a);
+  EXPECT_NEAR(sharp[4], arithmetic[4], 1e-4 * a);
 }
 
 // Equal variances everywhere stay as they are under the harmonic mean two coupling ranges

@@ -49,7 +49,7 @@ bool touches_unsupported(const double* alpha, int n, int i, const CouplingShape&
 }  // namespace
 
 void couple_prior(const double* fresh, int n, const CouplingShape& c, CouplingAverage average,
-                  double* work, double* gamma, const double* certainty) {
+                  double* work, double* gamma, const double* certainty, double certainty_power) {
   const double norm = 1 + (c.earlier + c.later) * c.beta;
   if (average == CouplingAverage::Variances) {
     for (int i = 0; i < n; ++i) gamma[i] = coupled_sum(fresh, n, i, c, false) / norm;
@@ -76,7 +76,8 @@ void couple_prior(const double* fresh, int n, const CouplingShape& c, CouplingAv
       gamma[i] = harmonic;
       continue;
     }
-    const double weight = most_certain > 0 ? certainty[i] / most_certain : 0.0;
+    const double relative = most_certain > 0 ? certainty[i] / most_certain : 0.0;
+    const double weight = certainty_power == 1 ? relative : std::pow(relative, certainty_power);
     gamma[i] = weight * harmonic + (1 - weight) * coupled_sum(fresh, n, i, c, false) / norm;
   }
 }

@@ -20,7 +20,8 @@
 //   mean keeps the run from spreading; where the fresh variances are mostly posterior
 //   uncertainty (dim or far returns, few photons) one noisy bin would let the harmonic mean
 //   veto its neighbours and narrow the return below the truth's, so the arithmetic mean
-//   decides there (README: item 13 of Transient restoration).
+//   decides there (README: item 13 of Transient restoration). `certainty_power` p sharpens
+//   the weight to (certainty_i / largest)^p (SblSettings::certainty_power).
 #pragma once
 
 #include <string>
@@ -41,8 +42,8 @@ struct CouplingShape {
 
 // gamma[i] for i < n from fresh[i] (0 where a column was pruned); `work` holds n doubles.
 // `certainty` (n entries, in [0, 1], 0 where pruned) is read by CouplingAverage::Certainty
-// only, which needs it.
+// only, which needs it, with `certainty_power`.
 void couple_prior(const double* fresh, int n, const CouplingShape& shape, CouplingAverage average,
-                  double* work, double* gamma, const double* certainty = nullptr);
+                  double* work, double* gamma, const double* certainty = nullptr, double certainty_power = 1);
 
 }  // namespace nlos

@@ -115,6 +115,10 @@ void check_coupling_sides(const SblSettings& s) {
     throw InputError("SBL's step atoms (--sbl-step-atoms) replace the spikes that the decay atoms (--sbl-decay-atoms) sit beside; give one of them");
   if (!(s.step_atom_bins >= 0) || !std::isfinite(s.step_atom_bins))
     throw InputError("SBL's step atoms need a decay length of 0 bins (spikes) or more");
+  if (!(s.certainty_power > 0 && s.certainty_power <= kMaxCertaintyPower))
+    throw InputError("SBL's certainty weight needs a power above 0 and at most 16 (--sbl-certainty-power)");
+  if (s.certainty_power != 1 && s.coupling_average != CouplingAverage::Certainty)
+    throw InputError("--sbl-certainty-power weighs the certainty average: give it with --sbl-coupling-average certainty");
 }
 }  // namespace
 
@@ -381,7 +385,7 @@ SblStatus SblDeconvolver::posterior_mean(const double* tau_in, double noise_vari
       std::fill(fresh.begin(), fresh.end(), 0.0);
       for (int a = 0; a < m; ++a) fresh[active[a]] = next[a];
       couple_prior(fresh.data(), n, CouplingShape{beta, s_.coupling_range, s_.coupling_later(), stride},
-                   s_.coupling_average, coupling_work.data(), gamma_all.data(), certainty.data());
+                   s_.coupling_average, coupling_work.data(), gamma_all.data(), certainty.data(), s_.certainty_power);
       gmax = *std::max_element(gamma_all.begin(), gamma_all.end());
       for (int i = 0; i < n; ++i) {
         if (gamma_all[i] >= s_.prune_threshold * gmax && gamma_all[i] > 0) kept.push_back(i);

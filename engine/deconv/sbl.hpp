@@ -104,6 +104,12 @@ struct SblSettings {
   // precisions (a harmonic mean of the variances, the pattern-coupled prior's EM update), or
   // each bin the two weighted by how well the posterior determines it (certainty).
   CouplingAverage coupling_average = CouplingAverage::Variances;
+  // With CouplingAverage::Certainty, each bin's weight on the harmonic mean is its certainty
+  // over the window's largest raised to this power: above 1 only the best-determined bins
+  // (a bright onset) keep the harmonic mean, and a weak dense run (a far filled object, a
+  // retroreflective filled area) takes the arithmetic one that keeps its light; 1 is item 13's
+  // weight. Measured on every draw in docs/restoration_evaluation.md.
+  double certainty_power = 1;
   // Each pixel's prior variances are learned together with the transients of the scan points
   // within this many grid steps, |dx| + |dy| <= r (restore_cube passes them as a
   // SharedProfile): one sparsity profile for the neighbourhood (at r = 1 the pixel and its 4
@@ -190,6 +196,9 @@ struct SblSettings {
 
 // The bin width coupling_range, restoring_beam_bins and step_atom_bins were chosen at (see SblSettings).
 inline constexpr double kSblReferenceBinSeconds = 16e-12;
+// SblSettings::certainty_power's largest: at 16 a bin at half the largest certainty already
+// weighs 1.5e-5, the arithmetic mean all but everywhere.
+inline constexpr double kMaxCertaintyPower = 16;
 // SblSettings::narrow_peak_rise_ps's test of a long tail, and the range it couples over (in
 // bins of 16 ps). Every narrow-peak EMG of the sets before the twentieth falls 2.6-6.5 times
 // as slowly as it rises, every other IRF there (broad EMGs and Gaussians, the measured IRF)

@@ -157,6 +157,7 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     // restoring beam (SblSettings::narrow_peak_rise_ps); the values applied are beside it.
     settings["narrow_peak_rule_applied"] = narrow_peak_rule_applies(o.settings.sbl, irf.shape);
     settings["coupling_average"] = coupling_average_name(s.sbl.coupling_average);
+    if (s.sbl.coupling_average == CouplingAverage::Certainty) settings["certainty_power"] = s.sbl.certainty_power;
     // Which bin counts were defaults given at 16 ps and rescaled to this capture's bin width.
     Json scaled = Json::array();
     if (o.settings.sbl.coupling_range_in_16ps_bins) scaled.push_back("coupling_range");

@@ -368,6 +368,7 @@ void GpuRestoration::record(CommandRecorder& rec, const DeviceBuffer& cube, cons
             rec.dispatch_groups(kernels.shared, b, p, p.pixel_count);
             rec.barrier();
           }
+          p.param = static_cast<float>(settings_.sbl.certainty_power);  // sbl_update: the certainty weight's power
           rec.dispatch_groups(kernels.update, b, p, p.pixel_count);
           rec.barrier();
         }

@@ -13,6 +13,7 @@ std::vector<FlagSpec> sbl_flag_specs() {
       {"sbl-bin-variance-floor", "F", "with --sbl-noise poisson, no bin's variance below F times the window's one variance, nor below one photon in the bins it averages (default 0.03)"},
       {"sbl-coupling", "B", "SBL prior coupling of neighbouring bins (default 8; 0 = independent bins, the paper's model)"},
       {"sbl-coupling-average", "variances|precisions|certainty", "what the coupled bins of the SBL prior average (default variances; precisions, their harmonic mean, keeps returns narrower and the onset of a tilted surface the tallest part of its run; certainty, the harmonic mean where the posterior determines a bin well and the arithmetic where it does not)"},
+      {"sbl-certainty-power", "P", "with --sbl-coupling-average certainty, each bin's weight on the harmonic mean is its certainty over the window's largest raised to P, 0 < P <= 16: above 1 only the best-determined bins keep the harmonic mean, and a weak, dense run (a far filled object) the arithmetic one; on the device too (default 1)"},
       {"sbl-coupling-range", "R[,L]", "bins earlier (R) and later (L, default R) than a bin that share its SBL prior variance (default: the bins within 32 ps, 2 at 16 ps, on both sides; 2,1 lets a return's prior reach further after it than before it, for extended and tilted surfaces)"},
       {"sbl-neighbours", "R", "SBL learns each pixel's prior with the scan points within R grid steps |dx| + |dy| <= R (default 1: the 4 neighbours; 0 = every pixel alone, the paper's model, with --sbl-starved-photons 0, or a photon-starved window still learns over one grid step); a window empty alone is tested again on that neighbourhood"},
       {"sbl-narrow-peak-rise", "PS", "behind an IRF that rises from half maximum to its peak within PS picoseconds and falls at least 2.25 times as slowly (a narrow peak with a long tail, see nlos info IRF), the SBL prior is coupled over +-16 ps instead of +-32 unless --sbl-coupling-range is given, and the restoring beam is left out unless --sbl-beam is given; on the device too (default 150; 0 = off)"},
@@ -69,6 +70,7 @@ void apply_sbl_flags(const Arguments& a, SblSettings& s) {
   if (auto f = a.number_above("sbl-bin-variance-floor", 0)) s.bin_variance_floor = *f;
   if (auto c = a.number_at_least("sbl-coupling", 0)) s.coupling = *c;
   if (auto v = a.text("sbl-coupling-average")) s.coupling_average = parse_coupling_average(*v);
+  if (auto p = a.number_above("sbl-certainty-power", 0)) s.certainty_power = *p;  // above 16: refused with the settings
   if (auto r = a.text("sbl-coupling-range")) {
     const auto [earlier, later] = parse_coupling_range(*r);
     s.coupling_range = earlier;
