@@ -172,7 +172,40 @@ const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "R
 
 // Simulates, restores, reconstructs and scores one scene; its front views (kPictureLabels)
 // go to `pictures`.
-SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, std::vector<RgbImage>& pictures) {
+// The sweep's factors as text: "1/4, 1, 4 and 16".
+std::string wiener_sweep_text() {
+  std::string text;
+  for (std::size_t k = 0; k < kWienerSweepFactors.size(); ++k) {
+    const double f = kWienerSweepFactors[k];
+    text += (k == 0 ? "" : k + 1 == kWienerSweepFactors.size() ? " and " : ", ") +
+            (f < 1 ? "1/" + fixed_digits(1 / f, 0) : fixed_digits(f, 0));
+  }
+  return text;
+}
+
+// With the sweep, every method's best front view over kWienerSweepFactors (the reference's
+// constant was scored already: `methods` in the order LCT, SBL-LCT, RL-LCT, TK-LCT, `cubes`
+// beside them).
+void sweep_wiener_constant(const ConfocalGeometry& geometry, const LctSettings& reference,
+                           const std::vector<const TransientCube*>& cubes, const std::vector<double>& truth, int n,
+                           std::vector<MethodScore>& methods) {
+  for (MethodScore& m : methods) m.best_wiener = BestWiener{m.ssim, reference.snr, m.psnr_db, reference.snr};
+  for (double factor : kWienerSweepFactors) {
+    if (factor == 1) continue;
+    LctSettings settings = reference;
+    settings.snr = reference.snr * factor;
+    LightConeTransform lct;
+    lct.prepare(geometry, settings);
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      const ImageMetrics m = image_metrics(max_over_depth(lct.run(*cubes[k])), &truth, n, n);
+      BestWiener& best = *methods[k].best_wiener;
+      if (*m.ssim > best.ssim) best.ssim = *m.ssim, best.ssim_snr = settings.snr;
+      if (*m.psnr_db > best.psnr_db) best.psnr_db = *m.psnr_db, best.psnr_snr = settings.snr;
+    }
+  }
+}
+
+SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, std::vector<RgbImage>& pictures) {
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
   s.irf = c.irf_path;
@@ -189,7 +222,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, std::ve
   // reference's retroreflective defaults otherwise.
   ReconstructionJob as_reconstructed;
   as_reconstructed.diffuse = c.scan.falloff == Falloff::Diffuse;
-  lct.prepare(ConfocalGeometry::of(noisy, "LCT"), resolve_lct(as_reconstructed));
+  const LctSettings lct_settings = resolve_lct(as_reconstructed);
+  lct.prepare(ConfocalGeometry::of(noisy, "LCT"), lct_settings);
 
   std::vector<std::pair<std::string, RestorationResult>> restored;
   for (auto [name, method] : {std::pair{"SBL-LCT", DeconvMethod::Sbl}, {"RL-LCT", DeconvMethod::RichardsonLucy},
@@ -218,6 +252,10 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, std::ve
   pictures.push_back(front_view_picture(truth, n));
   score("LCT", noisy);
   for (const auto& [name, r] : restored) score(name, r.cube);
+  if (sweep)
+    sweep_wiener_constant(ConfocalGeometry::of(noisy, "LCT"), lct_settings,
+                          {&noisy, &restored[0].second.cube, &restored[1].second.cube, &restored[2].second.cube}, truth, n,
+                          out.methods);
   const RestorationResult& sbl_run = restored[0].second;
   out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
   out.sbl_pixels_deconvolved = sbl_run.converged + sbl_run.not_converged + sbl_run.fallback;
@@ -263,6 +301,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
+        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT and TK-LCT each at its best LCT Wiener constant of 1/4, 1, 4 and 16 times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
     specs.insert(specs.end(), sbl_specs.begin(), sbl_specs.end());
@@ -280,6 +319,7 @@ int main(int argc, char** argv) {
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (auto offset = a.integer_between("seed-offset", 0, 1000000))
       for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
+    const bool sweep = a.flag("lct-snr-sweep");
     if (a.flag("check")) {
       std::printf("%s: %zu scene%s, every line valid\n", scenes_path.c_str(), cases.size(), cases.size() == 1 ? "" : "s");
       return 0;
@@ -299,7 +339,7 @@ int main(int argc, char** argv) {
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
       std::vector<RgbImage> scene_pictures;
-      const SceneScore r = evaluate(c, sbl, scene_pictures);
+      const SceneScore r = evaluate(c, sbl, sweep, scene_pictures);
       tally.add(r);
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
@@ -345,6 +385,14 @@ int main(int argc, char** argv) {
         jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
         jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
         jm["mean_transient_ssim"] = m.transients.mean_ssim;
+        if (m.best_wiener) {
+          Json best = Json::object();
+          best["ssim"] = m.best_wiener->ssim;
+          best["ssim_snr"] = m.best_wiener->ssim_snr;
+          best["psnr_db"] = m.best_wiener->psnr_db;
+          best["psnr_snr"] = m.best_wiener->psnr_snr;
+          jm["best_wiener"] = best;
+        }
         j[m.name] = jm;
       }
       Json ideal = Json::object();
@@ -406,6 +454,14 @@ int main(int argc, char** argv) {
        << fixed_digits(kPaperFwhmRatio, 2) << " on " << tally.fwhm_ratio_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
+    if (tally.swept > 0)
+      md << "\nEvery method at its best LCT Wiener constant (" << wiener_sweep_text()
+         << " times the reference's; the best SSIM and the best PSNR each at its own): SBL-LCT above LCT in SSIM and PSNR on "
+         << tally.image_wins_at_best_wiener << " of " << tally.swept << " (" << tally.swept_image_wins
+         << " at the reference's), by the paper's margin on " << tally.margin_wins_at_best_wiener << " ("
+         << tally.swept_margin_wins << "); RL-LCT or TK-LCT above SBL-LCT in SSIM on " << tally.baseline_higher_at_best_wiener
+         << " (" << tally.swept_baseline_higher << "); LCT of the capture best at another constant than the reference's on "
+         << tally.lct_best_elsewhere << ".\n";
     {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08 (retroreflective captures: t^2, snr 0.8). "

@@ -46,6 +46,11 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
     score.transients.mean_fwhm = number_of(m, "mean_fwhm_bins", at);
     score.transients.mean_abs_fwhm_error = number_of(m, "mean_abs_fwhm_error_bins", at);
     score.transients.mean_ssim = number_of(m, "mean_transient_ssim", at);
+    if (const Json* best = m.find("best_wiener")) {
+      const std::string in = at + " best_wiener";
+      score.best_wiener = BestWiener{number_of(*best, "ssim", in), number_of(*best, "ssim_snr", in),
+                                     number_of(*best, "psnr_db", in), number_of(*best, "psnr_snr", in)};
+    }
     s.methods.push_back(score);
   }
   const Json& ideal = member(scene, "ideal-LCT", where);
@@ -60,6 +65,9 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
   if (!irf) throw InputError(where + ": \"irf\" is not a string");
   s.measured_irf = *irf == "measured";
   s.sbl_cpu_seconds_per_pixel = number_of(scene, "sbl_cpu_seconds_per_pixel", where);
+  const bool any_swept = std::any_of(s.methods.begin(), s.methods.end(), [](const MethodScore& m) { return m.best_wiener.has_value(); });
+  const bool all_swept = std::all_of(s.methods.begin(), s.methods.end(), [](const MethodScore& m) { return m.best_wiener.has_value(); });
+  if (any_swept && !all_swept) throw InputError(where + ": \"best_wiener\" on some methods only");
   decide_verdicts(s);
   return s;
 }
@@ -89,11 +97,21 @@ void SceneTally::add(const SceneScore& s) {
   fwhm_margin_room += s.ideal_leaves_papers_fwhm_margin();
   fwhm_margin_wins_there += s.ideal_leaves_papers_fwhm_margin() && m.reaches_fwhm();
   fwhm_ratio_wins += m.reaches_fwhm_ratio();
+  if (s.swept()) {
+    swept += 1;
+    swept_image_wins += s.image_verdict;
+    image_wins_at_best_wiener += s.image_verdict_at_best_wiener();
+    swept_margin_wins += s.reaches_papers_margin();
+    margin_wins_at_best_wiener += s.reaches_papers_margin_at_best_wiener();
+    swept_baseline_higher += s.baseline_picture_higher();
+    baseline_higher_at_best_wiener += s.baseline_picture_higher_at_best_wiener();
+    lct_best_elsewhere += s.methods[0].best_wiener->ssim > s.methods[0].ssim;
+  }
 }
 
 // Every count of the tally, summed: a count added to SceneTally belongs here as well.
 void SceneTally::add(const SceneTally& t) {
-  const std::array<std::pair<int*, int>, 23> sums = {{{&scenes, t.scenes},
+  const std::array<std::pair<int*, int>, 31> sums = {{{&scenes, t.scenes},
                                                       {&image_wins, t.image_wins},
                                                       {&over_gated_wins, t.over_gated_wins},
                                                       {&margin_wins, t.margin_wins},
@@ -115,7 +133,15 @@ void SceneTally::add(const SceneTally& t) {
                                                       {&fwhm_margin_wins, t.fwhm_margin_wins},
                                                       {&fwhm_margin_room, t.fwhm_margin_room},
                                                       {&fwhm_margin_wins_there, t.fwhm_margin_wins_there},
-                                                      {&fwhm_ratio_wins, t.fwhm_ratio_wins}}};
+                                                      {&fwhm_ratio_wins, t.fwhm_ratio_wins},
+                                                      {&swept, t.swept},
+                                                      {&swept_image_wins, t.swept_image_wins},
+                                                      {&image_wins_at_best_wiener, t.image_wins_at_best_wiener},
+                                                      {&swept_margin_wins, t.swept_margin_wins},
+                                                      {&margin_wins_at_best_wiener, t.margin_wins_at_best_wiener},
+                                                      {&swept_baseline_higher, t.swept_baseline_higher},
+                                                      {&baseline_higher_at_best_wiener, t.baseline_higher_at_best_wiener},
+                                                      {&lct_best_elsewhere, t.lct_best_elsewhere}}};
   for (const auto& [sum, part] : sums) *sum += part;
 }
 

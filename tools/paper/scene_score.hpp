@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,10 +15,24 @@
 
 namespace nlos {
 
+// The LCT Wiener constants the evaluation's sweep tries (nlos_evaluate_scenes
+// --lct-snr-sweep), as multiples of the reference's (0.08 for diffuse captures, 0.8 for
+// retroreflective ones: algorithms.md), at which every other score is taken. The best
+// constant differs by scene and by method (a sparse restoration wants more regularisation
+// than a smooth one), so a verdict that holds only at the reference's could be its artefact.
+inline constexpr std::array<double, 4> kWienerSweepFactors = {0.25, 1, 4, 16};
+
+// A method's best front view over the sweep: the best SSIM and the best PSNR, each at its
+// own constant, so that every method, LCT of the capture included, is scored at its best.
+struct BestWiener {
+  double ssim = 0, ssim_snr = 0, psnr_db = 0, psnr_snr = 0;
+};
+
 struct MethodScore {
   std::string name;
   double ssim = 0, psnr_db = 0;
-  TransientSummary transients;  // of the restoration (raw for LCT)
+  TransientSummary transients;        // of the restoration (raw for LCT)
+  std::optional<BestWiener> best_wiener;  // with the sweep only
 };
 
 struct SceneScore {
@@ -79,6 +95,20 @@ struct SceneScore {
   bool ideal_leaves_papers_shift_margin() const { return best_baseline_shift() * bin_ps >= kPaperShiftMarginPs; }
   bool ideal_leaves_papers_fwhm_margin() const { return (best_baseline_fwhm() - truth_fwhm) * bin_ps >= kPaperFwhmMarginPs; }
   bool baseline_picture_higher() const { return std::max(methods[2].ssim, methods[3].ssim) > methods[1].ssim; }
+  // The image verdicts with every method at its best Wiener constant (kWienerSweepFactors);
+  // only where the scene was swept (every method then holds best_wiener).
+  bool swept() const { return methods[0].best_wiener.has_value(); }
+  bool image_verdict_at_best_wiener() const {
+    return methods[1].best_wiener->ssim > methods[0].best_wiener->ssim &&
+           methods[1].best_wiener->psnr_db > methods[0].best_wiener->psnr_db;
+  }
+  bool reaches_papers_margin_at_best_wiener() const {
+    return image_verdict_at_best_wiener() &&
+           methods[1].best_wiener->ssim - methods[0].best_wiener->ssim >= kPaperSsimMarginOverLct;
+  }
+  bool baseline_picture_higher_at_best_wiener() const {
+    return std::max(methods[2].best_wiener->ssim, methods[3].best_wiener->ssim) > methods[1].best_wiener->ssim;
+  }
 };
 
 // Sets the verdicts of `s` from its figures (methods in the order LCT, SBL-LCT, RL-LCT, TK-LCT).
@@ -99,6 +129,12 @@ struct SceneTally {
   // a perfect restoration would reach them, and reached there; the width's also as a ratio.
   int shift_margin_wins = 0, shift_margin_room = 0, shift_margin_wins_there = 0, fwhm_margin_wins = 0, fwhm_margin_room = 0,
       fwhm_margin_wins_there = 0, fwhm_ratio_wins = 0;
+  // The swept scenes (SceneScore::swept): the image verdicts there at the reference's Wiener
+  // constant and with every method at its best, and where LCT of the capture is best at
+  // another constant than the reference's (in SSIM).
+  int swept = 0, swept_image_wins = 0, image_wins_at_best_wiener = 0, swept_margin_wins = 0,
+      margin_wins_at_best_wiener = 0, swept_baseline_higher = 0, baseline_higher_at_best_wiener = 0,
+      lct_best_elsewhere = 0;
   void add(const SceneScore& s);
   void add(const SceneTally& t);
 };

@@ -187,6 +187,28 @@ void print_margins(const std::vector<Run>& runs, const ByIrf& totals) {
   print_margin_row("behind other IRFs", totals.other);
 }
 
+// The image verdicts of the swept scenes (nlos_evaluate_scenes --lct-snr-sweep) at the
+// reference's LCT Wiener constant and with every method at its best.
+void print_wiener_row(const std::string& label, const SceneTally& t) {
+  std::printf("| %s | %d | %d | %d | %d | %d | %d | %d | %d |\n", label.c_str(), t.swept, t.swept_image_wins,
+              t.image_wins_at_best_wiener, t.swept_margin_wins, t.margin_wins_at_best_wiener, t.swept_baseline_higher,
+              t.baseline_higher_at_best_wiener, t.lct_best_elsewhere);
+}
+
+void print_wiener_sweep(const std::vector<Run>& runs, const ByIrf& totals) {
+  std::printf(
+      "\nThe image verdicts with every method at its best LCT Wiener constant (1/4, 1, 4 or 16 times the reference's; the "
+      "best SSIM and the best PSNR each at its own), on the scenes run with --lct-snr-sweep.\n\n"
+      "| run | scenes swept | SBL-LCT above LCT, at the reference's | each at its best | by the paper's margin, at the "
+      "reference's | each at its best | RL-LCT or TK-LCT above SBL-LCT, at the reference's | each at its best | LCT best at "
+      "another constant |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Run& r : runs)
+    if (r.scenes.all.tally.swept > 0) print_wiener_row(r.label, r.scenes.all.tally);
+  if (runs.size() > 1) print_wiener_row("all " + std::to_string(runs.size()) + " runs", totals.all.tally);
+  print_wiener_row("behind the measured IRF", totals.measured.tally);
+  print_wiener_row("behind other IRFs", totals.other.tally);
+}
+
 std::string range_text(std::vector<double> v, double scale, const char* format, const char* unit) {
   if (v.empty()) return "-";
   const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
@@ -252,6 +274,7 @@ int main(int argc, char** argv) {
     print_row("behind the measured IRF", totals.measured.tally);
     print_row("behind other IRFs", totals.other.tally);
     print_margins(runs, totals);
+    if (totals.all.tally.swept > 0) print_wiener_sweep(runs, totals);
     if (by_regime) print_regimes(runs);
     std::printf(
         "\nideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect restoration would "
