@@ -4,6 +4,7 @@
 // nlos_reproduce_paper and the benchmarks (one line, exit 2, nothing written).
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -276,6 +277,110 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
   EXPECT_EQ(old.exit_code, 2);
   EXPECT_NE(old.err.find("scene 1: --by-regime needs"), std::string::npos) << old.err;
   EXPECT_EQ(test::run_program(NLOS_SUMMARISE_SCENES_EXE, {}).exit_code, 2);
+}
+
+// --lct-snr-sweep scores every method again at 1/4, 4 and 16 times the reference's LCT Wiener
+// constant (0.08 for a diffuse capture): each method's best SSIM and best PSNR, each at its own
+// constant, are at least its reference scores, lie at a constant of the sweep, and behind a
+// broad IRF some method is best elsewhere (a sparse restoration and the raw capture differ in
+// the regularisation they want). scenes.md counts the verdicts there; without the flag the
+// JSON holds no sweep.
+TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
+  const std::string dir = test::scratch_dir("scenes-sweep");
+  std::ofstream(dir + "/scenes.txt")
+      << "letter L | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, wall_width=0.4\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE,
+                                   {"--scenes", dir + "/scenes.txt", "--out", dir + "/out", "--lct-snr-sweep"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json doc = read_json_file(dir + "/out/scenes.json");
+  ASSERT_TRUE(doc.items() && doc.items()->size() == 1);
+  const Json& scene = (*doc.items())[0];
+  int best_elsewhere = 0;
+  for (const char* name : {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT"}) {
+    const Json* m = scene.find(name);
+    ASSERT_TRUE(m) << name;
+    const Json* best = m->find("best_wiener");
+    ASSERT_TRUE(best) << name;
+    const double ssim = *m->find("ssim")->number(), psnr = *m->find("psnr_db")->number();
+    const double best_ssim = *best->find("ssim")->number(), best_psnr = *best->find("psnr_db")->number();
+    EXPECT_GE(best_ssim, ssim) << name;
+    EXPECT_GE(best_psnr, psnr) << name;
+    for (const char* at : {"ssim_snr", "psnr_snr"}) {
+      const double snr = *best->find(at)->number();
+      const bool in_sweep = std::abs(snr - 0.02) < 1e-9 || std::abs(snr - 0.08) < 1e-9 || std::abs(snr - 0.32) < 1e-9 ||
+                            std::abs(snr - 1.28) < 1e-9;
+      EXPECT_TRUE(in_sweep) << name << " " << at << " " << snr;
+      best_elsewhere += std::abs(snr - 0.08) > 1e-9;
+    }
+    if (std::abs(*best->find("ssim_snr")->number() - 0.08) < 1e-9) EXPECT_EQ(best_ssim, ssim) << name << ": the reference's own";
+  }
+  EXPECT_GT(best_elsewhere, 0) << "behind a broad IRF some method is best at another constant";
+  std::ifstream md(dir + "/out/scenes.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("Every method at its best LCT Wiener constant (1/4, 1, 4 and 16 times the reference's"), std::string::npos)
+      << table;
+  const auto plain = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/plain"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  std::ifstream js(dir + "/plain/scenes.json");
+  const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(json.find("best_wiener"), std::string::npos) << "no sweep without the flag";
+}
+
+// nlos_summarise_scenes on hand-written swept runs: the image verdicts at the reference's
+// constant and with every method at its best, side by side, and a scene swept on some
+// methods only refused. The letter's SBL-LCT is above LCT at the reference's (0.26 / 13
+// against 0.20 / 12) and at the best (0.27 / 13.5 against LCT's best 0.24 / 12.6), where
+// RL-LCT's best (0.28) rises above it; the T's SBL-LCT wins at the reference's but not at
+// the best, where LCT reaches 0.27 in SSIM.
+TEST(Cli, SummariseScenesCountsTheWienerSweep) {
+  const std::string dir = test::scratch_dir("summarise-sweep");
+  auto method = [](double ssim, double psnr, double best_ssim, double best_psnr) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "{\"ssim\": %g, \"psnr_db\": %g, \"mean_abs_shift_bins\": 5, \"mean_fwhm_bins\": 8, "
+                  "\"mean_abs_fwhm_error_bins\": 3, \"mean_transient_ssim\": 0.8, \"best_wiener\": {\"ssim\": %g, "
+                  "\"ssim_snr\": 0.32, \"psnr_db\": %g, \"psnr_snr\": 0.32}}",
+                  ssim, psnr, best_ssim, best_psnr);
+    return std::string(b);
+  };
+  auto scene = [](const std::string& name, const std::array<std::string, 4>& methods) {
+    std::string j = "{\"name\": \"" + name + "\", \"irf\": \"gauss:500\"";
+    const char* names[] = {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT"};
+    for (int k = 0; k < 4; ++k) j += ", \"" + std::string(names[k]) + "\": " + methods[k];
+    return j + ", \"ideal-LCT\": {\"ssim\": 0.35, \"psnr_db\": 15}, \"gated-LCT\": {\"ssim\": 0.2, \"psnr_db\": 12}, "
+               "\"truth_mean_fwhm_bins\": 6, \"capture\": {\"bin_ps\": 16}, \"sbl_cpu_seconds_per_pixel\": 0.005}";
+  };
+  const std::string letter = scene("L", {method(0.20, 12, 0.24, 12.6), method(0.26, 13, 0.27, 13.5), method(0.25, 12.8, 0.28, 13.2),
+                                         method(0.22, 12.5, 0.23, 12.7)});
+  const std::string t = scene("T", {method(0.20, 12, 0.27, 13.4), method(0.25, 13, 0.26, 13.5), method(0.21, 12.1, 0.22, 12.2),
+                                    method(0.21, 12.2, 0.22, 12.3)});
+  fs::create_directories(dir + "/swept");
+  std::ofstream(dir + "/swept/scenes.json") << "[" << letter << ", " << t << "]\n";
+  const auto r = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/swept"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Columns: swept, above LCT at the reference's, at the best, the paper's margin at the
+  // reference's (0.06 and 0.05), at the best (0.03, none), RL-LCT or TK-LCT higher at the
+  // reference's, at the best, LCT best elsewhere.
+  EXPECT_NE(r.out.find("| swept | 2 | 2 | 1 | 2 | 0 | 0 | 1 | 2 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| behind other IRFs | 2 | 2 | 1 | 2 | 0 | 0 | 1 | 2 |"), std::string::npos) << r.out;
+  // Runs written without the sweep print no such table.
+  std::string unswept = letter;
+  for (std::size_t at; (at = unswept.find(", \"best_wiener\"")) != std::string::npos;)
+    unswept.erase(at, unswept.find('}', at) + 1 - at);
+  fs::create_directories(dir + "/plain");
+  std::ofstream(dir + "/plain/scenes.json") << "[" << unswept << "]\n";
+  const auto plain = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/plain"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(plain.out.find("scenes swept"), std::string::npos) << plain.out;
+  // Swept on some methods only: named, one line, exit 2.
+  std::string partial = letter;
+  const std::size_t first = partial.find(", \"best_wiener\"");
+  partial.erase(first, partial.find('}', first) + 1 - first);
+  std::ofstream(dir + "/partial.json") << "[" << partial << "]\n";
+  const auto bad = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/partial.json"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("\"best_wiener\" on some methods only"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
 // A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram
