@@ -279,7 +279,7 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
   EXPECT_EQ(test::run_program(NLOS_SUMMARISE_SCENES_EXE, {}).exit_code, 2);
 }
 
-// --lct-snr-sweep scores every method again at 1/4, 4 and 16 times the reference's LCT Wiener
+// --lct-snr-sweep scores every method again at 1/4, 4, 16 and 64 times the reference's LCT Wiener
 // constant (0.08 for a diffuse capture): each method's best SSIM and best PSNR, each at its own
 // constant, are at least its reference scores, lie at a constant of the sweep, and behind a
 // broad IRF some method is best elsewhere (a sparse restoration and the raw capture differ in
@@ -308,7 +308,7 @@ TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
     for (const char* at : {"ssim_snr", "psnr_snr"}) {
       const double snr = *best->find(at)->number();
       const bool in_sweep = std::abs(snr - 0.02) < 1e-9 || std::abs(snr - 0.08) < 1e-9 || std::abs(snr - 0.32) < 1e-9 ||
-                            std::abs(snr - 1.28) < 1e-9;
+                            std::abs(snr - 1.28) < 1e-9 || std::abs(snr - 5.12) < 1e-9;
       EXPECT_TRUE(in_sweep) << name << " " << at << " " << snr;
       best_elsewhere += std::abs(snr - 0.08) > 1e-9;
     }
@@ -317,7 +317,7 @@ TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
   EXPECT_GT(best_elsewhere, 0) << "behind a broad IRF some method is best at another constant";
   std::ifstream md(dir + "/out/scenes.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(table.find("Every method at its best LCT Wiener constant (1/4, 1, 4 and 16 times the reference's"), std::string::npos)
+  EXPECT_NE(table.find("Every method at its best LCT Wiener constant (1/4, 1, 4, 16 and 64 times the reference's"), std::string::npos)
       << table;
   const auto plain = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/plain"});
   ASSERT_EQ(plain.exit_code, 0) << plain.err;

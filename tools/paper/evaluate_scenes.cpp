@@ -172,7 +172,7 @@ const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "R
 
 // Simulates, restores, reconstructs and scores one scene; its front views (kPictureLabels)
 // go to `pictures`.
-// The sweep's factors as text: "1/4, 1, 4 and 16".
+// The sweep's factors as text: "1/4, 1, 4, 16 and 64".
 std::string wiener_sweep_text() {
   std::string text;
   for (std::size_t k = 0; k < kWienerSweepFactors.size(); ++k) {
@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
-        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT and TK-LCT each at its best LCT Wiener constant of 1/4, 1, 4 and 16 times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
+        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT and TK-LCT each at its best LCT Wiener constant of 1/4, 1, 4, 16 and 64 times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
     specs.insert(specs.end(), sbl_specs.begin(), sbl_specs.end());

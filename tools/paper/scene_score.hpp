@@ -20,7 +20,7 @@ namespace nlos {
 // retroreflective ones: algorithms.md), at which every other score is taken. The best
 // constant differs by scene and by method (a sparse restoration wants more regularisation
 // than a smooth one), so a verdict that holds only at the reference's could be its artefact.
-inline constexpr std::array<double, 4> kWienerSweepFactors = {0.25, 1, 4, 16};
+inline constexpr std::array<double, 5> kWienerSweepFactors = {0.25, 1, 4, 16, 64};
 
 // A method's best front view over the sweep: the best SSIM and the best PSNR, each at its
 // own constant, so that every method, LCT of the capture included, is scored at its best.
