@@ -1,10 +1,11 @@
 // Captures and checks shared by the command-line tests (test_cli, test_cli_sbl): a small
-// simulated scene, and a flag of `nlos deconv` refused as the bad-input rule asks.
+// simulated scene, and flags of `nlos deconv` refused as the bad-input rule asks.
 #pragma once
 
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "test_support.hpp"
@@ -27,6 +28,21 @@ inline void expect_deconv_flag_refused(const std::string& capture, const std::st
     const auto refused = run_nlos({"deconv", capture, "--" + flag, bad, "--out", dir + "/bad"});
     EXPECT_EQ(refused.exit_code, 2) << bad;
     EXPECT_NE(refused.err.find(flag), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad")) << "nothing written";
+  }
+}
+
+// Each `nlos deconv CAPTURE FLAGS...` of `refusals` (its flags, and what its one line must
+// say) is refused: exit 2, one line, and nothing written.
+using DeconvRefusals = std::vector<std::pair<std::vector<std::string>, std::string>>;
+inline void expect_deconv_refusals(const std::string& capture, const std::string& dir, const DeconvRefusals& refusals) {
+  for (const auto& [flags, message] : refusals) {
+    std::vector<std::string> args = {"deconv", capture, "--out", dir + "/bad"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto refused = run_nlos(args);
+    EXPECT_EQ(refused.exit_code, 2) << flags.back();
+    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
     EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/bad")) << "nothing written";
   }

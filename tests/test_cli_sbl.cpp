@@ -263,21 +263,13 @@ TEST(Cli, SblStepAtomsAreReportedAndBadSettingsRefused) {
   // The decay atoms sit beside spikes: asked for alone, they turn the default steps off.
   deconv("decays", {"--sbl-decay-atoms", "4"});
   EXPECT_NE(report_of("decays").find("\"step_atom_bins\": 0"), std::string::npos) << report_of("decays");
-  const std::vector<std::pair<std::vector<std::string>, std::string>> refusals = {
-      {{"--sbl-step-atoms", "-2"}, "sbl-step-atoms"},
-      {{"--sbl-step-atoms", "long"}, "sbl-step-atoms"},
-      {{"--sbl-step-atoms", "ps"}, "sbl-step-atoms"},
-      {{"--sbl-step-atoms", "-64ps"}, "sbl-step-atoms"},
-      {{"--sbl-step-atoms", "4", "--sbl-decay-atoms", "4"}, "give one of them"}};
-  for (const auto& [flags, message] : refusals) {
-    std::vector<std::string> args = {"deconv", capture, "--irf", dir + "/t_irf.csv", "--out", dir + "/bad"};
-    args.insert(args.end(), flags.begin(), flags.end());
-    const auto refused = run_nlos(args);
-    EXPECT_EQ(refused.exit_code, 2) << flags.back();
-    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
-    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
-    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
-  }
+  const std::string irf = dir + "/t_irf.csv";
+  test::expect_deconv_refusals(capture, dir,
+                               {{{"--irf", irf, "--sbl-step-atoms", "-2"}, "sbl-step-atoms"},
+                                {{"--irf", irf, "--sbl-step-atoms", "long"}, "sbl-step-atoms"},
+                                {{"--irf", irf, "--sbl-step-atoms", "ps"}, "sbl-step-atoms"},
+                                {{"--irf", irf, "--sbl-step-atoms", "-64ps"}, "sbl-step-atoms"},
+                                {{"--irf", irf, "--sbl-step-atoms", "4", "--sbl-decay-atoms", "4"}, "give one of them"}});
 }
 
 // The certainty weight's power: reported with the certainty average (and not without it), it
@@ -299,21 +291,12 @@ TEST(Cli, SblCertaintyPowerIsReportedAndBadPowersRefused) {
   EXPECT_NE(report_text(dir, "sharp").find("\"certainty_power\": 4"), std::string::npos) << report_text(dir, "sharp");
   EXPECT_NE(read_npy(dir + "/sharp/restored.npy").values, read_npy(dir + "/weight/restored.npy").values)
       << "the power changes the restoration of a letter behind a broad IRF";
-  const std::vector<std::pair<std::vector<std::string>, std::string>> refusals = {
-      {with({"--sbl-certainty-power", "0"}), "sbl-certainty-power"},
-      {with({"--sbl-certainty-power", "-2"}), "sbl-certainty-power"},
-      {with({"--sbl-certainty-power", "17"}), "sbl-certainty-power"},
-      {with({"--sbl-certainty-power", "sharp"}), "sbl-certainty-power"},
-      {{"--irf", dir + "/t_irf.csv", "--sbl-certainty-power", "4"}, "--sbl-coupling-average certainty"}};
-  for (const auto& [flags, message] : refusals) {
-    std::vector<std::string> args = {"deconv", capture, "--out", dir + "/bad"};
-    args.insert(args.end(), flags.begin(), flags.end());
-    const auto refused = run_nlos(args);
-    EXPECT_EQ(refused.exit_code, 2) << flags.back();
-    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
-    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
-    EXPECT_FALSE(fs::exists(dir + "/bad")) << "nothing written";
-  }
+  test::expect_deconv_refusals(capture, dir,
+                               {{with({"--sbl-certainty-power", "0"}), "sbl-certainty-power"},
+                                {with({"--sbl-certainty-power", "-2"}), "sbl-certainty-power"},
+                                {with({"--sbl-certainty-power", "17"}), "sbl-certainty-power"},
+                                {with({"--sbl-certainty-power", "sharp"}), "sbl-certainty-power"},
+                                {{"--irf", dir + "/t_irf.csv", "--sbl-certainty-power", "4"}, "--sbl-coupling-average certainty"}});
 }
 
 }  // namespace
