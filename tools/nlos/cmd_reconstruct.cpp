@@ -21,7 +21,7 @@ const std::vector<FlagSpec>& reconstruct_flags() {
       },
       capture_flag_specs(), deconv_flag_specs(false),
       std::vector<FlagSpec>{
-          {"snr", "S", "LCT Wiener constant (default 0.8; 0.08 with --diffuse)"},
+          {"snr", "S", "LCT Wiener constant (default 0.8; 0.08 with --diffuse, the reference's; behind a narrow IRF simulated captures gave their best pictures at 16-64 times it, see README)"},
           {"diffuse", "", "diffuse target: t^4 weighting and snr 0.08 (LCT)"},
           {"weighting", "t2|t4", "LCT radiometric weighting, overriding --diffuse"},
           {"backprojection", "", "LCT with plain back-projection (conj(H)) instead of the Wiener inverse"},
