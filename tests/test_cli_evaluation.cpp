@@ -315,6 +315,11 @@ TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
     if (std::abs(*best->find("ssim_snr")->number() - 0.08) < 1e-9) EXPECT_EQ(best_ssim, ssim) << name << ": the reference's own";
   }
   EXPECT_GT(best_elsewhere, 0) << "behind a broad IRF some method is best at another constant";
+  // ideal-LCT (the transients before the IRF and the noise) is swept beside them.
+  const Json* ideal_best = scene.find("ideal-LCT")->find("best_wiener");
+  ASSERT_TRUE(ideal_best);
+  EXPECT_GE(*ideal_best->find("ssim")->number(), *scene.find("ideal-LCT")->find("ssim")->number());
+  EXPECT_GE(*ideal_best->find("psnr_db")->number(), *scene.find("ideal-LCT")->find("psnr_db")->number());
   std::ifstream md(dir + "/out/scenes.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(table.find("Every method at its best LCT Wiener constant (1/4, 1, 4, 16 and 64 times the reference's"), std::string::npos)
@@ -343,17 +348,21 @@ TEST(Cli, SummariseScenesCountsTheWienerSweep) {
                   ssim, psnr, best_ssim, best_psnr);
     return std::string(b);
   };
-  auto scene = [](const std::string& name, const std::array<std::string, 4>& methods) {
+  // ideal-LCT 0.35 / 15 at the reference's, `ideal_best` its best.
+  auto scene = [](const std::string& name, const std::array<std::string, 4>& methods, const std::string& ideal_best) {
     std::string j = "{\"name\": \"" + name + "\", \"irf\": \"gauss:500\"";
     const char* names[] = {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT"};
     for (int k = 0; k < 4; ++k) j += ", \"" + std::string(names[k]) + "\": " + methods[k];
-    return j + ", \"ideal-LCT\": {\"ssim\": 0.35, \"psnr_db\": 15}, \"gated-LCT\": {\"ssim\": 0.2, \"psnr_db\": 12}, "
-               "\"truth_mean_fwhm_bins\": 6, \"capture\": {\"bin_ps\": 16}, \"sbl_cpu_seconds_per_pixel\": 0.005}";
+    return j + ", \"ideal-LCT\": {\"ssim\": 0.35, \"psnr_db\": 15, \"best_wiener\": " + ideal_best +
+           "}, \"gated-LCT\": {\"ssim\": 0.2, \"psnr_db\": 12}, \"truth_mean_fwhm_bins\": 6, \"capture\": {\"bin_ps\": 16}, "
+           "\"sbl_cpu_seconds_per_pixel\": 0.005}";
   };
   const std::string letter = scene("L", {method(0.20, 12, 0.24, 12.6), method(0.26, 13, 0.27, 13.5), method(0.25, 12.8, 0.28, 13.2),
-                                         method(0.22, 12.5, 0.23, 12.7)});
+                                         method(0.22, 12.5, 0.23, 12.7)},
+                                     "{\"ssim\": 0.36, \"ssim_snr\": 1.28, \"psnr_db\": 15.5, \"psnr_snr\": 1.28}");
   const std::string t = scene("T", {method(0.20, 12, 0.27, 13.4), method(0.25, 13, 0.26, 13.5), method(0.21, 12.1, 0.22, 12.2),
-                                    method(0.21, 12.2, 0.22, 12.3)});
+                                    method(0.21, 12.2, 0.22, 12.3)},
+                                "{\"ssim\": 0.26, \"ssim_snr\": 0.32, \"psnr_db\": 13.0, \"psnr_snr\": 0.32}");
   fs::create_directories(dir + "/swept");
   std::ofstream(dir + "/swept/scenes.json") << "[" << letter << ", " << t << "]\n";
   const auto r = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/swept"});
@@ -363,6 +372,12 @@ TEST(Cli, SummariseScenesCountsTheWienerSweep) {
   // reference's, at the best, LCT best elsewhere.
   EXPECT_NE(r.out.find("| swept | 2 | 2 | 1 | 2 | 0 | 0 | 1 | 2 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| behind other IRFs | 2 | 2 | 1 | 2 | 0 | 0 | 1 | 2 |"), std::string::npos) << r.out;
+  // ideal-LCT at its best: above LCT's best on the letter (0.36 / 15.5 against 0.24 / 12.6),
+  // not on the T (0.26 / 13.0 against 0.27 / 13.4); at the reference's above it on both.
+  EXPECT_NE(r.out.find("ideal-LCT swept too on 2 scenes: above LCT in SSIM and PSNR on 1 with both at their best (2 at "
+                       "the reference's)."),
+            std::string::npos)
+      << r.out;
   // Runs written without the sweep print no such table.
   std::string unswept = letter;
   for (std::size_t at; (at = unswept.find(", \"best_wiener\"")) != std::string::npos;)

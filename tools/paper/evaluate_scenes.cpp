@@ -184,8 +184,8 @@ std::string wiener_sweep_text() {
 }
 
 // With the sweep, every method's best front view over kWienerSweepFactors (the reference's
-// constant was scored already: `methods` in the order LCT, SBL-LCT, RL-LCT, TK-LCT, `cubes`
-// beside them).
+// constant was scored already: `methods` in the order LCT, SBL-LCT, RL-LCT, TK-LCT, then
+// ideal-LCT, `cubes` beside them).
 void sweep_wiener_constant(const ConfocalGeometry& geometry, const LctSettings& reference,
                            const std::vector<const TransientCube*>& cubes, const std::vector<double>& truth, int n,
                            std::vector<MethodScore>& methods) {
@@ -252,10 +252,6 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   pictures.push_back(front_view_picture(truth, n));
   score("LCT", noisy);
   for (const auto& [name, r] : restored) score(name, r.cube);
-  if (sweep)
-    sweep_wiener_constant(ConfocalGeometry::of(noisy, "LCT"), lct_settings,
-                          {&noisy, &restored[0].second.cube, &restored[1].second.cube, &restored[2].second.cube}, truth, n,
-                          out.methods);
   const RestorationResult& sbl_run = restored[0].second;
   out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
   out.sbl_pixels_deconvolved = sbl_run.converged + sbl_run.not_converged + sbl_run.fallback;
@@ -267,6 +263,20 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
       summarise_transients(sim.impulse.counts, sim.impulse.counts, noisy.nt, bright, window.start, window.length).mean_fwhm;
   out.ideal_ssim = *ideal.ssim;
   out.ideal_psnr_db = *ideal.psnr_db;
+  if (sweep) {
+    // ideal-LCT swept beside the four methods, then kept apart.
+    std::vector<MethodScore> swept = out.methods;
+    MethodScore ideal_score;
+    ideal_score.ssim = out.ideal_ssim;
+    ideal_score.psnr_db = out.ideal_psnr_db;
+    swept.push_back(ideal_score);
+    sweep_wiener_constant(ConfocalGeometry::of(noisy, "LCT"), lct_settings,
+                          {&noisy, &restored[0].second.cube, &restored[1].second.cube, &restored[2].second.cube, &sim.impulse},
+                          truth, n, swept);
+    out.ideal_best_wiener = swept.back().best_wiener;
+    swept.pop_back();
+    out.methods = std::move(swept);
+  }
   RestorationSettings gating_only;
   gating_only.method = DeconvMethod::None;
   const ImageMetrics gated = image_metrics(max_over_depth(lct.run(restore_cube(noisy, 0, sim.irf, gating_only).cube)), &truth, n, n);
@@ -398,6 +408,14 @@ int main(int argc, char** argv) {
       Json ideal = Json::object();
       ideal["ssim"] = r.ideal_ssim;
       ideal["psnr_db"] = r.ideal_psnr_db;
+      if (r.ideal_best_wiener) {
+        Json best = Json::object();
+        best["ssim"] = r.ideal_best_wiener->ssim;
+        best["ssim_snr"] = r.ideal_best_wiener->ssim_snr;
+        best["psnr_db"] = r.ideal_best_wiener->psnr_db;
+        best["psnr_snr"] = r.ideal_best_wiener->psnr_snr;
+        ideal["best_wiener"] = best;
+      }
       j["ideal-LCT"] = ideal;
       Json gated = Json::object();
       gated["ssim"] = r.gated_ssim;
@@ -461,7 +479,8 @@ int main(int argc, char** argv) {
          << " at the reference's), by the paper's margin on " << tally.margin_wins_at_best_wiener << " ("
          << tally.swept_margin_wins << "); RL-LCT or TK-LCT above SBL-LCT in SSIM on " << tally.baseline_higher_at_best_wiener
          << " (" << tally.swept_baseline_higher << "); LCT of the capture best at another constant than the reference's on "
-         << tally.lct_best_elsewhere << ".\n";
+         << tally.lct_best_elsewhere << "; ideal-LCT above LCT in SSIM and PSNR on " << tally.ideal_wins_at_best_wiener
+         << " (" << tally.ideal_swept_wins << ").\n";
     {
       std::ofstream f(out.stage("scenes.md"));
       f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08 (retroreflective captures: t^2, snr 0.8). "

@@ -56,6 +56,11 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
   const Json& ideal = member(scene, "ideal-LCT", where);
   s.ideal_ssim = number_of(ideal, "ssim", where + " ideal-LCT");
   s.ideal_psnr_db = number_of(ideal, "psnr_db", where + " ideal-LCT");
+  if (const Json* best = ideal.find("best_wiener")) {
+    const std::string in = where + " ideal-LCT best_wiener";
+    s.ideal_best_wiener = BestWiener{number_of(*best, "ssim", in), number_of(*best, "ssim_snr", in),
+                                     number_of(*best, "psnr_db", in), number_of(*best, "psnr_snr", in)};
+  }
   const Json& gated = member(scene, "gated-LCT", where);
   s.gated_ssim = number_of(gated, "ssim", where + " gated-LCT");
   s.gated_psnr_db = number_of(gated, "psnr_db", where + " gated-LCT");
@@ -68,6 +73,7 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
   const bool any_swept = std::any_of(s.methods.begin(), s.methods.end(), [](const MethodScore& m) { return m.best_wiener.has_value(); });
   const bool all_swept = std::all_of(s.methods.begin(), s.methods.end(), [](const MethodScore& m) { return m.best_wiener.has_value(); });
   if (any_swept && !all_swept) throw InputError(where + ": \"best_wiener\" on some methods only");
+  if (s.ideal_best_wiener && !all_swept) throw InputError(where + ": \"best_wiener\" on ideal-LCT but not on the methods");
   decide_verdicts(s);
   return s;
 }
@@ -106,12 +112,17 @@ void SceneTally::add(const SceneScore& s) {
     swept_baseline_higher += s.baseline_picture_higher();
     baseline_higher_at_best_wiener += s.baseline_picture_higher_at_best_wiener();
     lct_best_elsewhere += s.methods[0].best_wiener->ssim > s.methods[0].ssim;
+    if (s.ideal_best_wiener) {
+      ideal_swept += 1;
+      ideal_swept_wins += s.ideal_beats_lct();
+      ideal_wins_at_best_wiener += s.ideal_beats_lct_at_best_wiener();
+    }
   }
 }
 
 // Every count of the tally, summed: a count added to SceneTally belongs here as well.
 void SceneTally::add(const SceneTally& t) {
-  const std::array<std::pair<int*, int>, 31> sums = {{{&scenes, t.scenes},
+  const std::array<std::pair<int*, int>, 34> sums = {{{&scenes, t.scenes},
                                                       {&image_wins, t.image_wins},
                                                       {&over_gated_wins, t.over_gated_wins},
                                                       {&margin_wins, t.margin_wins},
@@ -141,7 +152,10 @@ void SceneTally::add(const SceneTally& t) {
                                                       {&margin_wins_at_best_wiener, t.margin_wins_at_best_wiener},
                                                       {&swept_baseline_higher, t.swept_baseline_higher},
                                                       {&baseline_higher_at_best_wiener, t.baseline_higher_at_best_wiener},
-                                                      {&lct_best_elsewhere, t.lct_best_elsewhere}}};
+                                                      {&lct_best_elsewhere, t.lct_best_elsewhere},
+                                                      {&ideal_swept, t.ideal_swept},
+                                                      {&ideal_swept_wins, t.ideal_swept_wins},
+                                                      {&ideal_wins_at_best_wiener, t.ideal_wins_at_best_wiener}}};
   for (const auto& [sum, part] : sums) *sum += part;
 }
 

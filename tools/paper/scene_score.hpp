@@ -40,6 +40,7 @@ struct SceneScore {
   // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
   // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
   double ideal_ssim = 0, ideal_psnr_db = 0;
+  std::optional<BestWiener> ideal_best_wiener;  // with the sweep (runs before it swept the four methods only)
   // LCT of the capture gated and with its background removed (nlos deconv's `none`): the
   // input every restoration starts from, so SBL-LCT minus gated-LCT is what the restoration
   // itself adds, and gated-LCT minus LCT what the gating and the background removal cost.
@@ -106,6 +107,9 @@ struct SceneScore {
     return image_verdict_at_best_wiener() &&
            methods[1].best_wiener->ssim - methods[0].best_wiener->ssim >= kPaperSsimMarginOverLct;
   }
+  bool ideal_beats_lct_at_best_wiener() const {
+    return ideal_best_wiener->ssim > methods[0].best_wiener->ssim && ideal_best_wiener->psnr_db > methods[0].best_wiener->psnr_db;
+  }
   bool baseline_picture_higher_at_best_wiener() const {
     return std::max(methods[2].best_wiener->ssim, methods[3].best_wiener->ssim) > methods[1].best_wiener->ssim;
   }
@@ -135,6 +139,9 @@ struct SceneTally {
   int swept = 0, swept_image_wins = 0, image_wins_at_best_wiener = 0, swept_margin_wins = 0,
       margin_wins_at_best_wiener = 0, swept_baseline_higher = 0, baseline_higher_at_best_wiener = 0,
       lct_best_elsewhere = 0;
+  // The swept scenes whose ideal-LCT was swept too: a perfect restoration above LCT at the
+  // reference's constant and with both at their best.
+  int ideal_swept = 0, ideal_swept_wins = 0, ideal_wins_at_best_wiener = 0;
   void add(const SceneScore& s);
   void add(const SceneTally& t);
 };

@@ -207,6 +207,11 @@ void print_wiener_sweep(const std::vector<Run>& runs, const ByIrf& totals) {
   if (runs.size() > 1) print_wiener_row("all " + std::to_string(runs.size()) + " runs", totals.all.tally);
   print_wiener_row("behind the measured IRF", totals.measured.tally);
   print_wiener_row("behind other IRFs", totals.other.tally);
+  const SceneTally& t = totals.all.tally;
+  if (t.ideal_swept > 0)
+    std::printf("\nideal-LCT swept too on %d scenes: above LCT in SSIM and PSNR on %d with both at their best (%d at the "
+                "reference's).\n",
+                t.ideal_swept, t.ideal_wins_at_best_wiener, t.ideal_swept_wins);
 }
 
 std::string range_text(std::vector<double> v, double scale, const char* format, const char* unit) {
