@@ -170,8 +170,6 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
 // RL-LCT is the better picture of some scene classes (README: choosing a restoration).
 const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "RL-LCT"};
 
-// Simulates, restores, reconstructs and scores one scene; its front views (kPictureLabels)
-// go to `pictures`.
 // The sweep's factors as text: "1/4, 1, 4, 16 and 64".
 std::string wiener_sweep_text() {
   std::string text;
@@ -205,6 +203,18 @@ void sweep_wiener_constant(const ConfocalGeometry& geometry, const LctSettings& 
   }
 }
 
+// A method's best over the sweep, as scenes.json holds it (scene_score_from_json reads it back).
+Json best_wiener_json(const BestWiener& b) {
+  Json best = Json::object();
+  best["ssim"] = b.ssim;
+  best["ssim_snr"] = b.ssim_snr;
+  best["psnr_db"] = b.psnr_db;
+  best["psnr_snr"] = b.psnr_snr;
+  return best;
+}
+
+// Simulates, restores, reconstructs and scores one scene (with `sweep`, also at every Wiener
+// constant of the sweep); its front views (kPictureLabels) go to `pictures`.
 SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, std::vector<RgbImage>& pictures) {
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
@@ -311,7 +321,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
-        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT and TK-LCT each at its best LCT Wiener constant of 1/4, 1, 4, 16 and 64 times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
+        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of 1/4, 1, 4, 16 and 64 times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
     specs.insert(specs.end(), sbl_specs.begin(), sbl_specs.end());
@@ -395,27 +405,13 @@ int main(int argc, char** argv) {
         jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
         jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
         jm["mean_transient_ssim"] = m.transients.mean_ssim;
-        if (m.best_wiener) {
-          Json best = Json::object();
-          best["ssim"] = m.best_wiener->ssim;
-          best["ssim_snr"] = m.best_wiener->ssim_snr;
-          best["psnr_db"] = m.best_wiener->psnr_db;
-          best["psnr_snr"] = m.best_wiener->psnr_snr;
-          jm["best_wiener"] = best;
-        }
+        if (m.best_wiener) jm["best_wiener"] = best_wiener_json(*m.best_wiener);
         j[m.name] = jm;
       }
       Json ideal = Json::object();
       ideal["ssim"] = r.ideal_ssim;
       ideal["psnr_db"] = r.ideal_psnr_db;
-      if (r.ideal_best_wiener) {
-        Json best = Json::object();
-        best["ssim"] = r.ideal_best_wiener->ssim;
-        best["ssim_snr"] = r.ideal_best_wiener->ssim_snr;
-        best["psnr_db"] = r.ideal_best_wiener->psnr_db;
-        best["psnr_snr"] = r.ideal_best_wiener->psnr_snr;
-        ideal["best_wiener"] = best;
-      }
+      if (r.ideal_best_wiener) ideal["best_wiener"] = best_wiener_json(*r.ideal_best_wiener);
       j["ideal-LCT"] = ideal;
       Json gated = Json::object();
       gated["ssim"] = r.gated_ssim;
