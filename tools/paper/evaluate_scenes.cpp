@@ -170,17 +170,6 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
 // RL-LCT is the better picture of some scene classes (README: choosing a restoration).
 const std::array<const char*, 4> kPictureLabels = {"truth", "LCT", "SBL-LCT", "RL-LCT"};
 
-// The sweep's factors as text: "1/4, 1, 4, 16 and 64".
-std::string wiener_sweep_text() {
-  std::string text;
-  for (std::size_t k = 0; k < kWienerSweepFactors.size(); ++k) {
-    const double f = kWienerSweepFactors[k];
-    text += (k == 0 ? "" : k + 1 == kWienerSweepFactors.size() ? " and " : ", ") +
-            (f < 1 ? "1/" + fixed_digits(1 / f, 0) : fixed_digits(f, 0));
-  }
-  return text;
-}
-
 // With the sweep, every method's best front view over kWienerSweepFactors (the reference's
 // constant was scored already: `methods` in the order LCT, SBL-LCT, RL-LCT, TK-LCT, then
 // ideal-LCT, `cubes` beside them).
@@ -321,7 +310,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
-        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of 1/4, 1, 4, 16 and 64 times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
+        {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
     specs.insert(specs.end(), sbl_specs.begin(), sbl_specs.end());

@@ -2,10 +2,22 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 
 #include "core/errors.hpp"
 
 namespace nlos {
+
+std::string wiener_sweep_text(const std::string& last) {
+  std::string text;
+  for (std::size_t k = 0; k < kWienerSweepFactors.size(); ++k) {
+    const double f = kWienerSweepFactors[k];
+    char b[16];
+    std::snprintf(b, sizeof b, f < 1 ? "1/%g" : "%g", f < 1 ? 1 / f : f);
+    text += (k == 0 ? "" : k + 1 == kWienerSweepFactors.size() ? " " + last + " " : ", ") + b;
+  }
+  return text;
+}
 
 void decide_verdicts(SceneScore& s) {
   const MethodScore &lct = s.methods[0], &sbl = s.methods[1], &rl = s.methods[2], &tk = s.methods[3];
@@ -31,6 +43,15 @@ double number_of(const Json& object, const std::string& key, const std::string& 
   return *v;
 }
 
+// The "best_wiener" object under `owner`, where the scene was swept.
+std::optional<BestWiener> best_wiener_from_json(const Json& owner, const std::string& where) {
+  const Json* best = owner.find("best_wiener");
+  if (!best) return std::nullopt;
+  const std::string in = where + " best_wiener";
+  return BestWiener{number_of(*best, "ssim", in), number_of(*best, "ssim_snr", in), number_of(*best, "psnr_db", in),
+                    number_of(*best, "psnr_snr", in)};
+}
+
 }  // namespace
 
 SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
@@ -46,21 +67,13 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
     score.transients.mean_fwhm = number_of(m, "mean_fwhm_bins", at);
     score.transients.mean_abs_fwhm_error = number_of(m, "mean_abs_fwhm_error_bins", at);
     score.transients.mean_ssim = number_of(m, "mean_transient_ssim", at);
-    if (const Json* best = m.find("best_wiener")) {
-      const std::string in = at + " best_wiener";
-      score.best_wiener = BestWiener{number_of(*best, "ssim", in), number_of(*best, "ssim_snr", in),
-                                     number_of(*best, "psnr_db", in), number_of(*best, "psnr_snr", in)};
-    }
+    score.best_wiener = best_wiener_from_json(m, at);
     s.methods.push_back(score);
   }
   const Json& ideal = member(scene, "ideal-LCT", where);
   s.ideal_ssim = number_of(ideal, "ssim", where + " ideal-LCT");
   s.ideal_psnr_db = number_of(ideal, "psnr_db", where + " ideal-LCT");
-  if (const Json* best = ideal.find("best_wiener")) {
-    const std::string in = where + " ideal-LCT best_wiener";
-    s.ideal_best_wiener = BestWiener{number_of(*best, "ssim", in), number_of(*best, "ssim_snr", in),
-                                     number_of(*best, "psnr_db", in), number_of(*best, "psnr_snr", in)};
-  }
+  s.ideal_best_wiener = best_wiener_from_json(ideal, where + " ideal-LCT");
   const Json& gated = member(scene, "gated-LCT", where);
   s.gated_ssim = number_of(gated, "ssim", where + " gated-LCT");
   s.gated_psnr_db = number_of(gated, "psnr_db", where + " gated-LCT");

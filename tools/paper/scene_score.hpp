@@ -28,6 +28,9 @@ struct BestWiener {
   double ssim = 0, ssim_snr = 0, psnr_db = 0, psnr_snr = 0;
 };
 
+// kWienerSweepFactors as text, joined by `last` before the final one: "1/4, 1, 4, 16 and 64".
+std::string wiener_sweep_text(const std::string& last = "and");
+
 struct MethodScore {
   std::string name;
   double ssim = 0, psnr_db = 0;

@@ -197,11 +197,12 @@ void print_wiener_row(const std::string& label, const SceneTally& t) {
 
 void print_wiener_sweep(const std::vector<Run>& runs, const ByIrf& totals) {
   std::printf(
-      "\nThe image verdicts with every method at its best LCT Wiener constant (1/4, 1, 4, 16 or 64 times the reference's; the "
-      "best SSIM and the best PSNR each at its own), on the scenes run with --lct-snr-sweep.\n\n"
+      "\nThe image verdicts with every method at its best LCT Wiener constant (%s times the reference's; the best SSIM and "
+      "the best PSNR each at its own), on the scenes run with --lct-snr-sweep.\n\n"
       "| run | scenes swept | SBL-LCT above LCT, at the reference's | each at its best | by the paper's margin, at the "
       "reference's | each at its best | RL-LCT or TK-LCT above SBL-LCT, at the reference's | each at its best | LCT best at "
-      "another constant |\n|---|---|---|---|---|---|---|---|---|\n");
+      "another constant |\n|---|---|---|---|---|---|---|---|---|\n",
+      wiener_sweep_text("or").c_str());
   for (const Run& r : runs)
     if (r.scenes.all.tally.swept > 0) print_wiener_row(r.label, r.scenes.all.tally);
   if (runs.size() > 1) print_wiener_row("all " + std::to_string(runs.size()) + " runs", totals.all.tally);
