@@ -41,6 +41,7 @@ add_library(nlos_engine STATIC
   recon/geometry.cpp
   recon/padded_volume.cpp
   recon/light_cone_transform.cpp
+  recon/wiener_gcv.cpp
   recon/lct_psf.cpp
   recon/resampling_operator.cpp
   render/bitmap_font.cpp

@@ -7,6 +7,8 @@ set(NLOS_SHADERS
   lct_pad
   lct_wiener
   lct_filter
+  lct_gcv_sums
+  lct_gcv_choose
   lct_unpad
   fk_pad
   fk_stolt

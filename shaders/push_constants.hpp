@@ -16,10 +16,30 @@ struct LctGridPush {
 static_assert(sizeof(LctGridPush) == 32);
 
 // lct_filter.comp
-struct ChunkedCountPush {
-  std::uint32_t count, chunk_floats, pad0, pad1;
+struct LctFilterPush {
+  std::uint32_t count, chunk_floats;
+  std::uint32_t wiener_from_psf;  // 1: the cache holds H, 1/snr comes from lct_gcv_choose.comp
+  std::uint32_t pad0;
 };
-static_assert(sizeof(ChunkedCountPush) == 16);
+static_assert(sizeof(LctFilterPush) == 16);
+
+// lct_gcv_sums.comp
+struct GcvSumsPush {
+  std::uint32_t count, chunk_floats, items_per_group, complex_per_line;
+  std::uint32_t real_nx;  // 0: a full (complex-to-complex) spectrum
+  float first_log2_snr, log2_step;
+  std::uint32_t pad0;
+};
+static_assert(sizeof(GcvSumsPush) == 32);
+
+// lct_gcv_choose.comp
+struct GcvChoosePush {
+  std::uint32_t candidates, groups;
+  float grid_size, first_log2_snr, log2_step;
+  std::uint32_t pad0, pad1, pad2;
+};
+static_assert(sizeof(GcvChoosePush) == 32);
+
 
 // lct_wiener.comp
 struct WienerPush {

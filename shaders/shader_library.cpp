@@ -4,6 +4,8 @@
 #include "fk_stolt_spv.h"
 #include "fk_unpad_spv.h"
 #include "lct_filter_spv.h"
+#include "lct_gcv_choose_spv.h"
+#include "lct_gcv_sums_spv.h"
 #include "lct_pad_spv.h"
 #include "lct_unpad_spv.h"
 #include "lct_wiener_spv.h"
@@ -25,6 +27,8 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::LctPad: return lct_pad_spv;
     case Shader::LctWiener: return lct_wiener_spv;
     case Shader::LctFilter: return lct_filter_spv;
+    case Shader::LctGcvSums: return lct_gcv_sums_spv;
+    case Shader::LctGcvChoose: return lct_gcv_choose_spv;
     case Shader::LctUnpad: return lct_unpad_spv;
     case Shader::FkPad: return fk_pad_spv;
     case Shader::FkStolt: return fk_stolt_spv;
@@ -48,6 +52,8 @@ const char* name(Shader s) {
     case Shader::LctPad: return "lct_pad";
     case Shader::LctWiener: return "lct_wiener";
     case Shader::LctFilter: return "lct_filter";
+    case Shader::LctGcvSums: return "lct_gcv_sums";
+    case Shader::LctGcvChoose: return "lct_gcv_choose";
     case Shader::LctUnpad: return "lct_unpad";
     case Shader::FkPad: return "fk_pad";
     case Shader::FkStolt: return "fk_stolt";

@@ -11,6 +11,7 @@ set(NLOS_TESTS
   test_lct_psf
   test_fft3d
   test_lct
+  test_wiener_gcv
   test_fk
   test_cli
   test_cli_sbl

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <limits>
 
+#include "io/json_reader.hpp"
 #include "io/mat_file.hpp"
+#include "metrics/metrics.hpp"
 #include "io/npy.hpp"
 #include "sim/confocal_forward.hpp"
 #include "cli_captures.hpp"
@@ -103,6 +105,40 @@ TEST(Cli, ReconstructWritesAllOutputs) {
     EXPECT_NE(r.out.find("nlos: "), std::string::npos) << "progress lines expected";
     EXPECT_TRUE(r.err.empty()) << r.err;
   }
+}
+
+// --snr auto: the constant chosen by GCV is reported with every candidate's score, and a run
+// given that constant reconstructs the same volume.
+TEST(Cli, SnrAutoChoosesTheWienerConstantAndReportsIt) {
+  const std::string dir = test::scratch_dir("snr_auto");
+  const std::string input = small_npy_capture(dir);
+  const std::vector<std::string> common = {"--bin-ps", "16", "--wall-width", "0.5", "--backend", "cpu"};
+  std::vector<std::string> args = {"reconstruct", input, "--out", dir + "/auto", "--snr", "auto"};
+  args.insert(args.end(), common.begin(), common.end());
+  const auto r = run_nlos(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("LCT Wiener constant chosen by GCV: snr "), std::string::npos) << r.out;
+  const Json report = read_json_file(dir + "/auto/report.json");
+  const Json& params = *report.find("parameters");
+  EXPECT_EQ(*params.find("snr_chosen_by")->text(), "gcv");
+  const Json& gcv = *params.find("snr_gcv");
+  const double chosen = *params.find("snr")->number();
+  EXPECT_EQ(*gcv.find("chosen")->number(), chosen);
+  const Json::Array& candidates = *gcv.find("candidates")->items();
+  const Json::Array& scores = *gcv.find("score_over_best")->items();
+  ASSERT_EQ(candidates.size(), 49u);
+  ASSERT_EQ(scores.size(), candidates.size());
+  for (std::size_t k = 0; k < scores.size(); ++k) {
+    EXPECT_GE(*scores[k].number(), 1.0) << k;
+    if (*candidates[k].number() == chosen) EXPECT_EQ(*scores[k].number(), 1.0);
+  }
+  args = {"reconstruct", input, "--out", dir + "/fixed", "--snr", std::to_string(chosen), "--quiet"};
+  args.insert(args.end(), common.begin(), common.end());
+  ASSERT_EQ(run_nlos(args).exit_code, 0);
+  const NpyArray automatic = read_npy(dir + "/auto/volume.npy"), fixed = read_npy(dir + "/fixed/volume.npy");
+  const std::vector<float> automatic_f(automatic.values.begin(), automatic.values.end());
+  EXPECT_LE(relative_l2(automatic_f, fixed.values), 1e-5);
+  EXPECT_EQ(*read_json_file(dir + "/fixed/report.json").find("parameters")->find("snr_chosen_by")->text(), "flag");
 }
 
 TEST(Cli, DepthCropKeepsRequestedSlices) {
@@ -382,6 +418,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"TrimEverything", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--trim-bins", "8"}, true), "zeroes every time bin"},
         BadCase{"TofForANonFkCapture", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--tof", "{dir}/ok.npy"}, true), "f-k layout captures only"},
         BadCase{"NegativeDepthCrop", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--zmin", "-0.2"}, true), "--zmin must be >= 0"},
+        BadCase{"SnrAutoWithFk", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--method", "fk", "--snr", "auto"}, true), "not with --method fk"},
+        BadCase{"SnrAutoWithBackprojection", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--backprojection", "--snr", "auto"}, true), "not with --backprojection"},
+        BadCase{"SnrNeitherNumberNorAuto", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--snr", "best"}, true), "--snr"},
         BadCase{"BadMethod", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--method", "fbp"}, true), "unknown --method"},
         BadCase{"BadBinning", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--binning", "3"}, true), "power of two"},
         BadCase{"TooManyThreads", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--threads", "100000"}, true), "--threads must be at most 1024"},

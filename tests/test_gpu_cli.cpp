@@ -77,6 +77,32 @@ TEST_F(GpuCli, BothBackendsGiveTheSameVolumesAndTheReportNamesTheDevice) {
   }
 }
 
+// --snr auto on the device: the constant the CPU chooses, its own device stage, the same volume.
+TEST_F(GpuCli, SnrAutoChoosesTheCpusConstantOnTheDevice) {
+  const std::string dir = test::scratch_dir("gpu_cli_snr_auto");
+  const std::string input = point_capture(dir, 16, 128);
+  std::vector<NpyArray> volumes;
+  std::vector<std::string> reports;
+  for (const char* backend : {"cpu", "gpu"}) {
+    const std::string out = dir + "/" + backend;
+    const auto run = run_nlos({"reconstruct", input, "--snr", "auto", "--backend", backend, "--bin-ps", "16",
+                               "--wall-width", "0.5", "--out", out, "--quiet"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    volumes.push_back(read_npy(out + "/volume.npy"));
+    reports.push_back(read_text(out + "/report.json"));
+  }
+  auto chosen = [](const std::string& report) {
+    const std::size_t at = report.find("\"chosen\": ");
+    return at == std::string::npos ? std::string() : report.substr(at, report.find(',', at) - at);
+  };
+  EXPECT_FALSE(chosen(reports[0]).empty()) << reports[0];
+  EXPECT_EQ(chosen(reports[1]), chosen(reports[0]));
+  EXPECT_NE(reports[1].find("\"lct.choose_snr\""), std::string::npos) << reports[1];
+  std::vector<double> cpu(volumes[0].values.begin(), volumes[0].values.end());
+  std::vector<float> gpu_values(volumes[1].values.begin(), volumes[1].values.end());
+  EXPECT_LE(relative_l2(gpu_values, cpu), 1e-5);
+}
+
 // Pictures only: the volume never leaves the device; the pictures are those of a run that
 // also downloads the volume, and within one grey level of the CPU backend's.
 TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {

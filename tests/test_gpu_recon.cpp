@@ -69,6 +69,35 @@ INSTANTIATE_TEST_SUITE_P(Cases, GpuLct,
                                            LctCase{17, 37, Falloff::Retroreflective, false, "OddScanPrimes17And37"}),
                          [](const auto& info) { return std::string(info.param.label); });
 
+// LCT choosing its Wiener constant by GCV on the device (lct_gcv_sums and lct_gcv_choose, then
+// the filter formed from H with the choice) against the CPU twin: the same choice, every
+// candidate's score within kScoreTolerance (float sums over the spectrum against double: the
+// neighbouring candidates' scores differ by percents), and the volume within kVolumeTolerance.
+constexpr double kScoreTolerance = 1e-3;
+
+void expect_same_wiener_choice(ReconstructionBackend& device, const TransientCube& cube, Falloff falloff,
+                               const std::string& label) {
+  LctSettings s;
+  s.falloff = falloff;
+  s.snr_by_gcv = true;
+  const ReconstructionOutputs ref = CpuBackend().reconstruct(cube, nullptr, nullptr, true, s, OutputRequest{}, nullptr);
+  const ReconstructionOutputs got = device.reconstruct(cube, nullptr, nullptr, true, s, OutputRequest{}, nullptr);
+  ASSERT_TRUE(ref.wiener_gcv && got.wiener_gcv) << label;
+  EXPECT_EQ(got.wiener_gcv->best, ref.wiener_gcv->best) << label;
+  ASSERT_EQ(got.wiener_gcv->score.size(), ref.wiener_gcv->score.size()) << label;
+  for (std::size_t k = 0; k < ref.wiener_gcv->score.size(); ++k)
+    EXPECT_NEAR(got.wiener_gcv->score[k] / ref.wiener_gcv->score[k], 1.0, kScoreTolerance) << label << " candidate " << k;
+  EXPECT_LE(relative_l2(got.volume.data, as_double(ref.volume)), kVolumeTolerance) << label;
+}
+
+class GpuLctWienerChoice : public test::GpuTest {};
+
+// A real-to-complex half spectrum (each mirrored column counted twice) and a Bluestein size.
+TEST_F(GpuLctWienerChoice, MatchesTheCpuChoiceScoresAndVolume) {
+  expect_same_wiener_choice(gpu(), random_cube(16, 64, 29u), Falloff::Retroreflective, "16x64 retro");
+  expect_same_wiener_choice(gpu(), random_cube(12, 34, 31u), Falloff::Diffuse, "12x34 diffuse (Bluestein)");
+}
+
 struct FkCase {
   int n, m;
   const char* label;
@@ -148,6 +177,13 @@ TEST_F(GpuSplitBindings, LctAndFkOnSplitGridsMatchTheCpu) {
     const std::size_t fk_grid = static_cast<std::size_t>(8) * 2 * g.nt * 2 * g.n * 2 * g.n;
     EXPECT_GE(gpu::SplitBuffer::chunks_needed(split_backend().context(), fk_grid), 3);
   }
+}
+
+// A full (complex-to-complex) spectrum split over several bindings: every value counted once.
+TEST_F(GpuSplitBindings, LctChoosingItsWienerConstantOnASplitGridMatchesTheCpu) {
+  expect_same_wiener_choice(split_backend(), random_cube(12, 40, 37u), Falloff::Diffuse, "12x40 split");
+  const ConfocalGeometry g = ConfocalGeometry::of(random_cube(12, 40, 37u), "LCT");
+  EXPECT_GE(gpu::SplitBuffer::chunks_needed(split_backend().context(), 8 * 2 * g.nt * 2 * g.n * 2 * g.n), 3);
 }
 
 // The pictures' inputs computed on the device: exactly the host's projections of the same

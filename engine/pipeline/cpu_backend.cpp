@@ -47,12 +47,21 @@ void CpuBackend::check_fits(const ConfocalGeometry& g, bool lct) const {
 }
 
 Volume CpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) {
+  return lct(cube, settings, times, nullptr);
+}
+
+Volume CpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times,
+                       std::optional<WienerGcv>* gcv) {
   LightConeTransform lct;
   {
     ScopedStage stage(times, "lct.prepare");
     lct.prepare(ConfocalGeometry::of(cube, "LCT"), settings);
   }
-  return lct.run(cube, times);
+  if (!settings.snr_by_gcv || !gcv) return lct.run(cube, times);
+  WienerGcv choice;
+  Volume v = lct.run(cube, times, &choice);
+  *gcv = std::move(choice);
+  return v;
 }
 
 Volume CpuBackend::fk(const TransientCube& cube, StageTimes* times) {
@@ -75,10 +84,10 @@ ReconstructionOutputs CpuBackend::reconstruct(const TransientCube& cube, const R
                                               StageTimes* times) {
   ReconstructionOutputs out;
   if (!request) {
-    out.volume = lct_method ? lct(cube, settings, times) : fk(cube, times);
+    out.volume = lct_method ? lct(cube, settings, times, &out.wiener_gcv) : fk(cube, times);
   } else {
     RestorationResult r = restore(cube, *request, times);
-    out.volume = lct_method ? lct(r.cube, settings, times) : fk(r.cube, times);
+    out.volume = lct_method ? lct(r.cube, settings, times, &out.wiener_gcv) : fk(r.cube, times);
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
   }

@@ -133,11 +133,35 @@ Json input_report(const PreparedCapture& p) {
   return input;
 }
 
+std::string wiener_choice_summary(const WienerGcv& gcv) {
+  std::ostringstream s;
+  s << "LCT Wiener constant chosen by GCV: snr " << gcv.chosen_snr() << " (candidates " << gcv.snr.front() << " .. "
+    << gcv.snr.back() << ")";
+  if (gcv.at_edge()) s << "; at the candidates' edge, the best constant may lie beyond: give --snr";
+  return s.str();
+}
+
+Json wiener_gcv_report(const WienerGcv& gcv) {
+  Json j = Json::object();
+  j["chosen"] = gcv.chosen_snr();
+  j["at_edge"] = gcv.at_edge();
+  Json candidates = Json::array(), scores = Json::array();
+  for (double c : gcv.snr) candidates.push_back(c);
+  for (double v : gcv.score) scores.push_back(v / gcv.score[gcv.best]);
+  j["candidates"] = candidates;
+  j["score_over_best"] = scores;
+  return j;
+}
+
 LctSettings resolve_lct(const ReconstructionJob& job) {
   LctSettings s;
   s.falloff = job.falloff.value_or(job.diffuse ? Falloff::Diffuse : Falloff::Retroreflective);
   s.snr = job.snr.value_or(job.diffuse ? 0.08 : 0.8);
   s.backprojection = job.backprojection;
+  s.snr_by_gcv = job.snr_by_gcv;
+  if (job.snr_by_gcv && job.snr) throw InputError("--snr takes a constant or auto, not both");
+  if (job.snr_by_gcv && job.method != Method::Lct) throw InputError("--snr auto chooses LCT's Wiener constant: not with --method fk");
+  if (job.snr_by_gcv && job.backprojection) throw InputError("--snr auto chooses a Wiener constant: not with --backprojection");
   return s;
 }
 
@@ -203,6 +227,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
       backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
                           job.method == Method::Lct, lct_settings, wanted, times);
   if (restoration) say(std::string(deconv_method_name(job.deconv.settings.method)) + ": " + restoration_summary(restoration->result));
+  if (out.wiener_gcv) say(wiener_choice_summary(*out.wiener_gcv));
   if (restoration && pixel_status) *pixel_status = PixelStatusGrid{cube.nx, cube.ny, restoration->result.pixels};
   if (kept.count() != full.nz) {
     out.volume = crop_slices(out.volume, kept);
@@ -225,7 +250,9 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
       params["tof_shift_bins_max"] = pre_report.tof_shift_max_bins;
     }
     if (job.method == Method::Lct) {
-      params["snr"] = lct_settings.snr;
+      params["snr"] = out.wiener_gcv ? out.wiener_gcv->chosen_snr() : lct_settings.snr;
+      params["snr_chosen_by"] = out.wiener_gcv ? "gcv" : job.snr ? "flag" : "default";
+      if (out.wiener_gcv) params["snr_gcv"] = wiener_gcv_report(*out.wiener_gcv);
       params["weighting"] = lct_settings.falloff == Falloff::Diffuse ? "t4" : "t2";
       params["backprojection"] = lct_settings.backprojection;
     } else {

@@ -35,6 +35,7 @@ struct OutputRequest {
 struct ReconstructionOutputs {
   Volume volume;  // the geometry always; the voxels only when OutputRequest::volume
   std::optional<VolumeProjections> projections;
+  std::optional<WienerGcv> wiener_gcv;  // LCT with LctSettings::snr_by_gcv: the constant it chose
 };
 
 class ReconstructionBackend {
@@ -62,6 +63,8 @@ class CpuBackend : public ReconstructionBackend {
   void check_fits(const ConfocalGeometry& g, bool lct) const override;
   Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
   Volume fk(const TransientCube& cube, StageTimes* times) override;
+  // lct() with the Wiener constant's choice, when the settings ask for one.
+  Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times, std::optional<WienerGcv>* gcv);
   RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) override;
   ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
                                     RestorationResult* restoration, bool lct, const LctSettings& settings,

@@ -5,6 +5,8 @@
 //   clamp at zero.
 // prepare() builds what depends on the geometry only (mtx, the filter spectrum); run() can
 // then be called for any number of captures of that geometry.
+// With snr_by_gcv, each run chooses its own constant from its cube's spectrum (recon/wiener_gcv):
+// prepare() then keeps H itself, and run() applies conj(H) / (|H|^2 + 1/snr) with the choice.
 #pragma once
 
 #include <vector>
@@ -16,6 +18,7 @@
 #include "recon/geometry.hpp"
 #include "recon/padded_volume.hpp"
 #include "recon/resampling_operator.hpp"
+#include "recon/wiener_gcv.hpp"
 
 namespace nlos {
 
@@ -23,15 +26,20 @@ struct LctSettings {
   double snr = 0.8;
   Falloff falloff = Falloff::Retroreflective;
   bool backprojection = false;
+  bool snr_by_gcv = false;  // choose snr per run by GCV (snr is then unused)
 };
 
 class LightConeTransform {
  public:
   void prepare(const ConfocalGeometry& geometry, const LctSettings& settings);
-  Volume run(const TransientCube& cube, StageTimes* times = nullptr) const;
+  // With snr_by_gcv, *gcv (if given) receives the choice this run made.
+  Volume run(const TransientCube& cube, StageTimes* times = nullptr, WienerGcv* gcv = nullptr) const;
+  // GCV of the candidates for one cube (the spectrum run() would filter), whatever the mode.
+  WienerGcv choose_snr(const TransientCube& cube) const;
 
   const ConfocalGeometry& geometry() const { return geometry_; }
   const ResamplingOperator& resampling() const { return mtx_; }
+  // The Wiener filter; with snr_by_gcv the PSF spectrum H it is built from at each run.
   const ComplexGrid& filter_spectrum() const { return filter_; }
 
  private:
@@ -40,6 +48,8 @@ class LightConeTransform {
   PaddedGrid grid_;
   ResamplingOperator mtx_;
   ComplexGrid filter_;
+  void load_spectrum(const TransientCube& cube, StageTimes* times) const;  // into work_
+  WienerGcv gcv_of_work(const ComplexGrid& psf_spectrum) const;
   // Work grid reused by every run: run() is therefore not safe to call concurrently on one object.
   mutable ComplexGrid work_;
 };

@@ -19,7 +19,8 @@ namespace {
 constexpr int kMaxMarks = 32;
 
 bool same_settings(const LctSettings& a, const LctSettings& b) {
-  return a.snr == b.snr && a.falloff == b.falloff && a.backprojection == b.backprojection;
+  return a.snr == b.snr && a.falloff == b.falloff && a.backprojection == b.backprojection &&
+         a.snr_by_gcv == b.snr_by_gcv;
 }
 
 
@@ -157,6 +158,7 @@ ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const R
                       if (lct_stage) lct_stage->record(rec, *source, volume);
                       else fk_stage->record(rec, *source, volume);
                     });
+  if (lct_stage && settings.snr_by_gcv) out.wiener_gcv = lct_stage->wiener_choice();
   if (restore && restoration) {
     double seconds = 0;
     for (const auto& [name, t] : device_times_)

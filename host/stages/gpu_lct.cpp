@@ -1,5 +1,6 @@
 #include "stages/gpu_lct.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -61,7 +62,9 @@ GpuLightConeTransform::GpuLightConeTransform(VulkanContext& ctx)
     : ctx_(ctx),
       pad_(make_kernel(ctx, Shader::LctPad, 4 + kChunks, sizeof(shaders::LctGridPush))),
       wiener_(make_kernel(ctx, Shader::LctWiener, kChunks, sizeof(shaders::WienerPush))),
-      filter_(make_kernel(ctx, Shader::LctFilter, 2 * kChunks, sizeof(shaders::ChunkedCountPush))),
+      filter_(make_kernel(ctx, Shader::LctFilter, 2 * kChunks + 1, sizeof(shaders::LctFilterPush))),
+      gcv_sums_(make_kernel(ctx, Shader::LctGcvSums, 2 * kChunks + 1, sizeof(shaders::GcvSumsPush))),
+      gcv_choose_(make_kernel(ctx, Shader::LctGcvChoose, 2, sizeof(shaders::GcvChoosePush))),
       unpad_(make_kernel(ctx, Shader::LctUnpad, kChunks + 4, sizeof(shaders::LctGridPush))) {}
 
 std::size_t GpuLightConeTransform::device_bytes(const VulkanContext& ctx, const ConfocalGeometry& g) {
@@ -74,8 +77,10 @@ std::size_t GpuLightConeTransform::largest_array(const VulkanContext& ctx, const
 }
 
 void GpuLightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings& s) {
-  if (!(s.snr > 0) && !s.backprojection) throw InputError("--snr must be > 0");
+  if (!(s.snr > 0) && !s.backprojection && !s.snr_by_gcv) throw InputError("--snr must be > 0");
+  if (s.snr_by_gcv && s.backprojection) throw InputError("--snr auto chooses a Wiener constant: not with --backprojection");
   geometry_ = g;
+  snr_by_gcv_ = s.snr_by_gcv;
   shape_ = choose_shape(ctx_, g);
   work_ = SplitBuffer(ctx_, shape_.buffer_bytes(), "the LCT work grid");
   filter_spectrum_ = SplitBuffer(ctx_, shape_.buffer_bytes(), "the LCT filter spectrum");
@@ -98,13 +103,19 @@ void GpuLightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings
     psf[(static_cast<std::size_t>(z) * nx + y) * line + x * x_stride] = static_cast<float>(v);
   });
   filter_spectrum_.upload(psf.data(), shape_.buffer_bytes());
-  filter_bindings_ = std::make_unique<KernelBindings>(ctx_, filter_, concat(work_.bindings(), filter_spectrum_.bindings()));
+  prepare_gcv();
+  filter_bindings_ = std::make_unique<KernelBindings>(
+      ctx_, filter_, concat(work_.bindings(), filter_spectrum_.bindings(), std::vector<BufferRange>{{&gcv_choice_}}));
   KernelBindings wiener_bindings(ctx_, wiener_, filter_spectrum_.bindings());
   const auto chunk_floats = static_cast<std::uint32_t>(filter_spectrum_.chunk_bytes() / 4);
   CommandRecorder rec(ctx_);
   rec.barrier();
   plan_->record_forward(rec, filter_spectrum_);
   rec.barrier();
+  if (snr_by_gcv_) {  // the cache keeps H: each run forms its filter with its own constant
+    rec.submit_and_wait();
+    return;
+  }
   const std::size_t count = shape_.buffer_bytes() / 8;
   rec.dispatch_items(wiener_, wiener_bindings,
                      shaders::WienerPush{static_cast<std::uint32_t>(count),
@@ -140,8 +151,13 @@ void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cub
   rec.barrier();
   rec.mark("lct.fft_forward");
   const std::size_t count = shape_.buffer_bytes() / 8;
+  if (snr_by_gcv_) {
+    record_gcv(rec, chunk_floats);
+    rec.mark("lct.choose_snr");
+  }
   rec.dispatch_items(filter_, *filter_bindings_,
-                     shaders::ChunkedCountPush{static_cast<std::uint32_t>(count), chunk_floats, 0, 0}, count);
+                     shaders::LctFilterPush{static_cast<std::uint32_t>(count), chunk_floats, snr_by_gcv_ ? 1u : 0u, 0},
+                     count);
   rec.barrier();
   rec.mark("lct.filter");
   plan_->record_inverse(rec, work_);
@@ -150,6 +166,73 @@ void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cub
   rec.dispatch_items(unpad_, unpad, grid, voxels);
   rec.barrier();
   rec.mark("lct.unpad_resample_clamp");
+}
+
+namespace {
+
+// The candidates as the shaders generate them: 2^(first + k * step).
+struct CandidateLadder {
+  float first_log2, step_log2;
+  std::uint32_t count;
+};
+CandidateLadder candidate_ladder() {
+  const std::vector<double>& c = gcv_snr_candidates();
+  return {static_cast<float>(std::log2(c.front())), static_cast<float>(std::log2(c[1] / c[0])),
+          static_cast<std::uint32_t>(c.size())};
+}
+constexpr std::uint32_t kMaxCandidates = 64;  // lct_gcv_choose.comp's shared scores
+
+}  // namespace
+
+void GpuLightConeTransform::prepare_gcv() {
+  const CandidateLadder ladder = candidate_ladder();
+  if (ladder.count > kMaxCandidates || ladder.count > gcv_choose_.workgroup_size())
+    throw DeviceError("GCV: more Wiener candidates than lct_gcv_choose.comp holds");
+  gcv_choice_ = DeviceBuffer(ctx_, (2 + ladder.count) * sizeof(float), "the LCT Wiener choice");
+  gcv_sums_bindings_.reset();
+  gcv_choose_bindings_.reset();
+  if (!snr_by_gcv_) return;
+  // Groups of at least 16 values per invocation, and at most 65535 groups along x.
+  const std::size_t count = shape_.buffer_bytes() / 8, size = gcv_sums_.workgroup_size();
+  const std::size_t per_group = std::max<std::size_t>(16 * size, (count + 65534) / 65535);
+  gcv_items_per_group_ = static_cast<std::uint32_t>((per_group + size - 1) / size * size);
+  gcv_groups_ = static_cast<std::uint32_t>((count + gcv_items_per_group_ - 1) / gcv_items_per_group_);
+  gcv_partials_ = DeviceBuffer(ctx_, std::size_t{2} * ladder.count * gcv_groups_ * sizeof(float), "the GCV group sums");
+  gcv_sums_bindings_ = std::make_unique<KernelBindings>(
+      ctx_, gcv_sums_, concat(work_.bindings(), filter_spectrum_.bindings(), std::vector<BufferRange>{{&gcv_partials_}}));
+  gcv_choose_bindings_ =
+      std::make_unique<KernelBindings>(ctx_, gcv_choose_, std::vector<BufferRange>{{&gcv_partials_}, {&gcv_choice_}});
+}
+
+void GpuLightConeTransform::record_gcv(CommandRecorder& rec, std::uint32_t chunk_floats) const {
+  const CandidateLadder ladder = candidate_ladder();
+  const auto count = static_cast<std::uint32_t>(shape_.buffer_bytes() / 8);
+  rec.dispatch(gcv_sums_, *gcv_sums_bindings_,
+               shaders::GcvSumsPush{count, chunk_floats, gcv_items_per_group_,
+                                    static_cast<std::uint32_t>(shape_.complex_per_line()),
+                                    shape_.real_to_complex ? static_cast<std::uint32_t>(shape_.nx) : 0u,
+                                    ladder.first_log2, ladder.step_log2, 0},
+               gcv_groups_, ladder.count);
+  rec.barrier();
+  const double full_spectrum = static_cast<double>(shape_.nx) * shape_.ny * shape_.nz;
+  rec.dispatch(gcv_choose_, *gcv_choose_bindings_,
+               shaders::GcvChoosePush{ladder.count, gcv_groups_, static_cast<float>(full_spectrum), ladder.first_log2,
+                                      ladder.step_log2, 0, 0, 0},
+               1);
+  rec.barrier();
+}
+
+WienerGcv GpuLightConeTransform::wiener_choice() const {
+  if (!snr_by_gcv_) throw DeviceError("GPU LCT: no Wiener constant was chosen (prepared with a fixed one)");
+  const std::vector<double>& candidates = gcv_snr_candidates();
+  std::vector<float> choice(2 + candidates.size());
+  gcv_choice_.download(choice.data(), choice.size() * sizeof(float));
+  WienerGcv out;
+  out.snr = candidates;
+  out.score.assign(choice.begin() + 2, choice.end());
+  out.best = static_cast<std::size_t>(choice[1]);
+  if (out.best >= candidates.size()) throw DeviceError("GPU LCT: the Wiener choice came back out of range");
+  return out;
 }
 
 }  // namespace nlos::gpu

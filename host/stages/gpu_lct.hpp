@@ -5,6 +5,9 @@
 //   record():  weight+resample+pad (one gather) -> R2C FFT -> filter multiply -> C2R FFT ->
 //              unpad+inverse resample+clamp, from a device cube into a device volume, with
 //              barriers between the steps and timestamp marks named like the CPU stages.
+//              With snr_by_gcv, two kernels between the FFT and the filter choose the Wiener
+//              constant from the spectrum (lct_gcv_sums, lct_gcv_choose) and the filter is
+//              formed from H with it, on the device; wiener_choice() reads the choice back.
 // Real-to-complex transforms are exact here: the input is real and the filter is the
 // spectrum of a real kernel, so the product stays Hermitian and the inverse is real. A grid
 // split over several bindings is transformed complex-to-complex (see choose_shape).
@@ -32,6 +35,8 @@ class GpuLightConeTransform {
 
   // cube: n*n*m floats, layout of TransientCube::counts; volume: m*n*n floats [z][y][x].
   void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume);
+  // After a recorded run has completed, with snr_by_gcv: the candidates' scores and the choice.
+  WienerGcv wiener_choice() const;
 
   // Bytes of device memory a geometry needs (work grid, filter, operators).
   static std::size_t device_bytes(const VulkanContext& ctx, const ConfocalGeometry& g);
@@ -40,13 +45,18 @@ class GpuLightConeTransform {
 
  private:
   VulkanContext& ctx_;
+  void prepare_gcv();
+  void record_gcv(CommandRecorder& rec, std::uint32_t chunk_floats) const;
   ConfocalGeometry geometry_;
   FftShape shape_;
   std::unique_ptr<FftPlan> plan_;
-  ComputeKernel pad_, wiener_, filter_, unpad_;
+  ComputeKernel pad_, wiener_, filter_, gcv_sums_, gcv_choose_, unpad_;
   DeviceBuffer row_start_, cols_, values_, t_row_start_, t_cols_, t_values_;
+  bool snr_by_gcv_ = false;
+  std::uint32_t gcv_groups_ = 0, gcv_items_per_group_ = 0;
+  DeviceBuffer gcv_partials_, gcv_choice_;  // the choice is bound (unused) for a fixed constant too
   SplitBuffer work_, filter_spectrum_;
-  std::unique_ptr<KernelBindings> filter_bindings_;
+  std::unique_ptr<KernelBindings> filter_bindings_, gcv_sums_bindings_, gcv_choose_bindings_;
 };
 
 }  // namespace nlos::gpu

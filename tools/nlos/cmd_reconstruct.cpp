@@ -21,7 +21,7 @@ const std::vector<FlagSpec>& reconstruct_flags() {
       },
       capture_flag_specs(), deconv_flag_specs(false),
       std::vector<FlagSpec>{
-          {"snr", "S", "LCT Wiener constant (default 0.8; 0.08 with --diffuse, the reference's; behind a narrow IRF simulated captures gave their best pictures at 16-64 times it, see README)"},
+          {"snr", "S|auto", "LCT Wiener constant (default 0.8; 0.08 with --diffuse, the reference's; behind a narrow IRF simulated captures gave their best pictures at 16-64 times it, see README); auto: chosen from the cube by generalised cross-validation over 2^-10 .. 2^14, reported in report.json"},
           {"diffuse", "", "diffuse target: t^4 weighting and snr 0.08 (LCT)"},
           {"weighting", "t2|t4", "LCT radiometric weighting, overriding --diffuse"},
           {"backprojection", "", "LCT with plain back-projection (conj(H)) instead of the Wiener inverse"},
@@ -71,7 +71,8 @@ int run_reconstruct(const std::vector<std::string>& args) {
   apply_capture_flags(a, job);
   apply_deconv_flags(a, job.deconv, DeconvMethod::None);
   job.diffuse = a.flag("diffuse");
-  if (auto s = a.number_above("snr", 0)) job.snr = *s;
+  if (a.text("snr") == "auto") job.snr_by_gcv = true;
+  else if (auto s = a.number_above("snr", 0)) job.snr = *s;
   if (auto w = a.text("weighting")) {
     if (*w == "t2") job.falloff = Falloff::Retroreflective;
     else if (*w == "t4") job.falloff = Falloff::Diffuse;

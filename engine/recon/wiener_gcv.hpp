@@ -1,0 +1,52 @@
+// Choosing the LCT Wiener constant from the capture itself, by generalised cross-validation
+// (GCV; Golub, Heath & Wahba, Technometrics 1979).
+//
+// LCT's Wiener inverse G = conj(H) / (|H|^2 + lambda), lambda = 1/snr, restores the padded
+// spectrum Y of the weighted, resampled cube. Its fitted data are H G Y, so per frequency the
+// residual keeps the fraction r = lambda / (|H|^2 + lambda) of Y, and GCV scores
+//   V(lambda) = N sum_k r_k^2 |Y_k|^2 / (sum_k r_k)^2     (N: the grid's size)
+// -- the prediction error of leaving each value out, without refitting N times. The constant
+// that minimises V is the one the data support: a noisy cube (raw photon counts) gets a small
+// snr, a clean one (a restored cube) a large one, where a fixed constant gives both the same.
+// Candidates are half an octave apart, from 2^-10 to 2^14; |H|^2 averages 1 over the grid
+// (the PSF has unit L2 norm), so that spans every constant the reconstructions use.
+// Both backends accumulate the same two sums per candidate; the choice is made from them here
+// (CPU) or by the same formula on the device (shaders/lct_gcv_choose.comp).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace nlos {
+
+// 2^(k/2) for k = -20 .. 28, ascending.
+const std::vector<double>& gcv_snr_candidates();
+
+struct WienerGcv {
+  std::vector<double> snr;    // the candidates
+  std::vector<double> score;  // V at each; only ratios between candidates mean anything
+  std::size_t best = 0;       // index of the smallest score
+  double chosen_snr() const { return snr.at(best); }
+  // The smallest score at the first or last candidate: the best constant may lie beyond.
+  bool at_edge() const { return best == 0 || best + 1 == snr.size(); }
+};
+
+// The per-candidate sums of r^2 |Y|^2 (residual) and r (trace) over a spectrum of `grid_size`
+// values, each value counted `weight` times (a real-to-complex half spectrum counts its
+// mirrored columns twice).
+class GcvSums {
+ public:
+  explicit GcvSums(const std::vector<double>& snrs);
+  void add(double psf_power, double data_power, double weight = 1.0);
+  void merge(const GcvSums& other);
+  WienerGcv finish(double grid_size) const;
+
+ private:
+  std::vector<double> snr_, lambda_, residual_, trace_;
+};
+
+// From sums accumulated elsewhere (the device's): the scores and the smallest.
+WienerGcv wiener_gcv_from_sums(const std::vector<double>& snrs, const std::vector<double>& residual,
+                               const std::vector<double>& trace, double grid_size);
+
+}  // namespace nlos

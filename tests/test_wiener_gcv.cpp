@@ -1,0 +1,118 @@
+// LCT's Wiener constant chosen by generalised cross-validation (recon/wiener_gcv.hpp): the
+// score against hand-computed values, the behaviour that makes it worth choosing (a cleaner
+// cube gets a larger constant), and an automatic run being exactly a fixed run at its choice.
+#include <cmath>
+#include <cstdio>
+
+#include "core/errors.hpp"
+#include "metrics/metrics.hpp"
+#include "recon/light_cone_transform.hpp"
+#include "recon/wiener_gcv.hpp"
+#include "sim/capture_simulator.hpp"
+#include "sim/scene.hpp"
+#include "test_support.hpp"
+
+namespace nlos {
+namespace {
+
+// Two frequencies, |H|^2 = 1 and 0, |Y|^2 = 4 and 9, at snr 1 (lambda 1) and snr 4 (lambda 1/4):
+//   lambda 1:   r = 1/2, 1    residual = 4/4 + 9 = 10       trace = 3/2   V = 2 * 10 / (9/4)      = 80/9
+//   lambda 1/4: r = 1/5, 1    residual = 4/25 + 9 = 229/25  trace = 6/5   V = 2 * 229/25 / (36/25) = 229/18
+TEST(WienerGcv, ScoresFollowTheFormulaOnHandComputedValues) {
+  GcvSums sums({1.0, 4.0});
+  sums.add(1.0, 4.0);
+  sums.add(0.0, 9.0);
+  const WienerGcv gcv = sums.finish(2.0);
+  ASSERT_EQ(gcv.score.size(), 2u);
+  EXPECT_NEAR(gcv.score[0], 80.0 / 9.0, 1e-12);
+  EXPECT_NEAR(gcv.score[1], 229.0 / 18.0, 1e-12);
+  EXPECT_EQ(gcv.best, 0u);
+  EXPECT_DOUBLE_EQ(gcv.chosen_snr(), 1.0);
+  EXPECT_TRUE(gcv.at_edge());
+  // A weight of 2 is the same value added twice (a mirrored column of a half spectrum).
+  GcvSums twice({1.0, 4.0}), weighted({1.0, 4.0});
+  twice.add(1.0, 4.0);
+  twice.add(1.0, 4.0);
+  weighted.add(1.0, 4.0, 2.0);
+  EXPECT_EQ(twice.finish(2.0).score, weighted.finish(2.0).score);
+}
+
+TEST(WienerGcv, CandidatesAreHalfOctavesFromTwoToTheMinus10To14) {
+  const std::vector<double>& c = gcv_snr_candidates();
+  ASSERT_EQ(c.size(), 49u);
+  EXPECT_DOUBLE_EQ(c.front(), 1.0 / 1024);
+  EXPECT_DOUBLE_EQ(c.back(), 16384.0);
+  for (std::size_t k = 1; k < c.size(); ++k) EXPECT_NEAR(c[k] / c[k - 1], std::sqrt(2.0), 1e-12);
+}
+
+struct LetterCapture {
+  SimulatedCapture sim;
+  LightConeTransform lct;
+};
+
+// The E of the paper behind the measured IRF, LCT prepared to choose.
+LetterCapture letter_capture(double photons, double background) {
+  LetterCapture out;
+  SimulationSettings s = paper_letter_settings();
+  s.irf = NLOS_SOURCE_DIR "/assets/spad_jitter_4ps_system.mat";  // the bundled measured IRF
+  s.photons = photons;
+  s.background_per_bin = background;
+  out.sim = simulate_capture(parse_scene("letter:E,depth=0.6"), s);
+  LctSettings ls;
+  ls.falloff = Falloff::Diffuse;
+  ls.snr_by_gcv = true;
+  out.lct.prepare(ConfocalGeometry::of(out.sim.noisy, "LCT"), ls);
+  return out;
+}
+
+const LetterCapture& default_capture() {
+  static const LetterCapture c = letter_capture(2e5, 0.01);
+  return c;
+}
+
+// The noise-free cube before the IRF, the capture at 2e5 photons, and one at a tenth of them
+// over ten times the background: the constant falls with the noise, where a fixed one would not.
+TEST(WienerGcv, TheConstantFallsAsTheCubeGetsNoisier) {
+  const LetterCapture& c = default_capture();
+  const WienerGcv clean = c.lct.choose_snr(c.sim.impulse);
+  const WienerGcv noisy = c.lct.choose_snr(c.sim.noisy);
+  const LetterCapture starved = letter_capture(2e4, 0.1);
+  const WienerGcv noisier = starved.lct.choose_snr(starved.sim.noisy);
+  EXPECT_GT(clean.chosen_snr(), noisy.chosen_snr());
+  EXPECT_GT(noisy.chosen_snr(), 2 * noisier.chosen_snr());
+  for (const WienerGcv* g : {&clean, &noisy, &noisier}) EXPECT_FALSE(g->at_edge());
+  // The score has one valley: falling to the choice, rising after it.
+  for (std::size_t k = 1; k <= noisy.best; ++k) EXPECT_LT(noisy.score[k], noisy.score[k - 1]) << k;
+  for (std::size_t k = noisy.best + 1; k < noisy.score.size(); ++k) EXPECT_GT(noisy.score[k], noisy.score[k - 1]) << k;
+  std::printf("chosen snr: clean %g, 2e5 photons %g, 2e4 photons over 0.1 background %g\n", clean.chosen_snr(),
+              noisy.chosen_snr(), noisier.chosen_snr());
+}
+
+TEST(WienerGcv, AnAutomaticRunIsAFixedRunAtItsChoice) {
+  const LetterCapture& c = default_capture();
+  WienerGcv choice;
+  const Volume automatic = c.lct.run(c.sim.noisy, nullptr, &choice);
+  LctSettings fixed_settings;
+  fixed_settings.falloff = Falloff::Diffuse;
+  fixed_settings.snr = choice.chosen_snr();
+  LightConeTransform fixed;
+  fixed.prepare(ConfocalGeometry::of(c.sim.noisy, "LCT"), fixed_settings);
+  const Volume at_choice = fixed.run(c.sim.noisy);
+  EXPECT_LE(relative_l2(automatic.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6);
+  // A transform prepared with a fixed constant scores the candidates the same way.
+  const WienerGcv from_fixed = fixed.choose_snr(c.sim.noisy);
+  EXPECT_EQ(from_fixed.best, choice.best);
+  for (std::size_t k = 0; k < choice.score.size(); ++k) EXPECT_NEAR(from_fixed.score[k] / choice.score[k], 1.0, 1e-12);
+}
+
+TEST(WienerGcv, BackprojectionHasNoConstantToChoose) {
+  LctSettings s;
+  s.snr_by_gcv = true;
+  s.backprojection = true;
+  LightConeTransform lct;
+  const TransientCube cube(4, 4, 16, 32e-12, 0.4);
+  EXPECT_THROW(lct.prepare(ConfocalGeometry::of(cube, "LCT"), s), InputError);
+}
+
+}  // namespace
+}  // namespace nlos
