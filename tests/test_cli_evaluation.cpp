@@ -331,6 +331,48 @@ TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
   EXPECT_EQ(json.find("best_wiener"), std::string::npos) << "no sweep without the flag";
 }
 
+// --lct-snr auto: every LCT of a scene at the constant GCV chooses for its cube, as nlos
+// reconstruct --snr auto does. Each constant is one of the candidates, the noise-free cube
+// (ideal-LCT) gets a larger one than the capture, the run says so, and the summary names the
+// policy and refuses to add its verdicts to those of a run at the reference's constant.
+TEST(Cli, EvaluateScenesChoosesEachCubesWienerConstantByGcv) {
+  const std::string dir = test::scratch_dir("scenes-gcv");
+  std::ofstream(dir + "/scenes.txt")
+      << "letter L | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, wall_width=0.4\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE,
+                                   {"--scenes", dir + "/scenes.txt", "--out", dir + "/gcv", "--lct-snr", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("LCT Wiener constants chosen by GCV: LCT "), std::string::npos) << r.out;
+  const Json doc = read_json_file(dir + "/gcv/scenes.json");
+  ASSERT_TRUE(doc.items() && doc.items()->size() == 1);
+  const Json& scene = (*doc.items())[0];
+  EXPECT_EQ(*scene.find("lct_wiener")->text(), "gcv");
+  for (const char* name : {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT", "ideal-LCT", "gated-LCT"}) {
+    const double snr = *scene.find(name)->find("lct_snr")->number();
+    const double half_octaves = 2 * std::log2(snr);
+    EXPECT_NEAR(half_octaves, std::round(half_octaves), 1e-9) << name << " " << snr;
+    EXPECT_GE(half_octaves, -20.5) << name;
+    EXPECT_LE(half_octaves, 28.5) << name;
+  }
+  EXPECT_GT(*scene.find("ideal-LCT")->find("lct_snr")->number(), *scene.find("LCT")->find("lct_snr")->number());
+  std::ifstream md(dir + "/gcv/scenes.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("the Wiener constant chosen for each cube by GCV"), std::string::npos) << table;
+
+  const auto reference = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/ref"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  const Json ref_doc = read_json_file(dir + "/ref/scenes.json");
+  const Json& ref_scene = (*ref_doc.items())[0];
+  EXPECT_EQ(*ref_scene.find("lct_wiener")->text(), "reference");
+  EXPECT_EQ(*ref_scene.find("LCT")->find("lct_snr")->number(), 0.08);
+  const auto alone = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/gcv"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_NE(alone.out.find("LCT's Wiener constant: chosen for each cube by GCV"), std::string::npos) << alone.out;
+  const auto mixed = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/gcv", dir + "/ref"});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("chose LCT's Wiener constant differently"), std::string::npos) << mixed.err;
+}
+
 // nlos_summarise_scenes on hand-written swept runs: the image verdicts at the reference's
 // constant and with every method at its best, side by side, and a scene swept on some
 // methods only refused. The letter's SBL-LCT is above LCT at the reference's (0.26 / 13
@@ -488,7 +530,9 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {{"--sbl-prune", "2"}, "--sbl-prune expects"},
                {{"--sbl-beam", "-0.5"}, "--sbl-beam"},
                {{"--sbl-model-error", "1"}, "--sbl-model-error expects a fraction"},
-               {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"}};
+               {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"},
+               {{"--lct-snr", "best"}, "--lct-snr must be reference or auto, got 'best'"},
+               {{"--lct-snr", "auto", "--lct-snr-sweep"}, "not with --lct-snr auto"}};
   for (const auto& f : flags) {
     std::vector<std::string> args = f.flag;
     args.insert(args.end(), {"--out", dir + "/out"});

@@ -203,8 +203,10 @@ Json best_wiener_json(const BestWiener& b) {
 }
 
 // Simulates, restores, reconstructs and scores one scene (with `sweep`, also at every Wiener
-// constant of the sweep); its front views (kPictureLabels) go to `pictures`.
-SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, std::vector<RgbImage>& pictures) {
+// constant of the sweep; with `gcv`, every LCT at the constant GCV chooses for its cube); its
+// front views (kPictureLabels) go to `pictures`.
+SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, bool gcv,
+                    std::vector<RgbImage>& pictures) {
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
   s.irf = c.irf_path;
@@ -221,8 +223,16 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   // reference's retroreflective defaults otherwise.
   ReconstructionJob as_reconstructed;
   as_reconstructed.diffuse = c.scan.falloff == Falloff::Diffuse;
+  as_reconstructed.snr_by_gcv = gcv;
   const LctSettings lct_settings = resolve_lct(as_reconstructed);
   lct.prepare(ConfocalGeometry::of(noisy, "LCT"), lct_settings);
+  // The front view of LCT of `cube` and the Wiener constant it was reconstructed with.
+  auto front_view = [&](const TransientCube& cube, double* snr) {
+    WienerGcv choice;
+    const std::vector<double> front = max_over_depth(lct.run(cube, nullptr, &choice));
+    *snr = gcv ? choice.chosen_snr() : lct_settings.snr;
+    return front;
+  };
 
   std::vector<std::pair<std::string, RestorationResult>> restored;
   for (auto [name, method] : {std::pair{"SBL-LCT", DeconvMethod::Sbl}, {"RL-LCT", DeconvMethod::RichardsonLucy},
@@ -235,11 +245,12 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   const TemporalWindow window = restored[0].second.span();  // every method gates the same data the same way
 
   SceneScore out;
+  out.lct_snr_by_gcv = gcv;
   const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
   auto score = [&](const std::string& name, const TransientCube& cube) {
-    const std::vector<double> front = max_over_depth(lct.run(cube));
-    const ImageMetrics m = image_metrics(front, &truth, n, n);
     MethodScore r;
+    const std::vector<double> front = front_view(cube, &r.lct_snr);
+    const ImageMetrics m = image_metrics(front, &truth, n, n);
     r.name = name;
     r.ssim = *m.ssim;
     r.psnr_db = *m.psnr_db;
@@ -257,7 +268,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   out.sbl_pixels_at_cap = sbl_run.not_converged;
   out.sbl_pixels_starved = sbl_run.starved;
   out.sbl_mean_iterations = sbl_run.mean_iterations;
-  const ImageMetrics ideal = image_metrics(max_over_depth(lct.run(sim.impulse)), &truth, n, n);
+  const ImageMetrics ideal = image_metrics(front_view(sim.impulse, &out.ideal_lct_snr), &truth, n, n);
   out.truth_fwhm =
       summarise_transients(sim.impulse.counts, sim.impulse.counts, noisy.nt, bright, window.start, window.length).mean_fwhm;
   out.ideal_ssim = *ideal.ssim;
@@ -278,7 +289,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   }
   RestorationSettings gating_only;
   gating_only.method = DeconvMethod::None;
-  const ImageMetrics gated = image_metrics(max_over_depth(lct.run(restore_cube(noisy, 0, sim.irf, gating_only).cube)), &truth, n, n);
+  const ImageMetrics gated =
+      image_metrics(front_view(restore_cube(noisy, 0, sim.irf, gating_only).cube, &out.gated_lct_snr), &truth, n, n);
   out.gated_ssim = *gated.ssim;
   out.gated_psnr_db = *gated.psnr_db;
 
@@ -310,6 +322,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
+        {"lct-snr", "reference|auto", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective) or, with auto, the one GCV chooses for each cube, as nlos reconstruct --snr auto does: chosen from the capture, without the truth"},
         {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
@@ -329,6 +342,10 @@ int main(int argc, char** argv) {
     if (auto offset = a.integer_between("seed-offset", 0, 1000000))
       for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
     const bool sweep = a.flag("lct-snr-sweep");
+    const std::string policy = a.text("lct-snr").value_or("reference");
+    if (policy != "reference" && policy != "auto") throw InputError("--lct-snr must be reference or auto, got '" + policy + "'");
+    const bool gcv = policy == "auto";
+    if (gcv && sweep) throw InputError("--lct-snr-sweep sweeps around the reference's constant: not with --lct-snr auto");
     if (a.flag("check")) {
       std::printf("%s: %zu scene%s, every line valid\n", scenes_path.c_str(), cases.size(), cases.size() == 1 ? "" : "s");
       return 0;
@@ -348,7 +365,7 @@ int main(int argc, char** argv) {
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
       std::vector<RgbImage> scene_pictures;
-      const SceneScore r = evaluate(c, sbl, sweep, scene_pictures);
+      const SceneScore r = evaluate(c, sbl, sweep, gcv, scene_pictures);
       tally.add(r);
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
@@ -369,6 +386,9 @@ int main(int argc, char** argv) {
       std::printf("    LCT %.3f / %.1f dB, SBL-LCT %.3f / %.1f dB; shift SBL %.2f RL %.2f TK %.2f; FWHM SBL %.2f RL %.2f TK %.2f\n",
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
+      if (gcv)
+        std::printf("    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",
+                    r.methods[0].lct_snr, r.methods[1].lct_snr, r.methods[2].lct_snr, r.methods[3].lct_snr, r.ideal_lct_snr);
       if (r.sbl_pixels_at_cap > 0)
         std::printf("    SBL stopped at the iteration cap on %d of %d pixels (--sbl-iterations)\n", r.sbl_pixels_at_cap,
                     r.sbl_pixels_deconvolved);
@@ -386,10 +406,12 @@ int main(int argc, char** argv) {
       capture["wall_half_width_m"] = c.scan.wall_half_width_m;
       capture["falloff"] = c.scan.falloff == Falloff::Diffuse ? "diffuse" : "retro";
       j["capture"] = capture;
+      j["lct_wiener"] = gcv ? "gcv" : "reference";
       for (const MethodScore& m : r.methods) {
         Json jm = Json::object();
         jm["ssim"] = m.ssim;
         jm["psnr_db"] = m.psnr_db;
+        jm["lct_snr"] = m.lct_snr;
         jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
         jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
         jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
@@ -400,11 +422,13 @@ int main(int argc, char** argv) {
       Json ideal = Json::object();
       ideal["ssim"] = r.ideal_ssim;
       ideal["psnr_db"] = r.ideal_psnr_db;
+      ideal["lct_snr"] = r.ideal_lct_snr;
       if (r.ideal_best_wiener) ideal["best_wiener"] = best_wiener_json(*r.ideal_best_wiener);
       j["ideal-LCT"] = ideal;
       Json gated = Json::object();
       gated["ssim"] = r.gated_ssim;
       gated["psnr_db"] = r.gated_psnr_db;
+      gated["lct_snr"] = r.gated_lct_snr;
       j["gated-LCT"] = gated;
       j["truth_mean_fwhm_bins"] = r.truth_fwhm;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
@@ -468,7 +492,7 @@ int main(int argc, char** argv) {
          << " (" << tally.ideal_swept_wins << ").\n";
     {
       std::ofstream f(out.stage("scenes.md"));
-      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, snr 0.08 (retroreflective captures: t^2, snr 0.8). "
+      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, " << (gcv ? "t^4 (retroreflective captures: t^2), the Wiener constant chosen for each cube by GCV (`--lct-snr auto`, as `nlos reconstruct --snr auto`). " : "snr 0.08 (retroreflective captures: t^2, snr 0.8). ")
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << (sbl.coupling_later() == sbl.coupling_range ? " over +-" + std::to_string(sbl.coupling_range) : " over " + std::to_string(sbl.coupling_range) + " bins earlier and " + std::to_string(sbl.coupling_later()) + " later") << " bins" << (sbl.coupling_range_in_16ps_bins ? " of 16 ps (rescaled to each capture's bins)" : "") << (sbl.coupling_range_in_16ps_bins && sbl.narrow_peak_rise_ps > 0 ? " or +-1 behind an IRF that rises within " + std::to_string(static_cast<long>(sbl.narrow_peak_rise_ps)) + " ps and falls at least 2.25 times as slowly" : std::string())
         << " averaging their " << coupling_average_name(sbl.coupling_average) << (sbl.coupling_average == CouplingAverage::Certainty && sbl.certainty_power != 1 ? " (weight to the power " + fixed_digits(sbl.certainty_power, 2) + ")" : std::string()) << ", neighbourhood " << sbl.neighbourhood << (sbl.starved_photons > 0 ? " (one grid step more, the coupling range halved, where a window's neighbourhood holds fewer than " + std::to_string(static_cast<long>(sbl.starved_photons)) + " signal photons)" : std::string()) << ", prune " << sbl.prune_threshold << ", model error " << sbl.model_error << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << (sbl.restoring_beam_in_16ps_bins ? " bins of 16 ps" : " bins") << (sbl.restoring_beam_in_16ps_bins && sbl.narrow_peak_rise_ps > 0 ? " (none behind such a narrow peak)" : std::string()) << ", decay atoms " << (sbl.decay_atom_bins > 0 ? std::to_string(sbl.decay_atom_bins) + " bins" : std::string("off")) << ", step atoms " << (sbl.step_atom_bins > 0 ? std::to_string(sbl.step_atom_bins) + (sbl.step_atom_in_16ps_bins ? " bins of 16 ps" : " bins") : std::string("off")) << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();

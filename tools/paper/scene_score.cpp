@@ -70,6 +70,12 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
     score.best_wiener = best_wiener_from_json(m, at);
     s.methods.push_back(score);
   }
+  // Runs before --lct-snr auto held neither member: all at the reference's constant.
+  if (const Json* policy = scene.find("lct_wiener")) {
+    if (!policy->text() || (*policy->text() != "gcv" && *policy->text() != "reference"))
+      throw InputError(where + ": \"lct_wiener\" must be \"gcv\" or \"reference\"");
+    s.lct_snr_by_gcv = *policy->text() == "gcv";
+  }
   const Json& ideal = member(scene, "ideal-LCT", where);
   s.ideal_ssim = number_of(ideal, "ssim", where + " ideal-LCT");
   s.ideal_psnr_db = number_of(ideal, "psnr_db", where + " ideal-LCT");

@@ -34,20 +34,24 @@ std::string wiener_sweep_text(const std::string& last = "and");
 struct MethodScore {
   std::string name;
   double ssim = 0, psnr_db = 0;
+  double lct_snr = 0;  // the LCT Wiener constant of those scores: the reference's, or its cube's GCV choice
   TransientSummary transients;        // of the restoration (raw for LCT)
   std::optional<BestWiener> best_wiener;  // with the sweep only
 };
 
 struct SceneScore {
   std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
+  // Every LCT of the scene with the Wiener constant GCV chose for its own cube (nlos
+  // reconstruct --snr auto; nlos_evaluate_scenes --lct-snr auto), not the reference's.
+  bool lct_snr_by_gcv = false;
   // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
   // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
-  double ideal_ssim = 0, ideal_psnr_db = 0;
+  double ideal_ssim = 0, ideal_psnr_db = 0, ideal_lct_snr = 0;
   std::optional<BestWiener> ideal_best_wiener;  // with the sweep (runs before it swept the four methods only)
   // LCT of the capture gated and with its background removed (nlos deconv's `none`): the
   // input every restoration starts from, so SBL-LCT minus gated-LCT is what the restoration
   // itself adds, and gated-LCT minus LCT what the gating and the background removal cost.
-  double gated_ssim = 0, gated_psnr_db = 0;
+  double gated_ssim = 0, gated_psnr_db = 0, gated_lct_snr = 0;
   // The truth's own mean FWHM over the same pixels and window: an extended surface returns
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
