@@ -28,7 +28,7 @@ struct GcvSumsPush {
   std::uint32_t count, chunk_floats, items_per_group, complex_per_line;
   std::uint32_t real_nx;  // 0: a full (complex-to-complex) spectrum
   float first_log2_snr, log2_step;
-  std::uint32_t pad0;
+  std::uint32_t candidates;
 };
 static_assert(sizeof(GcvSumsPush) == 32);
 

@@ -63,7 +63,8 @@ GpuLightConeTransform::GpuLightConeTransform(VulkanContext& ctx)
       pad_(make_kernel(ctx, Shader::LctPad, 4 + kChunks, sizeof(shaders::LctGridPush))),
       wiener_(make_kernel(ctx, Shader::LctWiener, kChunks, sizeof(shaders::WienerPush))),
       filter_(make_kernel(ctx, Shader::LctFilter, 2 * kChunks + 1, sizeof(shaders::LctFilterPush))),
-      gcv_sums_(make_kernel(ctx, Shader::LctGcvSums, 2 * kChunks + 1, sizeof(shaders::GcvSumsPush))),
+      // 64 invocations: lct_gcv_sums.comp stages 64 candidates x 64 invocations in 16 KiB.
+      gcv_sums_(make_kernel(ctx, Shader::LctGcvSums, 2 * kChunks + 1, sizeof(shaders::GcvSumsPush), 64)),
       gcv_choose_(make_kernel(ctx, Shader::LctGcvChoose, 2, sizeof(shaders::GcvChoosePush))),
       unpad_(make_kernel(ctx, Shader::LctUnpad, kChunks + 4, sizeof(shaders::LctGridPush))) {}
 
@@ -180,7 +181,7 @@ CandidateLadder candidate_ladder() {
   return {static_cast<float>(std::log2(c.front())), static_cast<float>(std::log2(c[1] / c[0])),
           static_cast<std::uint32_t>(c.size())};
 }
-constexpr std::uint32_t kMaxCandidates = 64;  // lct_gcv_choose.comp's shared scores
+constexpr std::uint32_t kMaxCandidates = 64;  // the limit of lct_gcv_sums.comp and lct_gcv_choose.comp
 
 }  // namespace
 
@@ -192,9 +193,9 @@ void GpuLightConeTransform::prepare_gcv() {
   gcv_sums_bindings_.reset();
   gcv_choose_bindings_.reset();
   if (!snr_by_gcv_) return;
-  // Groups of at least 16 values per invocation, and at most 65535 groups along x.
+  // Groups of at least 64 values per invocation, and at most 65535 groups along x.
   const std::size_t count = shape_.buffer_bytes() / 8, size = gcv_sums_.workgroup_size();
-  const std::size_t per_group = std::max<std::size_t>(16 * size, (count + 65534) / 65535);
+  const std::size_t per_group = std::max<std::size_t>(64 * size, (count + 65534) / 65535);
   gcv_items_per_group_ = static_cast<std::uint32_t>((per_group + size - 1) / size * size);
   gcv_groups_ = static_cast<std::uint32_t>((count + gcv_items_per_group_ - 1) / gcv_items_per_group_);
   gcv_partials_ = DeviceBuffer(ctx_, std::size_t{2} * ladder.count * gcv_groups_ * sizeof(float), "the GCV group sums");
@@ -211,8 +212,8 @@ void GpuLightConeTransform::record_gcv(CommandRecorder& rec, std::uint32_t chunk
                shaders::GcvSumsPush{count, chunk_floats, gcv_items_per_group_,
                                     static_cast<std::uint32_t>(shape_.complex_per_line()),
                                     shape_.real_to_complex ? static_cast<std::uint32_t>(shape_.nx) : 0u,
-                                    ladder.first_log2, ladder.step_log2, 0},
-               gcv_groups_, ladder.count);
+                                    ladder.first_log2, ladder.step_log2, ladder.count},
+               gcv_groups_);
   rec.barrier();
   const double full_spectrum = static_cast<double>(shape_.nx) * shape_.ny * shape_.nz;
   rec.dispatch(gcv_choose_, *gcv_choose_bindings_,

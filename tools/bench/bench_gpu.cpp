@@ -68,21 +68,28 @@ int main(int argc, char** argv) {
     const nlos::TransientCube cube = nlos::preprocess(cap.cube, cap.tof_grid_ps, nlos::resolve_preprocess(job, cap));
     const nlos::LctSettings lct = nlos::resolve_lct(job);
     std::printf("capture %s: %d x %d x %d after preprocessing\n\n", capture.c_str(), cube.nx, cube.ny, cube.nt);
-    std::printf("%-6s %12s %12s %12s %10s %14s\n", "method", "gpu prep s", "gpu run s", "cpu run s", "cpu/gpu",
+    std::printf("%-8s %12s %12s %12s %10s %14s\n", "method", "gpu prep s", "gpu run s", "cpu run s", "cpu/gpu",
                 "rel. L2 vs cpu");
-    for (bool is_lct : {true, false}) {
-      const char* name = is_lct ? "LCT" : "f-k";
+    nlos::LctSettings lct_auto = lct;
+    lct_auto.snr_by_gcv = true;  // --snr auto: the constant chosen by GCV on each backend
+    const struct {
+      const char* name;
+      bool is_lct;
+      const nlos::LctSettings* settings;
+    } methods[] = {{"LCT", true, &lct}, {"LCT auto", true, &lct_auto}, {"f-k", false, nullptr}};
+    for (const auto& m : methods) {
+      const bool is_lct = m.is_lct;
       nlos::StageTimes prep;
       const double gpu_prepare = median_time(1, [&] {
-        is_lct ? gpu.lct(cube, lct, &prep) : gpu.fk(cube, &prep);
+        is_lct ? gpu.lct(cube, *m.settings, &prep) : gpu.fk(cube, &prep);
       });  // includes the first run
       nlos::Volume g, c;
-      const double gpu_run = median_time(repeats, [&] { g = is_lct ? gpu.lct(cube, lct, nullptr) : gpu.fk(cube, nullptr); });
-      const double cpu_run = median_time(repeats, [&] { c = is_lct ? cpu.lct(cube, lct, nullptr) : cpu.fk(cube, nullptr); });
+      const double gpu_run = median_time(repeats, [&] { g = is_lct ? gpu.lct(cube, *m.settings, nullptr) : gpu.fk(cube, nullptr); });
+      const double cpu_run = median_time(repeats, [&] { c = is_lct ? cpu.lct(cube, *m.settings, nullptr) : cpu.fk(cube, nullptr); });
       double prepare = 0;
       for (const auto& [stage, s] : prep.entries)
         if (stage.find("prepare") != std::string::npos) prepare += s;
-      std::printf("%-6s %12.3f %12.3f %12.3f %10.2f %14.3g\n", name, prepare, gpu_run, cpu_run, cpu_run / gpu_run,
+      std::printf("%-8s %12.3f %12.3f %12.3f %10.2f %14.3g\n", m.name, prepare, gpu_run, cpu_run, cpu_run / gpu_run,
                   nlos::relative_l2(g.data, std::vector<double>(c.data.begin(), c.data.end())));
       (void)gpu_prepare;
       print_device_stages(gpu, is_lct ? "lct." : "fk.");

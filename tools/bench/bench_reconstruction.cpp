@@ -1,6 +1,7 @@
 // Benchmark of the CPU reference reconstructions on a measured capture: preparation and
 // per-capture run time of LCT and f-k, their error against the reference volumes, and the
-// ratio of each run to the time of its own two padded 3-D FFTs measured in the same process.
+// ratio of each run to the time of its own two padded 3-D FFTs measured in the same process,
+// and what choosing LCT's Wiener constant by GCV (--snr auto) adds to an LCT run.
 //
 //   nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [--repeats N]
 #include <algorithm>
@@ -77,6 +78,13 @@ int main(int argc, char** argv) {
     const double lct_prepare = median_time(1, [&] { lct.prepare(g, nlos::resolve_lct(job)); });
     nlos::Volume lct_vol;
     const double lct_run = median_time(repeats, [&] { lct_vol = lct.run(cube); });
+    nlos::ReconstructionJob auto_job = job;
+    auto_job.snr_by_gcv = true;
+    nlos::LightConeTransform lct_auto;
+    lct_auto.prepare(g, nlos::resolve_lct(auto_job));
+    nlos::Volume auto_vol;
+    nlos::WienerGcv choice;
+    const double auto_run = median_time(repeats, [&] { auto_vol = lct_auto.run(cube, nullptr, &choice); });
     nlos::FkMigration fk;
     const double fk_prepare = median_time(1, [&] { fk.prepare(g); });
     nlos::Volume fk_vol;
@@ -90,7 +98,10 @@ int main(int argc, char** argv) {
                 error_against(lct_vol, refs + "/" + stem + "_lct.npy"));
     std::printf("%-8s %10.3f %10.3f %16.2f %18.3g\n", "f-k", fk_prepare, fk_run, fk_run / fft_pair_pruned,
                 error_against(fk_vol, refs + "/" + stem + "_fk.npy"));
-    std::printf("\nrel. L2 is nan where no reference volume exists for this capture.\n");
+    std::printf("%-8s %10s %10.3f %16.2f %18s  (%.2fx the fixed-constant run; chose snr %g%s)\n", "LCT auto", "-", auto_run,
+                auto_run / fft_pair_pruned, "-", auto_run / lct_run, choice.chosen_snr(), choice.at_edge() ? ", at the edge" : "");
+    std::printf("\nrel. L2 is nan where no reference volume exists for this capture; LCT auto (--snr auto) chooses its own\n"
+                "constant, so it has none.\n");
   } catch (const nlos::InputError& e) {
     std::fprintf(stderr, "nlos_bench_reconstruction: error: %s\n", e.what());
     return 2;
