@@ -193,11 +193,17 @@ void GpuLightConeTransform::prepare_gcv() {
   gcv_sums_bindings_.reset();
   gcv_choose_bindings_.reset();
   if (!snr_by_gcv_) return;
-  // Groups of at least 64 values per invocation, and at most 65535 groups along x.
+  // Groups of at least 64 values per invocation, and at most kMaxGroups of them: lavapipe ends
+  // an invocation after 65535 loop iterations, and lct_gcv_choose.comp loops over the groups,
+  // lct_gcv_sums.comp over its values times the candidates.
+  constexpr std::size_t kMaxGroups = 16384, kLoopBudget = 60000;
   const std::size_t count = shape_.buffer_bytes() / 8, size = gcv_sums_.workgroup_size();
-  const std::size_t per_group = std::max<std::size_t>(64 * size, (count + 65534) / 65535);
+  const std::size_t per_group = std::max<std::size_t>(64 * size, (count + kMaxGroups - 1) / kMaxGroups);
   gcv_items_per_group_ = static_cast<std::uint32_t>((per_group + size - 1) / size * size);
   gcv_groups_ = static_cast<std::uint32_t>((count + gcv_items_per_group_ - 1) / gcv_items_per_group_);
+  if (gcv_items_per_group_ / size * ladder.count + 4 * ladder.count + 2 * size > kLoopBudget)
+    throw DeviceLimitError("--snr auto: the LCT spectrum of " + std::to_string(count) +
+                           " values is too large for the device's GCV kernels; give --snr");
   gcv_partials_ = DeviceBuffer(ctx_, std::size_t{2} * ladder.count * gcv_groups_ * sizeof(float), "the GCV group sums");
   gcv_sums_bindings_ = std::make_unique<KernelBindings>(
       ctx_, gcv_sums_, concat(work_.bindings(), filter_spectrum_.bindings(), std::vector<BufferRange>{{&gcv_partials_}}));
