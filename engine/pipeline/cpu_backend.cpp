@@ -57,10 +57,9 @@ Volume CpuBackend::lct(const TransientCube& cube, const LctSettings& settings, S
     ScopedStage stage(times, "lct.prepare");
     lct.prepare(ConfocalGeometry::of(cube, "LCT"), settings);
   }
-  if (!settings.snr_by_gcv || !gcv) return lct.run(cube, times);
   WienerGcv choice;
   Volume v = lct.run(cube, times, &choice);
-  *gcv = std::move(choice);
+  if (gcv && settings.snr_by_gcv) *gcv = std::move(choice);
   return v;
 }
 

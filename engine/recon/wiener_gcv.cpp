@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.hpp"
-
 namespace nlos {
 
 const std::vector<double>& gcv_snr_candidates() {
@@ -36,17 +34,12 @@ void GcvSums::merge(const GcvSums& other) {
   }
 }
 
-WienerGcv GcvSums::finish(double grid_size) const { return wiener_gcv_from_sums(snr_, residual_, trace_, grid_size); }
-
-WienerGcv wiener_gcv_from_sums(const std::vector<double>& snrs, const std::vector<double>& residual,
-                               const std::vector<double>& trace, double grid_size) {
-  if (snrs.empty() || residual.size() != snrs.size() || trace.size() != snrs.size())
-    throw InputError("GCV: one residual and one trace per candidate are needed");
+WienerGcv GcvSums::finish(double grid_size) const {
   WienerGcv out;
-  out.snr = snrs;
-  out.score.resize(snrs.size());
-  for (std::size_t j = 0; j < snrs.size(); ++j)
-    out.score[j] = trace[j] > 0 ? grid_size * residual[j] / (trace[j] * trace[j]) : INFINITY;
+  out.snr = snr_;
+  out.score.resize(snr_.size());
+  for (std::size_t j = 0; j < snr_.size(); ++j)
+    out.score[j] = trace_[j] > 0 ? grid_size * residual_[j] / (trace_[j] * trace_[j]) : INFINITY;
   out.best = static_cast<std::size_t>(std::min_element(out.score.begin(), out.score.end()) - out.score.begin());
   return out;
 }

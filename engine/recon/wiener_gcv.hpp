@@ -10,8 +10,8 @@
 // snr, a clean one (a restored cube) a large one, where a fixed constant gives both the same.
 // Candidates are half an octave apart, from 2^-10 to 2^14; |H|^2 averages 1 over the grid
 // (the PSF has unit L2 norm), so that spans every constant the reconstructions use.
-// Both backends accumulate the same two sums per candidate; the choice is made from them here
-// (CPU) or by the same formula on the device (shaders/lct_gcv_choose.comp).
+// Both backends accumulate the same two sums per candidate and score them alike: GcvSums here,
+// shaders/lct_gcv_sums.comp and lct_gcv_choose.comp on the device.
 #pragma once
 
 #include <cstddef>
@@ -44,9 +44,5 @@ class GcvSums {
  private:
   std::vector<double> snr_, lambda_, residual_, trace_;
 };
-
-// From sums accumulated elsewhere (the device's): the scores and the smallest.
-WienerGcv wiener_gcv_from_sums(const std::vector<double>& snrs, const std::vector<double>& residual,
-                               const std::vector<double>& trace, double grid_size);
 
 }  // namespace nlos
