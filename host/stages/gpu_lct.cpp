@@ -19,6 +19,11 @@ namespace {
 
 using shaders::Shader;
 constexpr int kChunks = SplitBuffer::kMaxChunks;
+// --snr auto: the most Wiener candidates lct_gcv_sums.comp and lct_gcv_choose.comp hold, and
+// the most groups of sums (lavapipe ends an invocation after 65535 loop iterations, and
+// lct_gcv_choose.comp loops over the groups).
+constexpr std::uint32_t kMaxCandidates = 64;
+constexpr std::size_t kGcvMaxGroups = 16384;
 
 template <typename... Lists>
 std::vector<BufferRange> concat(Lists... lists) {
@@ -70,7 +75,8 @@ GpuLightConeTransform::GpuLightConeTransform(VulkanContext& ctx)
 
 std::size_t GpuLightConeTransform::device_bytes(const VulkanContext& ctx, const ConfocalGeometry& g) {
   const FftShape s = choose_shape(ctx, g);
-  return 2 * s.buffer_bytes() + 16 * static_cast<std::size_t>(g.nt) * 4;
+  // Work grid, filter, operators, and the GCV group sums of --snr auto (two per candidate and group).
+  return 2 * s.buffer_bytes() + 16 * static_cast<std::size_t>(g.nt) * 4 + kGcvMaxGroups * kMaxCandidates * 2 * 4;
 }
 
 std::size_t GpuLightConeTransform::largest_array(const VulkanContext& ctx, const ConfocalGeometry& g) {
@@ -181,8 +187,6 @@ CandidateLadder candidate_ladder() {
   return {static_cast<float>(std::log2(c.front())), static_cast<float>(std::log2(c[1] / c[0])),
           static_cast<std::uint32_t>(c.size())};
 }
-constexpr std::uint32_t kMaxCandidates = 64;  // the limit of lct_gcv_sums.comp and lct_gcv_choose.comp
-
 }  // namespace
 
 void GpuLightConeTransform::prepare_gcv() {
@@ -193,12 +197,11 @@ void GpuLightConeTransform::prepare_gcv() {
   gcv_sums_bindings_.reset();
   gcv_choose_bindings_.reset();
   if (!snr_by_gcv_) return;
-  // Groups of at least 64 values per invocation, and at most kMaxGroups of them: lavapipe ends
-  // an invocation after 65535 loop iterations, and lct_gcv_choose.comp loops over the groups,
-  // lct_gcv_sums.comp over its values times the candidates.
-  constexpr std::size_t kMaxGroups = 16384, kLoopBudget = 60000;
+  // Groups of at least 64 values per invocation, and at most kGcvMaxGroups of them; within
+  // lavapipe's loop budget, lct_gcv_sums.comp loops over its values times the candidates.
+  constexpr std::size_t kLoopBudget = 60000;
   const std::size_t count = shape_.buffer_bytes() / 8, size = gcv_sums_.workgroup_size();
-  const std::size_t per_group = std::max<std::size_t>(64 * size, (count + kMaxGroups - 1) / kMaxGroups);
+  const std::size_t per_group = std::max<std::size_t>(64 * size, (count + kGcvMaxGroups - 1) / kGcvMaxGroups);
   gcv_items_per_group_ = static_cast<std::uint32_t>((per_group + size - 1) / size * size);
   gcv_groups_ = static_cast<std::uint32_t>((count + gcv_items_per_group_ - 1) / gcv_items_per_group_);
   if (gcv_items_per_group_ / size * ladder.count + 4 * ladder.count + 2 * size > kLoopBudget)
