@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // LCT's choice of Wiener constant by GCV, step 2 (one work group): each invocation k < pc.candidates
 // adds up candidate k's group sums from lct_gcv_sums.comp (compensated, the partials span
-// orders of magnitude), scores V_k = N residual / trace^2 as wiener_gcv_from_sums() does, and the
+// orders of magnitude), scores V_k = N residual / trace^2 as GcvSums::finish() does, and the
 // first invocation keeps the smallest: choice = [1 / snr_best, best index, V_0 .. V_{K-1}].
 // lct_filter.comp then reads 1 / snr_best from choice[0], all without a trip to the host.
 #include "common.glsl"

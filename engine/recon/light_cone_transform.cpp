@@ -17,9 +17,7 @@ void LightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings& s
   grid_ = PaddedGrid(g);
   mtx_ = ResamplingOperator(g.nt);
 
-  filter_ = grid_.zeros();
-  write_lct_psf(g.n, g.nt, g.wall_half_width_m / g.range_m(), filter_.data());
-  grid_.fft.forward(filter_);
+  filter_ = psf_spectrum();
   work_ = grid_.zeros();
   if (s.snr_by_gcv) return;  // filter_ stays H; run() builds the filter from it
   const double inv_snr = s.backprojection ? 0.0 : 1.0 / s.snr;
@@ -77,10 +75,14 @@ WienerGcv LightConeTransform::choose_snr(const TransientCube& cube) const {
   load_spectrum(cube, nullptr);
   if (settings_.snr_by_gcv) return gcv_of_work(filter_);
   // filter_ holds G = conj(H) / (|H|^2 + 1/snr): rebuild H for the scores.
-  ComplexGrid psf = grid_.zeros();
-  write_lct_psf(geometry_.n, geometry_.nt, geometry_.wall_half_width_m / geometry_.range_m(), psf.data());
-  grid_.fft.forward(psf);
-  return gcv_of_work(psf);
+  return gcv_of_work(psf_spectrum());
+}
+
+ComplexGrid LightConeTransform::psf_spectrum() const {
+  ComplexGrid h = grid_.zeros();
+  write_lct_psf(geometry_.n, geometry_.nt, geometry_.wall_half_width_m / geometry_.range_m(), h.data());
+  grid_.fft.forward(h);
+  return h;
 }
 
 Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times, WienerGcv* gcv) const {

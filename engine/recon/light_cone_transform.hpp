@@ -48,6 +48,7 @@ class LightConeTransform {
   PaddedGrid grid_;
   ResamplingOperator mtx_;
   ComplexGrid filter_;
+  ComplexGrid psf_spectrum() const;  // H on the padded grid of geometry_
   void load_spectrum(const TransientCube& cube, StageTimes* times) const;  // into work_
   WienerGcv gcv_of_work(const ComplexGrid& psf_spectrum) const;
   // Work grid reused by every run: run() is therefore not safe to call concurrently on one object.

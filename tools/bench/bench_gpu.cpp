@@ -74,11 +74,10 @@ int main(int argc, char** argv) {
     lct_auto.snr_by_gcv = true;  // --snr auto: the constant chosen by GCV on each backend
     const struct {
       const char* name;
-      bool is_lct;
-      const nlos::LctSettings* settings;
-    } methods[] = {{"LCT", true, &lct}, {"LCT auto", true, &lct_auto}, {"f-k", false, nullptr}};
+      const nlos::LctSettings* settings;  // null: f-k
+    } methods[] = {{"LCT", &lct}, {"LCT auto", &lct_auto}, {"f-k", nullptr}};
     for (const auto& m : methods) {
-      const bool is_lct = m.is_lct;
+      const bool is_lct = m.settings != nullptr;
       nlos::StageTimes prep;
       const double gpu_prepare = median_time(1, [&] {
         is_lct ? gpu.lct(cube, *m.settings, &prep) : gpu.fk(cube, &prep);
