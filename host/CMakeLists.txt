@@ -20,6 +20,7 @@ add_library(nlos_host STATIC
   vk_error.cpp
   stages/gpu_backend.cpp
   stages/gpu_fk.cpp
+  stages/gpu_irf_convolution.cpp
   stages/gpu_lct.cpp
   stages/gpu_projections.cpp
   stages/gpu_restoration.cpp

@@ -10,6 +10,7 @@ set(NLOS_SHADERS
   lct_gcv_sums
   lct_gcv_choose
   lct_unpad
+  irf_convolve
   fk_pad
   fk_stolt
   fk_unpad

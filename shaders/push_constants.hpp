@@ -23,6 +23,13 @@ struct LctFilterPush {
 };
 static_assert(sizeof(LctFilterPush) == 16);
 
+// irf_convolve.comp
+struct IrfConvolvePush {
+  std::uint32_t count, nt, taps;
+  std::int32_t origin;
+};
+static_assert(sizeof(IrfConvolvePush) == 16);
+
 // lct_gcv_sums.comp
 struct GcvSumsPush {
   std::uint32_t count, chunk_floats, items_per_group, complex_per_line;

@@ -3,6 +3,7 @@
 #include "fk_pad_spv.h"
 #include "fk_stolt_spv.h"
 #include "fk_unpad_spv.h"
+#include "irf_convolve_spv.h"
 #include "lct_filter_spv.h"
 #include "lct_gcv_choose_spv.h"
 #include "lct_gcv_sums_spv.h"
@@ -30,6 +31,7 @@ std::span<const std::uint32_t> spirv(Shader s) {
     case Shader::LctGcvSums: return lct_gcv_sums_spv;
     case Shader::LctGcvChoose: return lct_gcv_choose_spv;
     case Shader::LctUnpad: return lct_unpad_spv;
+    case Shader::IrfConvolve: return irf_convolve_spv;
     case Shader::FkPad: return fk_pad_spv;
     case Shader::FkStolt: return fk_stolt_spv;
     case Shader::FkUnpad: return fk_unpad_spv;
@@ -55,6 +57,7 @@ const char* name(Shader s) {
     case Shader::LctGcvSums: return "lct_gcv_sums";
     case Shader::LctGcvChoose: return "lct_gcv_choose";
     case Shader::LctUnpad: return "lct_unpad";
+    case Shader::IrfConvolve: return "irf_convolve";
     case Shader::FkPad: return "fk_pad";
     case Shader::FkStolt: return "fk_stolt";
     case Shader::FkUnpad: return "fk_unpad";

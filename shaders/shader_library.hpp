@@ -6,7 +6,7 @@
 
 namespace nlos::shaders {
 
-enum class Shader { LctPad, LctWiener, LctFilter, LctGcvSums, LctGcvChoose, LctUnpad, FkPad, FkStolt, FkUnpad, RestoreFacts, RestoreNeighbourhood, SblInit, SblPosterior, SblShared, SblUpdate, SblFinish, RlDeconvolve,
+enum class Shader { LctPad, LctWiener, LctFilter, LctGcvSums, LctGcvChoose, LctUnpad, IrfConvolve, FkPad, FkStolt, FkUnpad, RestoreFacts, RestoreNeighbourhood, SblInit, SblPosterior, SblShared, SblUpdate, SblFinish, RlDeconvolve,
                     TikhonovDeconvolve, VolumeProjections };
 
 std::span<const std::uint32_t> spirv(Shader s);

@@ -331,10 +331,12 @@ TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
   EXPECT_EQ(json.find("best_wiener"), std::string::npos) << "no sweep without the flag";
 }
 
-// --lct-snr auto: every LCT of a scene at the constant GCV chooses for its cube, as nlos
-// reconstruct --snr auto does. Each constant is one of the candidates, the noise-free cube
-// (ideal-LCT) gets a larger one than the capture, the run says so, and the summary names the
-// policy and refuses to add its verdicts to those of a run at the reference's constant.
+// --lct-snr auto: every LCT of a scene at the constant GCV chooses for its cube, a
+// restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does. Each
+// constant is one of the candidates, the noise-free cube (ideal-LCT) gets a larger one than
+// the capture, the run says so, and the summary names the policy and refuses to add its
+// verdicts to those of a run at the reference's constant or of one that scored every cube as
+// it is (--lct-snr auto-unconvolved), whose capture and ideal-LCT constants are auto's.
 TEST(Cli, EvaluateScenesChoosesEachCubesWienerConstantByGcv) {
   const std::string dir = test::scratch_dir("scenes-gcv");
   std::ofstream(dir + "/scenes.txt")
@@ -346,7 +348,7 @@ TEST(Cli, EvaluateScenesChoosesEachCubesWienerConstantByGcv) {
   const Json doc = read_json_file(dir + "/gcv/scenes.json");
   ASSERT_TRUE(doc.items() && doc.items()->size() == 1);
   const Json& scene = (*doc.items())[0];
-  EXPECT_EQ(*scene.find("lct_wiener")->text(), "gcv");
+  EXPECT_EQ(*scene.find("lct_wiener")->text(), "gcv_irf_convolved");
   for (const char* name : {"LCT", "SBL-LCT", "RL-LCT", "TK-LCT", "ideal-LCT", "gated-LCT"}) {
     const double snr = *scene.find(name)->find("lct_snr")->number();
     const double half_octaves = 2 * std::log2(snr);
@@ -371,6 +373,18 @@ TEST(Cli, EvaluateScenesChoosesEachCubesWienerConstantByGcv) {
   const auto mixed = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/gcv", dir + "/ref"});
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_NE(mixed.err.find("chose LCT's Wiener constant differently"), std::string::npos) << mixed.err;
+
+  const auto unconvolved = test::run_program(
+      NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/unconvolved", "--lct-snr", "auto-unconvolved"});
+  ASSERT_EQ(unconvolved.exit_code, 0) << unconvolved.err;
+  const Json un_doc = read_json_file(dir + "/unconvolved/scenes.json");
+  const Json& un_scene = (*un_doc.items())[0];
+  EXPECT_EQ(*un_scene.find("lct_wiener")->text(), "gcv");
+  for (const char* name : {"LCT", "ideal-LCT", "gated-LCT"})
+    EXPECT_EQ(*un_scene.find(name)->find("lct_snr")->number(), *scene.find(name)->find("lct_snr")->number()) << name;
+  const auto both_gcv = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/gcv", dir + "/unconvolved"});
+  EXPECT_EQ(both_gcv.exit_code, 2);
+  EXPECT_NE(both_gcv.err.find("chose LCT's Wiener constant differently"), std::string::npos) << both_gcv.err;
 }
 
 // nlos_summarise_scenes on hand-written swept runs: the image verdicts at the reference's
@@ -531,7 +545,7 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {{"--sbl-beam", "-0.5"}, "--sbl-beam"},
                {{"--sbl-model-error", "1"}, "--sbl-model-error expects a fraction"},
                {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"},
-               {{"--lct-snr", "best"}, "--lct-snr must be reference or auto, got 'best'"},
+               {{"--lct-snr", "best"}, "--lct-snr must be reference, auto or auto-unconvolved, got 'best'"},
                {{"--lct-snr", "auto", "--lct-snr-sweep"}, "not with --lct-snr auto"}};
   for (const auto& f : flags) {
     std::vector<std::string> args = f.flag;

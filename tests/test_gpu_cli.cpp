@@ -103,6 +103,40 @@ TEST_F(GpuCli, SnrAutoChoosesTheCpusConstantOnTheDevice) {
   EXPECT_LE(relative_l2(gpu_values, cpu), 1e-5);
 }
 
+// --snr auto behind SBL, restored on the CPU as on a CPU Vulkan device by default and
+// reconstructed on the device: GCV scores the restored cube convolved with the IRF on both
+// backends (the device's irf_convolve.comp, timed as lct.reblur_for_gcv), the same choice,
+// the report says what was scored, and the volumes agree within 1e-5.
+TEST_F(GpuCli, SnrAutoBehindSblScoresTheRestorationConvolvedWithTheIrfOnBothBackends) {
+  const std::string dir = test::scratch_dir("gpu_cli_snr_auto_sbl");
+  const std::string input = point_capture(dir, 16, 128);
+  std::vector<NpyArray> volumes;
+  std::vector<std::string> reports;
+  for (const char* backend : {"cpu", "gpu"}) {
+    const std::string out = dir + "/" + backend;
+    const auto run = run_nlos({"reconstruct", input, "--deconv", "sbl", "--snr", "auto", "--backend", backend,
+                               "--bin-ps", "16", "--wall-width", "0.5", "--out", out});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.out.find("LCT Wiener constant chosen by GCV on the restored cube convolved with the IRF: snr "),
+              std::string::npos) << run.out;
+    volumes.push_back(read_npy(out + "/volume.npy"));
+    reports.push_back(read_text(out + "/report.json"));
+    EXPECT_NE(reports.back().find("\"scored_on\": \"the restored cube convolved with the IRF\""), std::string::npos)
+        << reports.back();
+  }
+  auto chosen = [](const std::string& report) {
+    const std::size_t at = report.find("\"chosen\": ");
+    return at == std::string::npos ? std::string() : report.substr(at, report.find(',', at) - at);
+  };
+  EXPECT_FALSE(chosen(reports[0]).empty()) << reports[0];
+  EXPECT_EQ(chosen(reports[1]), chosen(reports[0]));
+  EXPECT_NE(reports[1].find("\"lct.reblur_for_gcv\""), std::string::npos) << reports[1];
+  EXPECT_NE(reports[1].find("\"deconvolution_on_cpu\""), std::string::npos) << "SBL restored on the CPU";
+  std::vector<double> cpu(volumes[0].values.begin(), volumes[0].values.end());
+  std::vector<float> gpu_values(volumes[1].values.begin(), volumes[1].values.end());
+  EXPECT_LE(relative_l2(gpu_values, cpu), 1e-5);
+}
+
 // Pictures only: the volume never leaves the device; the pictures are those of a run that
 // also downloads the volume, and within one grey level of the CPU backend's.
 TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {

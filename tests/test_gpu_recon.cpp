@@ -6,10 +6,16 @@
 #include <memory>
 #include <random>
 
+#include "commands.hpp"
 #include "core/errors.hpp"
+#include "deconv/convolution_model.hpp"
+#include "deconv/restoration.hpp"
 #include "gpu_test_support.hpp"
 #include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
+#include "sim/capture_simulator.hpp"
+#include "sim/scene.hpp"
+#include "stages/gpu_irf_convolution.hpp"
 #include "split_buffer.hpp"
 #include "test_support.hpp"
 
@@ -96,6 +102,61 @@ class GpuLctWienerChoice : public test::GpuTest {};
 TEST_F(GpuLctWienerChoice, MatchesTheCpuChoiceScoresAndVolume) {
   expect_same_wiener_choice(gpu(), random_cube(16, 64, 29u), Falloff::Retroreflective, "16x64 retro");
   expect_same_wiener_choice(gpu(), random_cube(12, 34, 31u), Falloff::Diffuse, "12x34 diffuse (Bluestein)");
+}
+
+// irf_convolve.comp against convolve_cube_with_irf: every bin within 1e-6 of the cube's
+// largest count (float32 sums of up to a few hundred taps against double).
+TEST_F(GpuLctWienerChoice, TheIrfConvolutionMatchesTheCpu) {
+  const TransientCube cube = random_cube(8, 96, 37u);
+  for (const char* spec : {"gauss:500", "emg:100,400"}) {
+    const PreparedIrf irf = prepare_irf(load_irf(spec), cube.bin_width_s);
+    const TransientCube ref = convolve_cube_with_irf(cube, irf);
+    gpu::VulkanContext& ctx = gpu().context();
+    const std::size_t bytes = cube.counts.size() * sizeof(float);
+    gpu::DeviceBuffer in(ctx, bytes, "test cube"), out(ctx, bytes, "test convolved cube");
+    in.upload(cube.counts.data(), bytes);
+    gpu::GpuIrfConvolution stage(ctx);
+    stage.prepare(irf);
+    gpu::CommandRecorder rec(ctx);
+    stage.record(rec, in, out, cube.pixel_count(), cube.nt);
+    rec.submit_and_wait();
+    std::vector<float> got(cube.counts.size());
+    out.download(got.data(), bytes);
+    const float largest = *std::max_element(ref.counts.begin(), ref.counts.end());
+    double worst = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(double(got[i]) - ref.counts[i]) / largest);
+    EXPECT_LE(worst, 1e-6) << spec;
+  }
+}
+
+// --snr auto behind a restoration on the device: GCV scores the restored cube convolved with
+// the IRF (irf_convolve.comp, then the LCT scoring that spectrum with a second FFT plan and
+// filtering the restored cube's) against CpuBackend's, Tikhonov restoring on the device (SBL
+// restored on the CPU and reconstructed here is test_gpu_cli's). The same choice, the scores
+// within kScoreTolerance, the volume within kVolumeTolerance, the convolution timed on the device.
+TEST_F(GpuLctWienerChoice, BehindARestorationScoresItConvolvedWithTheIrfAsTheCpuDoes) {
+  SimulationSettings sim_settings = paper_letter_settings();  // gauss:500
+  sim_settings.scan.n = 16;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:K,depth=0.6,size=0.5"), sim_settings);
+  LctSettings s;
+  s.falloff = Falloff::Diffuse;
+  s.snr_by_gcv = true;
+  RestorationSettings rs;
+  rs.method = DeconvMethod::Tikhonov;
+  RestorationRequest request;
+  request.irf = &sim.irf;
+  request.settings = &rs;
+  const ReconstructionOutputs ref = CpuBackend().reconstruct(sim.noisy, &request, nullptr, true, s, OutputRequest{}, nullptr);
+  const ReconstructionOutputs got = gpu().reconstruct(sim.noisy, &request, nullptr, true, s, OutputRequest{}, nullptr);
+  ASSERT_TRUE(ref.wiener_gcv && got.wiener_gcv);
+  EXPECT_EQ(got.wiener_gcv->best, ref.wiener_gcv->best);
+  for (std::size_t k = 0; k < ref.wiener_gcv->score.size(); ++k)
+    EXPECT_NEAR(got.wiener_gcv->score[k] / ref.wiener_gcv->score[k], 1.0, kScoreTolerance) << "candidate " << k;
+  EXPECT_LE(relative_l2(got.volume.data, as_double(ref.volume)), kVolumeTolerance);
+  bool timed = false;
+  for (const auto& [stage, seconds] : gpu().device_stage_seconds()) timed |= stage == "lct.reblur_for_gcv";
+  EXPECT_TRUE(timed) << "the convolution ran on the device";
+  EXPECT_EQ(gpu().report().dump().find("deconvolution_on_cpu"), std::string::npos) << "Tikhonov ran on the device";
 }
 
 struct FkCase {

@@ -5,7 +5,10 @@
 #include <cstdio>
 
 #include "core/errors.hpp"
+#include "deconv/convolution_model.hpp"
+#include "deconv/restoration.hpp"
 #include "metrics/metrics.hpp"
+#include "pipeline/reconstruction_backend.hpp"
 #include "recon/light_cone_transform.hpp"
 #include "recon/wiener_gcv.hpp"
 #include "sim/capture_simulator.hpp"
@@ -103,6 +106,79 @@ TEST(WienerGcv, AnAutomaticRunIsAFixedRunAtItsChoice) {
   const WienerGcv from_fixed = fixed.choose_snr(c.sim.noisy);
   EXPECT_EQ(from_fixed.best, choice.best);
   for (std::size_t k = 0; k < choice.score.size(); ++k) EXPECT_NEAR(from_fixed.score[k] / choice.score[k], 1.0, 1e-12);
+}
+
+// A run given another cube to choose from takes that cube's choice and reconstructs its own.
+TEST(WienerGcv, ARunChoosesFromItsGcvSourceAndReconstructsItsCube) {
+  const LetterCapture& c = default_capture();
+  const WienerGcv from_source = c.lct.choose_snr(c.sim.impulse);
+  ASSERT_NE(from_source.best, c.lct.choose_snr(c.sim.noisy).best) << "the test needs two cubes that choose apart";
+  WienerGcv choice;
+  const Volume v = c.lct.run(c.sim.noisy, nullptr, &choice, &c.sim.impulse);
+  EXPECT_EQ(choice.best, from_source.best);
+  EXPECT_EQ(choice.score, from_source.score);
+  LctSettings fixed_settings;
+  fixed_settings.falloff = Falloff::Diffuse;
+  fixed_settings.snr = from_source.chosen_snr();
+  LightConeTransform fixed;
+  fixed.prepare(ConfocalGeometry::of(c.sim.noisy, "LCT"), fixed_settings);
+  const Volume at_choice = fixed.run(c.sim.noisy);
+  EXPECT_LE(relative_l2(v.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6);
+}
+
+// convolve_cube_with_irf is the forward model on every transient: a return at bin i lands
+// where the IRF's time zero puts it, and each transient is convolved alone.
+TEST(WienerGcv, ACubeConvolvedWithTheIrfPlacesEachReturnAtTheIrfsOrigin) {
+  const PreparedIrf irf = prepare_irf(load_irf("gauss:200"), 16e-12);
+  TransientCube cube(2, 1, 64, 16e-12, 0.5);
+  cube.at(0, 0, 20) = 3.0f;
+  cube.at(1, 0, 40) = 1.0f;
+  const TransientCube out = convolve_cube_with_irf(cube, irf);
+  for (int t = 0; t < 64; ++t) {
+    const int k0 = t - 20 + irf.origin, k1 = t - 40 + irf.origin;
+    const double want0 = k0 >= 0 && k0 < irf.length() ? 3.0 * irf.h[k0] : 0.0;
+    const double want1 = k1 >= 0 && k1 < irf.length() ? irf.h[k1] : 0.0;
+    EXPECT_NEAR(out.at(0, 0, t), want0, 1e-6) << t;
+    EXPECT_NEAR(out.at(1, 0, t), want1, 1e-6) << t;
+  }
+  EXPECT_EQ(out.nt, cube.nt);
+  EXPECT_EQ(out.bin_width_s, cube.bin_width_s);
+}
+
+// --snr auto behind a restoration (CpuBackend::reconstruct): the constant is GCV's on the
+// restored cube convolved back with the IRF, which behind a broad IRF is smaller than GCV's
+// on the restored cube itself (what the restoration's prior put where the IRF removes
+// everything looks like signal to GCV), and the volume is LCT of the restored cube at it.
+TEST(WienerGcv, BehindARestorationTheConstantIsChosenFromItConvolvedWithTheIrf) {
+  const SimulationSettings s = paper_letter_settings();  // 32 x 32 x 512 bins of 16 ps, gauss:500
+  const SimulatedCapture sim = simulate_capture(parse_scene("mask:" NLOS_SOURCE_DIR "/assets/masks/heart.png,depth=0.7,size=0.5"), s);
+  RestorationSettings rs;
+  rs.method = DeconvMethod::Sbl;
+  RestorationRequest request;
+  request.irf = &sim.irf;
+  request.settings = &rs;
+  LctSettings ls;
+  ls.falloff = Falloff::Diffuse;
+  ls.snr_by_gcv = true;
+  RestorationResult restored;
+  const ReconstructionOutputs out = CpuBackend().reconstruct(sim.noisy, &request, &restored, true, ls, OutputRequest{}, nullptr);
+  ASSERT_TRUE(out.wiener_gcv);
+  const RestorationResult again = restore_cube(sim.noisy, 0, sim.irf, rs);
+  LightConeTransform lct;
+  lct.prepare(ConfocalGeometry::of(sim.noisy, "LCT"), ls);
+  const WienerGcv as_captured = lct.choose_snr(convolve_cube_with_irf(again.cube, sim.irf));
+  const WienerGcv as_restored = lct.choose_snr(again.cube);
+  EXPECT_EQ(out.wiener_gcv->best, as_captured.best);
+  EXPECT_LT(as_captured.chosen_snr(), as_restored.chosen_snr());
+  LctSettings fixed_settings = ls;
+  fixed_settings.snr_by_gcv = false;
+  fixed_settings.snr = as_captured.chosen_snr();
+  LightConeTransform fixed;
+  fixed.prepare(ConfocalGeometry::of(sim.noisy, "LCT"), fixed_settings);
+  const Volume at_choice = fixed.run(again.cube);
+  EXPECT_LE(relative_l2(out.volume.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6);
+  std::printf("heart behind gauss:500: GCV on the restored cube %g, on it convolved with the IRF %g\n",
+              as_restored.chosen_snr(), as_captured.chosen_snr());
 }
 
 TEST(WienerGcv, BackprojectionHasNoConstantToChoose) {

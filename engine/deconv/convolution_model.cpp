@@ -3,8 +3,19 @@
 #include <algorithm>
 
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 
 namespace nlos {
+
+TransientCube convolve_cube_with_irf(const TransientCube& cube, const PreparedIrf& irf) {
+  TransientCube out = cube;
+  const int nt = cube.nt;
+  parallel_for(cube.pixel_count(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p)
+      convolve_with_kernel(irf.h, irf.origin, cube.counts.data() + p * nt, nt, out.counts.data() + p * nt);
+  });
+  return out;
+}
 
 ConvolutionModel::ConvolutionModel(const PreparedIrf& irf, int window_bins)
     : h_(irf.h), origin_(irf.origin), fwhm_bins_(irf.fwhm_bins), t_(window_bins) {

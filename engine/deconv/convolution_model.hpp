@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/transient_cube.hpp"
 #include "deconv/irf_model.hpp"
 
 namespace nlos {
@@ -27,6 +28,12 @@ void convolve_with_kernel(const std::vector<double>& h, int origin, const T* y, 
   }
   for (int t = 0; t < n; ++t) out[t] = static_cast<T>(acc[t]);
 }
+
+// Every transient of `cube` convolved with the IRF (convolve_with_kernel at its origin): a
+// restoration as the capture would show it, without its noise. LCT's GCV scores a restored
+// cube so (LightConeTransform::run's gcv_source): what the restoration put in the frequencies
+// the IRF removes came from its prior, not from the photons, and GCV cannot tell it from signal.
+TransientCube convolve_cube_with_irf(const TransientCube& cube, const PreparedIrf& irf);
 
 class ConvolutionModel {
  public:

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "deconv/convolution_model.hpp"
 #include "pipeline/reconstruction_backend.hpp"
 #include "recon/fk_migration.hpp"
 
@@ -51,14 +52,14 @@ Volume CpuBackend::lct(const TransientCube& cube, const LctSettings& settings, S
 }
 
 Volume CpuBackend::lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times,
-                       std::optional<WienerGcv>* gcv) {
+                       std::optional<WienerGcv>* gcv, const TransientCube* gcv_source) {
   LightConeTransform lct;
   {
     ScopedStage stage(times, "lct.prepare");
     lct.prepare(ConfocalGeometry::of(cube, "LCT"), settings);
   }
   WienerGcv choice;
-  Volume v = lct.run(cube, times, &choice);
+  Volume v = lct.run(cube, times, &choice, gcv_source);
   if (gcv && settings.snr_by_gcv) *gcv = std::move(choice);
   return v;
 }
@@ -86,7 +87,17 @@ ReconstructionOutputs CpuBackend::reconstruct(const TransientCube& cube, const R
     out.volume = lct_method ? lct(cube, settings, times, &out.wiener_gcv) : fk(cube, times);
   } else {
     RestorationResult r = restore(cube, *request, times);
-    out.volume = lct_method ? lct(r.cube, settings, times, &out.wiener_gcv) : fk(r.cube, times);
+    if (lct_method && settings.snr_by_gcv) {
+      // GCV scores the restoration as the capture would show it (convolve_cube_with_irf).
+      TransientCube as_captured;
+      {
+        ScopedStage stage(times, "lct.reblur_for_gcv");
+        as_captured = convolve_cube_with_irf(r.cube, *request->irf);
+      }
+      out.volume = lct(r.cube, settings, times, &out.wiener_gcv, &as_captured);
+    } else {
+      out.volume = lct_method ? lct(r.cube, settings, times, &out.wiener_gcv) : fk(r.cube, times);
+    }
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
   }

@@ -133,17 +133,23 @@ Json input_report(const PreparedCapture& p) {
   return input;
 }
 
-std::string wiener_choice_summary(const WienerGcv& gcv) {
+const char* wiener_gcv_scored_on(bool restored) {
+  return restored ? "the restored cube convolved with the IRF" : "the cube reconstructed";
+}
+
+std::string wiener_choice_summary(const WienerGcv& gcv, bool restored) {
   std::ostringstream s;
-  s << "LCT Wiener constant chosen by GCV: snr " << gcv.chosen_snr() << " (candidates " << gcv.snr.front() << " .. "
-    << gcv.snr.back() << ")";
+  s << "LCT Wiener constant chosen by GCV";
+  if (restored) s << " on " << wiener_gcv_scored_on(true);
+  s << ": snr " << gcv.chosen_snr() << " (candidates " << gcv.snr.front() << " .. " << gcv.snr.back() << ")";
   if (gcv.at_edge()) s << "; at the candidates' edge, the best constant may lie beyond: give --snr";
   return s.str();
 }
 
-Json wiener_gcv_report(const WienerGcv& gcv) {
+Json wiener_gcv_report(const WienerGcv& gcv, bool restored) {
   Json j = Json::object();
   j["chosen"] = gcv.chosen_snr();
+  j["scored_on"] = wiener_gcv_scored_on(restored);
   j["at_edge"] = gcv.at_edge();
   Json candidates = Json::array(), scores = Json::array();
   for (double c : gcv.snr) candidates.push_back(c);
@@ -227,7 +233,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
       backend.reconstruct(cube, restoration ? &request : nullptr, restoration ? &restoration->result : nullptr,
                           job.method == Method::Lct, lct_settings, wanted, times);
   if (restoration) say(std::string(deconv_method_name(job.deconv.settings.method)) + ": " + restoration_summary(restoration->result));
-  if (out.wiener_gcv) say(wiener_choice_summary(*out.wiener_gcv));
+  if (out.wiener_gcv) say(wiener_choice_summary(*out.wiener_gcv, restoration.has_value()));
   if (restoration && pixel_status) *pixel_status = PixelStatusGrid{cube.nx, cube.ny, restoration->result.pixels};
   if (kept.count() != full.nz) {
     out.volume = crop_slices(out.volume, kept);
@@ -252,7 +258,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
     if (job.method == Method::Lct) {
       params["snr"] = out.wiener_gcv ? out.wiener_gcv->chosen_snr() : lct_settings.snr;
       params["snr_chosen_by"] = out.wiener_gcv ? "gcv" : job.snr ? "flag" : "default";
-      if (out.wiener_gcv) params["snr_gcv"] = wiener_gcv_report(*out.wiener_gcv);
+      if (out.wiener_gcv) params["snr_gcv"] = wiener_gcv_report(*out.wiener_gcv, restoration.has_value());
       params["weighting"] = lct_settings.falloff == Falloff::Diffuse ? "t4" : "t2";
       params["backprojection"] = lct_settings.backprojection;
     } else {

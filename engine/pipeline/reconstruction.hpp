@@ -35,7 +35,8 @@ struct ReconstructionJob {
   std::optional<int> keep_bins;
   bool diffuse = false;                // t^4 weighting and snr 0.08 unless snr is given
   std::optional<double> snr;
-  bool snr_by_gcv = false;             // --snr auto: LCT chooses its constant from the cube (recon/wiener_gcv)
+  bool snr_by_gcv = false;             // --snr auto: LCT chooses its constant by GCV (recon/wiener_gcv), on
+                                       // the cube, or behind a restoration on it convolved with the IRF
   std::optional<Falloff> falloff;      // overrides what `diffuse` implies
   bool backprojection = false;
   DeconvolutionOptions deconv;  // method None: LCT/f-k on the raw (preprocessed) cube
@@ -81,9 +82,10 @@ PreparedCapture read_and_preprocess(const ReconstructionJob& job, const Progress
 Json input_report(const PreparedCapture& prepared);
 Json stage_times_report(const StageTimes& times);  // seconds per stage and their total
 LctSettings resolve_lct(const ReconstructionJob& job);
-// The progress line and the report.json object of a Wiener constant chosen by GCV.
-std::string wiener_choice_summary(const WienerGcv& gcv);
-Json wiener_gcv_report(const WienerGcv& gcv);
+// The progress line and the report.json object of a Wiener constant chosen by GCV; `restored`:
+// a restoration ran in front, and GCV scored its cube convolved back with the IRF.
+std::string wiener_choice_summary(const WienerGcv& gcv, bool restored);
+Json wiener_gcv_report(const WienerGcv& gcv, bool restored);
 
 // Depth range the pictures show (metres); see ReconstructionJob::display_echo_window.
 struct DepthRange {

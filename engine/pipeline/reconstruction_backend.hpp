@@ -63,8 +63,10 @@ class CpuBackend : public ReconstructionBackend {
   void check_fits(const ConfocalGeometry& g, bool lct) const override;
   Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) override;
   Volume fk(const TransientCube& cube, StageTimes* times) override;
-  // lct() with the Wiener constant's choice, when the settings ask for one.
-  Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times, std::optional<WienerGcv>* gcv);
+  // lct() with the Wiener constant's choice, when the settings ask for one, made from
+  // `gcv_source`'s spectrum where one is given (LightConeTransform::run).
+  Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times, std::optional<WienerGcv>* gcv,
+             const TransientCube* gcv_source = nullptr);
   RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) override;
   ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
                                     RestorationResult* restoration, bool lct, const LctSettings& settings,

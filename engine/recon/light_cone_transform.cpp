@@ -85,13 +85,19 @@ ComplexGrid LightConeTransform::psf_spectrum() const {
   return h;
 }
 
-Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times, WienerGcv* gcv) const {
+Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times, WienerGcv* gcv,
+                               const TransientCube* gcv_source) const {
+  WienerGcv choice;
+  if (settings_.snr_by_gcv && gcv_source) {
+    ScopedStage stage(times, "lct.choose_snr");
+    load_spectrum(*gcv_source, nullptr);
+    choice = gcv_of_work(filter_);
+  }
   load_spectrum(cube, times);
   const int m = geometry_.nt, n = geometry_.n;
   ComplexGrid& work = work_;
   if (settings_.snr_by_gcv) {
-    WienerGcv choice;
-    {
+    if (!gcv_source) {
       ScopedStage stage(times, "lct.choose_snr");
       choice = gcv_of_work(filter_);
     }

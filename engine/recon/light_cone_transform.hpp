@@ -5,8 +5,9 @@
 //   clamp at zero.
 // prepare() builds what depends on the geometry only (mtx, the filter spectrum); run() can
 // then be called for any number of captures of that geometry.
-// With snr_by_gcv, each run chooses its own constant from its cube's spectrum (recon/wiener_gcv):
-// prepare() then keeps H itself, and run() applies conj(H) / (|H|^2 + 1/snr) with the choice.
+// With snr_by_gcv, each run chooses its own constant from its cube's spectrum (recon/wiener_gcv),
+// or from another cube's (a restoration's as the capture would show it): prepare() then keeps
+// H itself, and run() applies conj(H) / (|H|^2 + 1/snr) with the choice.
 #pragma once
 
 #include <vector>
@@ -32,8 +33,11 @@ struct LctSettings {
 class LightConeTransform {
  public:
   void prepare(const ConfocalGeometry& geometry, const LctSettings& settings);
-  // With snr_by_gcv, *gcv (if given) receives the choice this run made.
-  Volume run(const TransientCube& cube, StageTimes* times = nullptr, WienerGcv* gcv = nullptr) const;
+  // With snr_by_gcv, *gcv (if given) receives the choice this run made, from the spectrum of
+  // `gcv_source` where one is given (a restored cube convolved back with the IRF: see
+  // convolve_cube_with_irf), else from the spectrum of `cube`, which is the one reconstructed.
+  Volume run(const TransientCube& cube, StageTimes* times = nullptr, WienerGcv* gcv = nullptr,
+             const TransientCube* gcv_source = nullptr) const;
   // GCV of the candidates for one cube (the spectrum run() would filter), whatever the mode.
   WienerGcv choose_snr(const TransientCube& cube) const;
 

@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "recon/padded_volume.hpp"
 #include "stages/gpu_fk.hpp"
+#include "stages/gpu_irf_convolution.hpp"
 #include "stages/gpu_lct.hpp"
 #include "stages/gpu_projections.hpp"
 #include "stages/gpu_restoration.hpp"
@@ -126,24 +127,41 @@ ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const R
                                               RestorationResult* restoration, bool lct_method,
                                               const LctSettings& settings, const OutputRequest& outputs,
                                               StageTimes* times) {
-  const ConfocalGeometry g = ConfocalGeometry::of(cube, lct_method ? "LCT" : "f-k");
   cpu_restoration_.clear();
   GpuRestoration* restore = request ? prepared_restoration(cube, *request, times) : nullptr;
+  const PreparedIrf* restored_with = request ? request->irf : nullptr;
   if (request && !restore) {
     // This device cannot run the method on this problem: restore on the CPU, reconstruct here.
     const std::string why = cpu_restoration_;
     RestorationResult r = CpuBackend().restore(cube, *request, times);
-    ReconstructionOutputs out = reconstruct(r.cube, nullptr, nullptr, lct_method, settings, outputs, times);
+    ReconstructionOutputs out =
+        reconstruct_here(r.cube, nullptr, restored_with, nullptr, lct_method, settings, outputs, times);
     cpu_restoration_ = why;
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
     return out;
   }
+  return reconstruct_here(cube, restore, restored_with, restoration, lct_method, settings, outputs, times);
+}
+
+ReconstructionOutputs GpuBackend::reconstruct_here(const TransientCube& cube, GpuRestoration* restore,
+                                                   const PreparedIrf* restored_with, RestorationResult* restoration,
+                                                   bool lct_method, const LctSettings& settings,
+                                                   const OutputRequest& outputs, StageTimes* times) {
+  const ConfocalGeometry g = ConfocalGeometry::of(cube, lct_method ? "LCT" : "f-k");
   GpuLightConeTransform* lct_stage = lct_method ? &prepared_lct(g, settings, times) : nullptr;
   GpuFkMigration* fk_stage = lct_method ? nullptr : &prepared_fk(g, times);
   last_method_ = lct_method ? "lct" : "fk";
-  std::optional<DeviceBuffer> restored;
+  std::optional<DeviceBuffer> restored, as_captured;
   if (restore) restored.emplace(*ctx_, cube.counts.size() * sizeof(float), "the restored cube");
+  const bool score_as_captured = lct_stage && settings.snr_by_gcv && restored_with;
+  if (score_as_captured) {
+    // GCV scores the restoration as the capture would show it (convolve_cube_with_irf).
+    if (!irf_convolution_) irf_convolution_ = std::make_unique<GpuIrfConvolution>(*ctx_);
+    irf_convolution_->prepare(*restored_with);
+    lct_stage->prepare_gcv_source();
+    as_captured.emplace(*ctx_, cube.counts.size() * sizeof(float), "the restored cube convolved with the IRF");
+  }
   const auto submitted = std::chrono::steady_clock::now();
   if (!projections_) projections_ = std::make_unique<GpuProjections>(*ctx_);
   ReconstructionOutputs out =
@@ -155,7 +173,13 @@ ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const R
                         rec.barrier();
                         source = &*restored;
                       }
-                      if (lct_stage) lct_stage->record(rec, *source, volume);
+                      if (score_as_captured) {
+                        rec.mark("");
+                        irf_convolution_->record(rec, *source, *as_captured, cube.pixel_count(), cube.nt);
+                        rec.barrier();
+                        rec.mark("lct.reblur_for_gcv");
+                      }
+                      if (lct_stage) lct_stage->record(rec, *source, volume, score_as_captured ? &*as_captured : nullptr);
                       else fk_stage->record(rec, *source, volume);
                     });
   if (lct_stage && settings.snr_by_gcv) out.wiener_gcv = lct_stage->wiener_choice();

@@ -21,6 +21,7 @@ class GpuLightConeTransform;
 class GpuFkMigration;
 class GpuRestoration;
 class GpuProjections;
+class GpuIrfConvolution;
 
 class GpuBackend : public ReconstructionBackend {
  public:
@@ -52,6 +53,13 @@ class GpuBackend : public ReconstructionBackend {
  private:
   GpuLightConeTransform& prepared_lct(const ConfocalGeometry& g, const LctSettings& settings, StageTimes* times);
   GpuFkMigration& prepared_fk(const ConfocalGeometry& g, StageTimes* times);
+  // reconstruct() once the restoration's backend is known: `restore` on the device, or none
+  // (the cube given restored on the CPU, or a capture). With --snr auto, `restored_with` is
+  // the IRF a restoration in front used: GCV then scores the LCT's input convolved with it.
+  ReconstructionOutputs reconstruct_here(const TransientCube& cube, GpuRestoration* restore,
+                                         const PreparedIrf* restored_with, RestorationResult* restoration,
+                                         bool lct, const LctSettings& settings, const OutputRequest& outputs,
+                                         StageTimes* times);
   // Null when the device cannot run this restoration (the reason goes to cpu_restoration_).
   GpuRestoration* prepared_restoration(const TransientCube& cube, const RestorationRequest& request, StageTimes* times);
 
@@ -61,6 +69,7 @@ class GpuBackend : public ReconstructionBackend {
   std::unique_ptr<GpuFkMigration> fk_;
   std::unique_ptr<GpuRestoration> restoration_;
   std::unique_ptr<GpuProjections> projections_;
+  std::unique_ptr<GpuIrfConvolution> irf_convolution_;
   std::vector<std::pair<std::string, double>> device_times_;
   std::string last_method_;
   bool force_device_sbl_ = false;

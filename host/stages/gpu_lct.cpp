@@ -131,7 +131,36 @@ void GpuLightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings
   rec.submit_and_wait();
 }
 
-void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume) {
+void GpuLightConeTransform::prepare_gcv_source() {
+  if (!plan_) throw DeviceError("GPU LCT: prepare_gcv_source() before prepare()");
+  if (!source_plan_ || !source_plan_->fits(shape_, work_))
+    source_plan_ = std::make_unique<FftPlan>(ctx_, shape_, work_.chunk_count(), work_.chunk_bytes());
+}
+
+void GpuLightConeTransform::record_spectrum(CommandRecorder& rec, const FftPlan& plan, const DeviceBuffer& cube,
+                                            bool marks) {
+  const ConfocalGeometry& g = geometry_;
+  const std::size_t voxels = static_cast<std::size_t>(g.n) * g.n * g.nt;
+  if (cube.bytes() < voxels * 4) throw DeviceError("GPU LCT: cube buffer smaller than the prepared geometry");
+  const auto chunk_floats = static_cast<std::uint32_t>(work_.chunk_bytes() / 4);
+  const shaders::LctGridPush grid{static_cast<std::uint32_t>(g.n), static_cast<std::uint32_t>(g.nt),
+                                  static_cast<std::uint32_t>(shape_.floats_per_line()), chunk_floats,
+                                  shape_.real_to_complex ? 1u : 2u, 0, 0, 0};
+  const std::vector<BufferRange> ops{{&row_start_}, {&cols_}, {&values_}};
+  const KernelBindings& pad = rec.hold(std::make_unique<KernelBindings>(
+      ctx_, pad_, concat(std::vector<BufferRange>{{&cube}}, ops, work_.bindings())));
+  work_.fill_zero(rec);
+  rec.barrier();
+  rec.dispatch_items(pad_, pad, grid, voxels);
+  rec.barrier();
+  if (marks) rec.mark("lct.weight_resample_pad");
+  plan.record_forward(rec, work_);
+  rec.barrier();
+  if (marks) rec.mark("lct.fft_forward");
+}
+
+void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume,
+                                   const DeviceBuffer* gcv_source) {
   const ConfocalGeometry& g = geometry_;
   const std::size_t voxels = static_cast<std::size_t>(g.n) * g.n * g.nt;
   if (!plan_) throw DeviceError("GPU LCT recorded before prepare()");
@@ -141,24 +170,22 @@ void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cub
   const shaders::LctGridPush grid{static_cast<std::uint32_t>(g.n), static_cast<std::uint32_t>(g.nt),
                                   static_cast<std::uint32_t>(shape_.floats_per_line()), chunk_floats,
                                   shape_.real_to_complex ? 1u : 2u, 0, 0, 0};
-  const std::vector<BufferRange> ops{{&row_start_}, {&cols_}, {&values_}};
   const std::vector<BufferRange> t_ops{{&t_row_start_}, {&t_cols_}, {&t_values_}};
-  const KernelBindings& pad = rec.hold(std::make_unique<KernelBindings>(
-      ctx_, pad_, concat(std::vector<BufferRange>{{&cube}}, ops, work_.bindings())));
   const KernelBindings& unpad = rec.hold(std::make_unique<KernelBindings>(
       ctx_, unpad_, concat(work_.bindings(), t_ops, std::vector<BufferRange>{{&volume}})));
 
   rec.mark("");  // starts the clock of this stage
-  work_.fill_zero(rec);
-  rec.barrier();
-  rec.dispatch_items(pad_, pad, grid, voxels);
-  rec.barrier();
-  rec.mark("lct.weight_resample_pad");
-  plan_->record_forward(rec, work_);
-  rec.barrier();
-  rec.mark("lct.fft_forward");
+  const bool choose_from_source = snr_by_gcv_ && gcv_source;
+  if (choose_from_source) {
+    if (!source_plan_ || !source_plan_->fits(shape_, work_))
+      throw DeviceError("GPU LCT: a GCV source recorded before prepare_gcv_source()");
+    record_spectrum(rec, *source_plan_, *gcv_source, false);
+    record_gcv(rec, chunk_floats);
+    rec.mark("lct.choose_snr");
+  }
+  record_spectrum(rec, *plan_, cube, true);
   const std::size_t count = shape_.buffer_bytes() / 8;
-  if (snr_by_gcv_) {
+  if (snr_by_gcv_ && !choose_from_source) {
     record_gcv(rec, chunk_floats);
     rec.mark("lct.choose_snr");
   }

@@ -8,6 +8,7 @@
 //              With snr_by_gcv, two kernels between the FFT and the filter choose the Wiener
 //              constant from the spectrum (lct_gcv_sums, lct_gcv_choose) and the filter is
 //              formed from H with it, on the device; wiener_choice() reads the choice back.
+//              Given a gcv_source, its spectrum is scored first and the cube's filtered after.
 // Real-to-complex transforms are exact here: the input is real and the filter is the
 // spectrum of a real kernel, so the product stays Hermitian and the inverse is real. A grid
 // split over several bindings is transformed complex-to-complex (see choose_shape).
@@ -33,8 +34,15 @@ class GpuLightConeTransform {
   void prepare(const ConfocalGeometry& geometry, const LctSettings& settings);
   const ConfocalGeometry& geometry() const { return geometry_; }
 
+  // Before a record() with a gcv_source: a second FFT plan for the source's spectrum (VkFFT
+  // rewrites a plan's descriptor sets at every append, so one plan cannot transform two
+  // spectra forward in one submission).
+  void prepare_gcv_source();
   // cube: n*n*m floats, layout of TransientCube::counts; volume: m*n*n floats [z][y][x].
-  void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume);
+  // With snr_by_gcv and a gcv_source (same layout), the constant is chosen from gcv_source's
+  // spectrum and cube is reconstructed with it (LightConeTransform::run's twin).
+  void record(CommandRecorder& rec, const DeviceBuffer& cube, const DeviceBuffer& volume,
+              const DeviceBuffer* gcv_source = nullptr);
   // After a recorded run has completed, with snr_by_gcv: the candidates' scores and the choice.
   WienerGcv wiener_choice() const;
 
@@ -47,9 +55,12 @@ class GpuLightConeTransform {
   VulkanContext& ctx_;
   void prepare_gcv();
   void record_gcv(CommandRecorder& rec, std::uint32_t chunk_floats) const;
+  // work_ <- the padded spectrum of `cube` (weight, resample, pad, forward FFT); with
+  // `marks`, the two steps are timed under the CPU's stage names.
+  void record_spectrum(CommandRecorder& rec, const FftPlan& plan, const DeviceBuffer& cube, bool marks);
   ConfocalGeometry geometry_;
   FftShape shape_;
-  std::unique_ptr<FftPlan> plan_;
+  std::unique_ptr<FftPlan> plan_, source_plan_;
   ComputeKernel pad_, wiener_, filter_, gcv_sums_, gcv_choose_, unpad_;
   DeviceBuffer row_start_, cols_, values_, t_row_start_, t_cols_, t_values_;
   bool snr_by_gcv_ = false;

@@ -25,6 +25,7 @@
 #include "arguments.hpp"
 #include "sbl_flags.hpp"
 #include "core/errors.hpp"
+#include "deconv/convolution_model.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
 #include "report_format.hpp"
@@ -203,10 +204,11 @@ Json best_wiener_json(const BestWiener& b) {
 }
 
 // Simulates, restores, reconstructs and scores one scene (with `sweep`, also at every Wiener
-// constant of the sweep; with `gcv`, every LCT at the constant GCV chooses for its cube); its
-// front views (kPictureLabels) go to `pictures`.
-SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, bool gcv,
+// constant of the sweep; every LCT at the constant `policy` gives it); its front views
+// (kPictureLabels) go to `pictures`.
+SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, LctWienerPolicy policy,
                     std::vector<RgbImage>& pictures) {
+  const bool gcv = policy != LctWienerPolicy::Reference;
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
   s.irf = c.irf_path;
@@ -226,10 +228,14 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   as_reconstructed.snr_by_gcv = gcv;
   const LctSettings lct_settings = resolve_lct(as_reconstructed);
   lct.prepare(ConfocalGeometry::of(noisy, "LCT"), lct_settings);
-  // The front view of LCT of `cube` and the Wiener constant it was reconstructed with.
-  auto front_view = [&](const TransientCube& cube, double* snr) {
+  // The front view of LCT of `cube` and the Wiener constant it was reconstructed with; a
+  // restored cube's chosen, under LctWienerPolicy::Gcv, from it convolved with the IRF, as
+  // nlos reconstruct --snr auto chooses it.
+  auto front_view = [&](const TransientCube& cube, double* snr, bool restored = false) {
+    std::optional<TransientCube> as_captured;
+    if (policy == LctWienerPolicy::Gcv && restored) as_captured = convolve_cube_with_irf(cube, sim.irf);
     WienerGcv choice;
-    const std::vector<double> front = max_over_depth(lct.run(cube, nullptr, &choice));
+    const std::vector<double> front = max_over_depth(lct.run(cube, nullptr, &choice, as_captured ? &*as_captured : nullptr));
     *snr = gcv ? choice.chosen_snr() : lct_settings.snr;
     return front;
   };
@@ -245,11 +251,11 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   const TemporalWindow window = restored[0].second.span();  // every method gates the same data the same way
 
   SceneScore out;
-  out.lct_snr_by_gcv = gcv;
+  out.lct_wiener = policy;
   const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
   auto score = [&](const std::string& name, const TransientCube& cube) {
     MethodScore r;
-    const std::vector<double> front = front_view(cube, &r.lct_snr);
+    const std::vector<double> front = front_view(cube, &r.lct_snr, name != "LCT");
     const ImageMetrics m = image_metrics(front, &truth, n, n);
     r.name = name;
     r.ssim = *m.ssim;
@@ -322,7 +328,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
-        {"lct-snr", "reference|auto", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective) or, with auto, the one GCV chooses for each cube, as nlos reconstruct --snr auto does: chosen from the capture, without the truth"},
+        {"lct-snr", "reference|auto|auto-unconvolved", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
         {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
@@ -342,10 +348,15 @@ int main(int argc, char** argv) {
     if (auto offset = a.integer_between("seed-offset", 0, 1000000))
       for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
     const bool sweep = a.flag("lct-snr-sweep");
-    const std::string policy = a.text("lct-snr").value_or("reference");
-    if (policy != "reference" && policy != "auto") throw InputError("--lct-snr must be reference or auto, got '" + policy + "'");
-    const bool gcv = policy == "auto";
-    if (gcv && sweep) throw InputError("--lct-snr-sweep sweeps around the reference's constant: not with --lct-snr auto");
+    const std::string policy_name = a.text("lct-snr").value_or("reference");
+    if (policy_name != "reference" && policy_name != "auto" && policy_name != "auto-unconvolved")
+      throw InputError("--lct-snr must be reference, auto or auto-unconvolved, got '" + policy_name + "'");
+    const LctWienerPolicy policy = policy_name == "auto"               ? LctWienerPolicy::Gcv
+                                   : policy_name == "auto-unconvolved" ? LctWienerPolicy::GcvUnconvolved
+                                                                       : LctWienerPolicy::Reference;
+    const bool gcv = policy != LctWienerPolicy::Reference;
+    if (gcv && sweep)
+      throw InputError("--lct-snr-sweep sweeps around the reference's constant: not with --lct-snr " + policy_name);
     if (a.flag("check")) {
       std::printf("%s: %zu scene%s, every line valid\n", scenes_path.c_str(), cases.size(), cases.size() == 1 ? "" : "s");
       return 0;
@@ -365,7 +376,7 @@ int main(int argc, char** argv) {
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
       std::vector<RgbImage> scene_pictures;
-      const SceneScore r = evaluate(c, sbl, sweep, gcv, scene_pictures);
+      const SceneScore r = evaluate(c, sbl, sweep, policy, scene_pictures);
       tally.add(r);
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
@@ -406,7 +417,7 @@ int main(int argc, char** argv) {
       capture["wall_half_width_m"] = c.scan.wall_half_width_m;
       capture["falloff"] = c.scan.falloff == Falloff::Diffuse ? "diffuse" : "retro";
       j["capture"] = capture;
-      j["lct_wiener"] = gcv ? "gcv" : "reference";
+      j["lct_wiener"] = lct_wiener_json_name(policy);
       for (const MethodScore& m : r.methods) {
         Json jm = Json::object();
         jm["ssim"] = m.ssim;
@@ -492,7 +503,7 @@ int main(int argc, char** argv) {
          << " (" << tally.ideal_swept_wins << ").\n";
     {
       std::ofstream f(out.stage("scenes.md"));
-      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, " << (gcv ? "t^4 (retroreflective captures: t^2), the Wiener constant chosen for each cube by GCV (`--lct-snr auto`, as `nlos reconstruct --snr auto`). " : "snr 0.08 (retroreflective captures: t^2, snr 0.8). ")
+      f << "# SBL-LCT on scenes beyond the paper's\n\nScenes: `" << scenes_path << "`. LCT: diffuse, " << (gcv ? std::string("t^4 (retroreflective captures: t^2), the Wiener constant ") + lct_wiener_description(policy) + ". " : std::string("snr 0.08 (retroreflective captures: t^2, snr 0.8). "))
         << "Restorations with the simulation's IRF and the defaults of `nlos deconv`; SBL coupling " << sbl.coupling << (sbl.coupling_later() == sbl.coupling_range ? " over +-" + std::to_string(sbl.coupling_range) : " over " + std::to_string(sbl.coupling_range) + " bins earlier and " + std::to_string(sbl.coupling_later()) + " later") << " bins" << (sbl.coupling_range_in_16ps_bins ? " of 16 ps (rescaled to each capture's bins)" : "") << (sbl.coupling_range_in_16ps_bins && sbl.narrow_peak_rise_ps > 0 ? " or +-1 behind an IRF that rises within " + std::to_string(static_cast<long>(sbl.narrow_peak_rise_ps)) + " ps and falls at least 2.25 times as slowly" : std::string())
         << " averaging their " << coupling_average_name(sbl.coupling_average) << (sbl.coupling_average == CouplingAverage::Certainty && sbl.certainty_power != 1 ? " (weight to the power " + fixed_digits(sbl.certainty_power, 2) + ")" : std::string()) << ", neighbourhood " << sbl.neighbourhood << (sbl.starved_photons > 0 ? " (one grid step more, the coupling range halved, where a window's neighbourhood holds fewer than " + std::to_string(static_cast<long>(sbl.starved_photons)) + " signal photons)" : std::string()) << ", prune " << sbl.prune_threshold << ", model error " << sbl.model_error << ", residual " << (sbl.keep_residual ? "on" : "off") << ", beam " << sbl.restoring_beam_bins << (sbl.restoring_beam_in_16ps_bins ? " bins of 16 ps" : " bins") << (sbl.restoring_beam_in_16ps_bins && sbl.narrow_peak_rise_ps > 0 ? " (none behind such a narrow peak)" : std::string()) << ", decay atoms " << (sbl.decay_atom_bins > 0 ? std::to_string(sbl.decay_atom_bins) + " bins" : std::string("off")) << ", step atoms " << (sbl.step_atom_bins > 0 ? std::to_string(sbl.step_atom_bins) + (sbl.step_atom_in_16ps_bins ? " bins of 16 ps" : " bins") : std::string("off")) << ", update " << sbl_update_name(sbl.update) << ", noise " << noise_model_name(sbl.noise) << ", at most " << sbl.max_iterations << " iterations, tolerance " << sbl.tolerance << ".\n\n"
         << md.str();

@@ -19,6 +19,33 @@ std::string wiener_sweep_text(const std::string& last) {
   return text;
 }
 
+const char* lct_wiener_json_name(LctWienerPolicy p) {
+  switch (p) {
+    case LctWienerPolicy::Reference: return "reference";
+    case LctWienerPolicy::Gcv: return "gcv_irf_convolved";
+    case LctWienerPolicy::GcvUnconvolved: return "gcv";
+  }
+  return "reference";
+}
+
+LctWienerPolicy lct_wiener_from_json_name(const std::string& name, const std::string& where) {
+  for (LctWienerPolicy p : {LctWienerPolicy::Reference, LctWienerPolicy::Gcv, LctWienerPolicy::GcvUnconvolved})
+    if (name == lct_wiener_json_name(p)) return p;
+  throw InputError(where + ": \"lct_wiener\" must be \"reference\", \"gcv_irf_convolved\" or \"gcv\", got \"" + name + "\"");
+}
+
+const char* lct_wiener_description(LctWienerPolicy p) {
+  switch (p) {
+    case LctWienerPolicy::Reference: return "the reference's, 0.08 diffuse and 0.8 retroreflective";
+    case LctWienerPolicy::Gcv:
+      return "chosen for each cube by GCV, a restoration's scored convolved with the IRF (--lct-snr auto, as nlos "
+             "reconstruct --snr auto)";
+    case LctWienerPolicy::GcvUnconvolved:
+      return "chosen for each cube by GCV, restorations scored as they are (--lct-snr auto-unconvolved)";
+  }
+  return "";
+}
+
 void decide_verdicts(SceneScore& s) {
   const MethodScore &lct = s.methods[0], &sbl = s.methods[1], &rl = s.methods[2], &tk = s.methods[3];
   s.image_verdict = sbl.ssim > lct.ssim && sbl.psnr_db > lct.psnr_db;
@@ -72,9 +99,8 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
   }
   // Runs before --lct-snr auto held neither member: all at the reference's constant.
   if (const Json* policy = scene.find("lct_wiener")) {
-    if (!policy->text() || (*policy->text() != "gcv" && *policy->text() != "reference"))
-      throw InputError(where + ": \"lct_wiener\" must be \"gcv\" or \"reference\"");
-    s.lct_snr_by_gcv = *policy->text() == "gcv";
+    if (!policy->text()) throw InputError(where + ": \"lct_wiener\" must be a name");
+    s.lct_wiener = lct_wiener_from_json_name(*policy->text(), where);
   }
   const Json& ideal = member(scene, "ideal-LCT", where);
   s.ideal_ssim = number_of(ideal, "ssim", where + " ideal-LCT");

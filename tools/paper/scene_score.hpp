@@ -39,11 +39,23 @@ struct MethodScore {
   std::optional<BestWiener> best_wiener;  // with the sweep only
 };
 
+// LCT's Wiener constant for every score of a run (--lct-snr):
+//   Reference:      the reference's, 0.08 diffuse and 0.8 retroreflective;
+//   Gcv:            GCV's for each cube, a restoration's scored convolved back with the IRF,
+//                   as nlos reconstruct --snr auto chooses (--lct-snr auto);
+//   GcvUnconvolved: GCV's for each cube as it is, restorations too (--lct-snr auto-unconvolved:
+//                   --snr auto before restorations were scored convolved with the IRF).
+enum class LctWienerPolicy { Reference, Gcv, GcvUnconvolved };
+// Its name in scenes.json ("reference", "gcv_irf_convolved", "gcv": the name of the
+// unconvolved policy is the one runs before the convolution wrote) and a phrase for tables.
+const char* lct_wiener_json_name(LctWienerPolicy p);
+LctWienerPolicy lct_wiener_from_json_name(const std::string& name, const std::string& where);
+const char* lct_wiener_description(LctWienerPolicy p);
+
 struct SceneScore {
   std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
-  // Every LCT of the scene with the Wiener constant GCV chose for its own cube (nlos
-  // reconstruct --snr auto; nlos_evaluate_scenes --lct-snr auto), not the reference's.
-  bool lct_snr_by_gcv = false;
+  // How every LCT of the scene got its Wiener constant (nlos_evaluate_scenes --lct-snr).
+  LctWienerPolicy lct_wiener = LctWienerPolicy::Reference;
   // LCT of the transients before the IRF and the noise (the simulation's impulse cube): what
   // a perfect restoration would score, so ideal - LCT is all any restoration can gain.
   double ideal_ssim = 0, ideal_psnr_db = 0, ideal_lct_snr = 0;

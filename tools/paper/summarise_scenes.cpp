@@ -106,7 +106,7 @@ struct ByIrf {
 
 struct Run {
   std::string label;
-  bool lct_snr_by_gcv = false;  // every scene's LCT at its cube's GCV choice (all alike, or refused)
+  LctWienerPolicy lct_wiener = LctWienerPolicy::Reference;  // every scene's alike, or refused
   ByIrf scenes;
   std::array<RegimeRows, kRegimes.size()> regimes;
 };
@@ -129,8 +129,8 @@ Run read_run(const std::string& arg, bool by_regime) {
   for (std::size_t i = 0; i < scenes->size(); ++i) {
     const std::string where = file.string() + ": scene " + std::to_string(i + 1);
     const SceneScore s = scene_score_from_json((*scenes)[i], where);
-    if (i == 0) run.lct_snr_by_gcv = s.lct_snr_by_gcv;
-    if (s.lct_snr_by_gcv != run.lct_snr_by_gcv)
+    if (i == 0) run.lct_wiener = s.lct_wiener;
+    if (s.lct_wiener != run.lct_wiener)
       throw InputError(where + ": its LCT Wiener constant was chosen unlike the first scene's (--lct-snr)");
     run.scenes.add(s);
     if (!by_regime) continue;
@@ -269,11 +269,9 @@ int main(int argc, char** argv) {
     for (const std::string& a : args) runs.push_back(read_run(a, by_regime));  // every run read before anything prints
     // Verdicts at two Wiener policies do not add up to one count.
     for (const Run& r : runs)
-      if (r.lct_snr_by_gcv != runs[0].lct_snr_by_gcv)
+      if (r.lct_wiener != runs[0].lct_wiener)
         throw InputError(r.label + " and " + runs[0].label + " chose LCT's Wiener constant differently (--lct-snr): summarise them apart");
-    std::printf("LCT's Wiener constant: %s.\n\n", runs[0].lct_snr_by_gcv
-                                                     ? "chosen for each cube by GCV (--lct-snr auto)"
-                                                     : "the reference's, 0.08 diffuse and 0.8 retroreflective");
+    std::printf("LCT's Wiener constant: %s.\n\n", lct_wiener_description(runs[0].lct_wiener));
     std::printf(
         "| run | scenes | SBL-LCT above LCT (SSIM and PSNR) | above gated-LCT | by the paper's margin (+%.4f SSIM) | SBL closest | "
         "SBL narrowest | both | SBL's width nearest the truth's | SBL's shape most like the truth's | RL-LCT or TK-LCT above "
