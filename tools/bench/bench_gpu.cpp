@@ -16,6 +16,7 @@
 #include "io/capture_reader.hpp"
 #include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
+#include "pipeline/restoration_stage.hpp"
 #include "sim/capture_simulator.hpp"
 #include "stages/gpu_backend.hpp"
 #include "vk_error.hpp"
@@ -92,6 +93,34 @@ int main(int argc, char** argv) {
                   nlos::relative_l2(g.data, std::vector<double>(c.data.begin(), c.data.end())));
       (void)gpu_prepare;
       print_device_stages(gpu, is_lct ? "lct." : "fk.");
+    }
+
+    // --snr auto behind a restoration: Tikhonov with the bundled IRF in front of LCT, the
+    // constant fixed and chosen by GCV on the restored cube convolved with the IRF (the
+    // device's irf_convolve and a second scored spectrum), on both backends.
+    {
+      const nlos::PreparedIrf irf = nlos::prepare_irf(nlos::load_irf(nlos::default_irf_path()), cube.bin_width_s);
+      nlos::RestorationSettings tk;
+      tk.method = nlos::DeconvMethod::Tikhonov;
+      nlos::RestorationRequest req;
+      req.irf = &irf;
+      req.settings = &tk;
+      for (const auto& m : {methods[0], methods[1]}) {
+        nlos::ReconstructionOutputs g, c;
+        auto on = [&](nlos::ReconstructionBackend& b) {
+          return b.reconstruct(cube, &req, nullptr, true, *m.settings, nlos::OutputRequest{}, nullptr);
+        };
+        on(gpu);  // prepares
+        const double gpu_run = median_time(repeats, [&] { g = on(gpu); });
+        const double cpu_run = median_time(repeats, [&] { c = on(cpu); });
+        const std::string name = std::string("TK + ") + m.name;
+        std::printf("%-12s %8s %12.3f %12.3f %10.2f %14.3g%s\n", name.c_str(), "-", gpu_run, cpu_run, cpu_run / gpu_run,
+                    nlos::relative_l2(g.volume.data, std::vector<double>(c.volume.data.begin(), c.volume.data.end())),
+                    g.wiener_gcv ? ("  (chose snr " + std::to_string(g.wiener_gcv->chosen_snr()) + ", the CPU " +
+                                    std::to_string(c.wiener_gcv->chosen_snr()) + ")").c_str()
+                                 : "");
+        print_device_stages(gpu, m.settings->snr_by_gcv ? "lct." : "deconvolution.");
+      }
     }
 
     // SBL restoration of a simulated letter behind the measured IRF.

@@ -1,7 +1,8 @@
 // Benchmark of the CPU reference reconstructions on a measured capture: preparation and
 // per-capture run time of LCT and f-k, their error against the reference volumes, and the
 // ratio of each run to the time of its own two padded 3-D FFTs measured in the same process,
-// and what choosing LCT's Wiener constant by GCV (--snr auto) adds to an LCT run.
+// and what choosing LCT's Wiener constant by GCV (--snr auto) adds to an LCT run, on the cube
+// itself and, as behind a restoration, on it convolved with the IRF.
 //
 //   nlos_bench_reconstruction [CAPTURE.mat [REFERENCE_DIR]] [--repeats N]
 #include <algorithm>
@@ -14,10 +15,13 @@
 #include "arguments.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "deconv/convolution_model.hpp"
+#include "deconv/irf_model.hpp"
 #include "io/capture_reader.hpp"
 #include "io/npy.hpp"
 #include "metrics/metrics.hpp"
 #include "pipeline/reconstruction.hpp"
+#include "pipeline/restoration_stage.hpp"
 #include "recon/fk_migration.hpp"
 #include "recon/light_cone_transform.hpp"
 #include "bench_timing.hpp"
@@ -85,6 +89,14 @@ int main(int argc, char** argv) {
     nlos::Volume auto_vol;
     nlos::WienerGcv choice;
     const double auto_run = median_time(repeats, [&] { auto_vol = lct_auto.run(cube, nullptr, &choice); });
+    // Behind a restoration GCV scores the restored cube convolved with the IRF: the capture
+    // stands in for the restored cube here (the cost does not depend on what the cube holds).
+    const nlos::PreparedIrf irf = nlos::prepare_irf(nlos::load_irf(nlos::default_irf_path()), cube.bin_width_s);
+    nlos::WienerGcv restored_choice;
+    const double restored_auto_run = median_time(repeats, [&] {
+      const nlos::TransientCube as_captured = nlos::convolve_cube_with_irf(cube, irf);
+      auto_vol = lct_auto.run(cube, nullptr, &restored_choice, &as_captured);
+    });
     nlos::FkMigration fk;
     const double fk_prepare = median_time(1, [&] { fk.prepare(g); });
     nlos::Volume fk_vol;
@@ -100,8 +112,12 @@ int main(int argc, char** argv) {
                 error_against(fk_vol, refs + "/" + stem + "_fk.npy"));
     std::printf("%-8s %10s %10.3f %16.2f %18s  (%.2fx the fixed-constant run; chose snr %g%s)\n", "LCT auto", "-", auto_run,
                 auto_run / fft_pair_pruned, "-", auto_run / lct_run, choice.chosen_snr(), choice.at_edge() ? ", at the edge" : "");
+    std::printf("%-8s %10s %10.3f %16.2f %18s  (%.2fx the fixed-constant run: GCV on the cube convolved with the %d-bin IRF)\n",
+                "LCT auto", "-", restored_auto_run, restored_auto_run / fft_pair_pruned, "-", restored_auto_run / lct_run,
+                irf.length());
     std::printf("\nrel. L2 is nan where no reference volume exists for this capture; LCT auto (--snr auto) chooses its own\n"
-                "constant, so it has none.\n");
+                "constant, so it has none. The second LCT auto row is --snr auto behind a restoration: the cube convolved\n"
+                "with the bundled IRF (as the restored cube is) and scored, then the cube itself filtered.\n");
   } catch (const nlos::InputError& e) {
     std::fprintf(stderr, "nlos_bench_reconstruction: error: %s\n", e.what());
     return 2;
