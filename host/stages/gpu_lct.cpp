@@ -131,6 +131,12 @@ void GpuLightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings
   rec.submit_and_wait();
 }
 
+shaders::LctGridPush GpuLightConeTransform::grid_push() const {
+  return {static_cast<std::uint32_t>(geometry_.n), static_cast<std::uint32_t>(geometry_.nt),
+          static_cast<std::uint32_t>(shape_.floats_per_line()), static_cast<std::uint32_t>(work_.chunk_bytes() / 4),
+          shape_.real_to_complex ? 1u : 2u, 0, 0, 0};
+}
+
 void GpuLightConeTransform::prepare_gcv_source() {
   if (!plan_) throw DeviceError("GPU LCT: prepare_gcv_source() before prepare()");
   if (!source_plan_ || !source_plan_->fits(shape_, work_))
@@ -142,16 +148,12 @@ void GpuLightConeTransform::record_spectrum(CommandRecorder& rec, const FftPlan&
   const ConfocalGeometry& g = geometry_;
   const std::size_t voxels = static_cast<std::size_t>(g.n) * g.n * g.nt;
   if (cube.bytes() < voxels * 4) throw DeviceError("GPU LCT: cube buffer smaller than the prepared geometry");
-  const auto chunk_floats = static_cast<std::uint32_t>(work_.chunk_bytes() / 4);
-  const shaders::LctGridPush grid{static_cast<std::uint32_t>(g.n), static_cast<std::uint32_t>(g.nt),
-                                  static_cast<std::uint32_t>(shape_.floats_per_line()), chunk_floats,
-                                  shape_.real_to_complex ? 1u : 2u, 0, 0, 0};
   const std::vector<BufferRange> ops{{&row_start_}, {&cols_}, {&values_}};
   const KernelBindings& pad = rec.hold(std::make_unique<KernelBindings>(
       ctx_, pad_, concat(std::vector<BufferRange>{{&cube}}, ops, work_.bindings())));
   work_.fill_zero(rec);
   rec.barrier();
-  rec.dispatch_items(pad_, pad, grid, voxels);
+  rec.dispatch_items(pad_, pad, grid_push(), voxels);
   rec.barrier();
   if (marks) rec.mark("lct.weight_resample_pad");
   plan.record_forward(rec, work_);
@@ -167,9 +169,6 @@ void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cub
   if (cube.bytes() < voxels * 4 || volume.bytes() < voxels * 4)
     throw DeviceError("GPU LCT: cube or volume buffer smaller than the prepared geometry");
   const auto chunk_floats = static_cast<std::uint32_t>(work_.chunk_bytes() / 4);
-  const shaders::LctGridPush grid{static_cast<std::uint32_t>(g.n), static_cast<std::uint32_t>(g.nt),
-                                  static_cast<std::uint32_t>(shape_.floats_per_line()), chunk_floats,
-                                  shape_.real_to_complex ? 1u : 2u, 0, 0, 0};
   const std::vector<BufferRange> t_ops{{&t_row_start_}, {&t_cols_}, {&t_values_}};
   const KernelBindings& unpad = rec.hold(std::make_unique<KernelBindings>(
       ctx_, unpad_, concat(work_.bindings(), t_ops, std::vector<BufferRange>{{&volume}})));
@@ -197,7 +196,7 @@ void GpuLightConeTransform::record(CommandRecorder& rec, const DeviceBuffer& cub
   plan_->record_inverse(rec, work_);
   rec.barrier();
   rec.mark("lct.fft_inverse");
-  rec.dispatch_items(unpad_, unpad, grid, voxels);
+  rec.dispatch_items(unpad_, unpad, grid_push(), voxels);
   rec.barrier();
   rec.mark("lct.unpad_resample_clamp");
 }

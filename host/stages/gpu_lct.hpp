@@ -19,6 +19,7 @@
 #include "buffer.hpp"
 #include "fft_plan.hpp"
 #include "pipeline.hpp"
+#include "push_constants.hpp"
 #include "split_buffer.hpp"
 #include "recon/geometry.hpp"
 #include "recon/light_cone_transform.hpp"
@@ -58,6 +59,7 @@ class GpuLightConeTransform {
   // work_ <- the padded spectrum of `cube` (weight, resample, pad, forward FFT); with
   // `marks`, the two steps are timed under the CPU's stage names.
   void record_spectrum(CommandRecorder& rec, const FftPlan& plan, const DeviceBuffer& cube, bool marks);
+  shaders::LctGridPush grid_push() const;  // lct_pad's and lct_unpad's push constants for geometry_
   ConfocalGeometry geometry_;
   FftShape shape_;
   std::unique_ptr<FftPlan> plan_, source_plan_;
