@@ -68,6 +68,16 @@ LetterCapture letter_capture(double photons, double background) {
   return out;
 }
 
+// LCT prepared with a fixed constant for `cube`'s geometry, t^4 weighting (the letters are diffuse).
+LightConeTransform diffuse_lct_at(const TransientCube& cube, double snr) {
+  LctSettings s;
+  s.falloff = Falloff::Diffuse;
+  s.snr = snr;
+  LightConeTransform lct;
+  lct.prepare(ConfocalGeometry::of(cube, "LCT"), s);
+  return lct;
+}
+
 const LetterCapture& default_capture() {
   static const LetterCapture c = letter_capture(2e5, 0.01);
   return c;
@@ -95,11 +105,7 @@ TEST(WienerGcv, AnAutomaticRunIsAFixedRunAtItsChoice) {
   const LetterCapture& c = default_capture();
   WienerGcv choice;
   const Volume automatic = c.lct.run(c.sim.noisy, nullptr, &choice);
-  LctSettings fixed_settings;
-  fixed_settings.falloff = Falloff::Diffuse;
-  fixed_settings.snr = choice.chosen_snr();
-  LightConeTransform fixed;
-  fixed.prepare(ConfocalGeometry::of(c.sim.noisy, "LCT"), fixed_settings);
+  const LightConeTransform fixed = diffuse_lct_at(c.sim.noisy, choice.chosen_snr());
   const Volume at_choice = fixed.run(c.sim.noisy);
   EXPECT_LE(relative_l2(automatic.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6);
   // A transform prepared with a fixed constant scores the candidates the same way.
@@ -117,11 +123,7 @@ TEST(WienerGcv, ARunChoosesFromItsGcvSourceAndReconstructsItsCube) {
   const Volume v = c.lct.run(c.sim.noisy, nullptr, &choice, &c.sim.impulse);
   EXPECT_EQ(choice.best, from_source.best);
   EXPECT_EQ(choice.score, from_source.score);
-  LctSettings fixed_settings;
-  fixed_settings.falloff = Falloff::Diffuse;
-  fixed_settings.snr = from_source.chosen_snr();
-  LightConeTransform fixed;
-  fixed.prepare(ConfocalGeometry::of(c.sim.noisy, "LCT"), fixed_settings);
+  const LightConeTransform fixed = diffuse_lct_at(c.sim.noisy, from_source.chosen_snr());
   const Volume at_choice = fixed.run(c.sim.noisy);
   EXPECT_LE(relative_l2(v.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6);
 }
@@ -170,12 +172,7 @@ TEST(WienerGcv, BehindARestorationTheConstantIsChosenFromItConvolvedWithTheIrf) 
   const WienerGcv as_restored = lct.choose_snr(again.cube);
   EXPECT_EQ(out.wiener_gcv->best, as_captured.best);
   EXPECT_LT(as_captured.chosen_snr(), as_restored.chosen_snr());
-  LctSettings fixed_settings = ls;
-  fixed_settings.snr_by_gcv = false;
-  fixed_settings.snr = as_captured.chosen_snr();
-  LightConeTransform fixed;
-  fixed.prepare(ConfocalGeometry::of(sim.noisy, "LCT"), fixed_settings);
-  const Volume at_choice = fixed.run(again.cube);
+  const Volume at_choice = diffuse_lct_at(sim.noisy, as_captured.chosen_snr()).run(again.cube);
   EXPECT_LE(relative_l2(out.volume.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6);
   std::printf("heart behind gauss:500: GCV on the restored cube %g, on it convolved with the IRF %g\n",
               as_restored.chosen_snr(), as_captured.chosen_snr());
