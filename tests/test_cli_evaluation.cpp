@@ -312,7 +312,9 @@ TEST(Cli, EvaluateScenesSweepsTheLctWienerConstant) {
       EXPECT_TRUE(in_sweep) << name << " " << at << " " << snr;
       best_elsewhere += std::abs(snr - 0.08) > 1e-9;
     }
-    if (std::abs(*best->find("ssim_snr")->number() - 0.08) < 1e-9) EXPECT_EQ(best_ssim, ssim) << name << ": the reference's own";
+    if (std::abs(*best->find("ssim_snr")->number() - 0.08) < 1e-9) {
+      EXPECT_EQ(best_ssim, ssim) << name << ": the reference's own";
+    }
   }
   EXPECT_GT(best_elsewhere, 0) << "behind a broad IRF some method is best at another constant";
   // ideal-LCT (the transients before the IRF and the noise) is swept beside them.
@@ -385,6 +387,33 @@ TEST(Cli, EvaluateScenesChoosesEachCubesWienerConstantByGcv) {
   const auto both_gcv = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/gcv", dir + "/unconvolved"});
   EXPECT_EQ(both_gcv.exit_code, 2);
   EXPECT_NE(both_gcv.err.find("chose LCT's Wiener constant differently"), std::string::npos) << both_gcv.err;
+
+  // --lct-snr restored-auto: the capture's LCTs (LCT, gated-LCT) at the reference's constant,
+  // as nlos reconstruct's default, the restorations' and ideal-LCT's as under auto (the same
+  // restorations, so the same choices).
+  const auto restored_only = test::run_program(
+      NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/restored", "--lct-snr", "restored-auto"});
+  ASSERT_EQ(restored_only.exit_code, 0) << restored_only.err;
+  EXPECT_NE(restored_only.out.find("the restorations' and ideal-LCT's chosen by GCV: LCT 0.08,"), std::string::npos)
+      << restored_only.out;
+  const Json ra_doc = read_json_file(dir + "/restored/scenes.json");
+  const Json& ra_scene = (*ra_doc.items())[0];
+  EXPECT_EQ(*ra_scene.find("lct_wiener")->text(), "reference_capture_gcv_restored");
+  for (const char* name : {"LCT", "gated-LCT"}) {
+    EXPECT_EQ(*ra_scene.find(name)->find("lct_snr")->number(), 0.08) << name;
+    EXPECT_EQ(*ra_scene.find(name)->find("ssim")->number(), *ref_scene.find(name)->find("ssim")->number()) << name;
+  }
+  for (const char* name : {"SBL-LCT", "RL-LCT", "TK-LCT", "ideal-LCT"}) {
+    EXPECT_EQ(*ra_scene.find(name)->find("lct_snr")->number(), *scene.find(name)->find("lct_snr")->number()) << name;
+    EXPECT_EQ(*ra_scene.find(name)->find("ssim")->number(), *scene.find(name)->find("ssim")->number()) << name;
+  }
+  const auto with_auto = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/restored", dir + "/gcv"});
+  EXPECT_EQ(with_auto.exit_code, 2);
+  EXPECT_NE(with_auto.err.find("chose LCT's Wiener constant differently"), std::string::npos) << with_auto.err;
+  const auto restored_alone = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/restored"});
+  ASSERT_EQ(restored_alone.exit_code, 0) << restored_alone.err;
+  EXPECT_NE(restored_alone.out.find("LCT's Wiener constant: the capture's at the reference's"), std::string::npos)
+      << restored_alone.out;
 }
 
 // nlos_summarise_scenes on hand-written swept runs: the image verdicts at the reference's
@@ -545,7 +574,7 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {{"--sbl-beam", "-0.5"}, "--sbl-beam"},
                {{"--sbl-model-error", "1"}, "--sbl-model-error expects a fraction"},
                {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"},
-               {{"--lct-snr", "best"}, "--lct-snr must be reference, auto or auto-unconvolved, got 'best'"},
+               {{"--lct-snr", "best"}, "--lct-snr must be reference, auto, auto-unconvolved or restored-auto, got 'best'"},
                {{"--lct-snr", "auto", "--lct-snr-sweep"}, "not with --lct-snr auto"}};
   for (const auto& f : flags) {
     std::vector<std::string> args = f.flag;

@@ -208,7 +208,6 @@ Json best_wiener_json(const BestWiener& b) {
 // (kPictureLabels) go to `pictures`.
 SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, LctWienerPolicy policy,
                     std::vector<RgbImage>& pictures) {
-  const bool gcv = policy != LctWienerPolicy::Reference;
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
   s.irf = c.irf_path;
@@ -220,23 +219,28 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   const int n = noisy.nx;
   const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
 
-  LightConeTransform lct;
   // As nlos reconstruct reconstructs each kind: with --diffuse for diffuse returns, with the
-  // reference's retroreflective defaults otherwise.
+  // reference's retroreflective defaults otherwise; one LCT at the reference's constant, one
+  // choosing it by GCV, each prepared where the policy uses it.
   ReconstructionJob as_reconstructed;
   as_reconstructed.diffuse = c.scan.falloff == Falloff::Diffuse;
-  as_reconstructed.snr_by_gcv = gcv;
   const LctSettings lct_settings = resolve_lct(as_reconstructed);
-  lct.prepare(ConfocalGeometry::of(noisy, "LCT"), lct_settings);
-  // The front view of LCT of `cube` and the Wiener constant it was reconstructed with; a
-  // restored cube's chosen, under LctWienerPolicy::Gcv, from it convolved with the IRF, as
-  // nlos reconstruct --snr auto chooses it.
-  auto front_view = [&](const TransientCube& cube, double* snr, bool restored = false) {
+  as_reconstructed.snr_by_gcv = true;
+  const LctSettings gcv_settings = resolve_lct(as_reconstructed);
+  const ConfocalGeometry geometry = ConfocalGeometry::of(noisy, "LCT");
+  std::optional<LightConeTransform> lct_at_reference, lct_by_gcv;
+  // The front view of LCT of `cube` and the Wiener constant it was reconstructed with, as
+  // `policy` gives it to a cube of that kind; a restored cube's chosen, under Gcv and
+  // RestoredByGcv, from it convolved with the IRF, as nlos reconstruct --snr auto chooses it.
+  auto front_view = [&](const TransientCube& cube, double* snr, ScoredCube kind) {
+    const bool by_gcv = constant_by_gcv(policy, kind);
+    std::optional<LightConeTransform>& lct = by_gcv ? lct_by_gcv : lct_at_reference;
+    if (!lct) lct.emplace().prepare(geometry, by_gcv ? gcv_settings : lct_settings);
     std::optional<TransientCube> as_captured;
-    if (policy == LctWienerPolicy::Gcv && restored) as_captured = convolve_cube_with_irf(cube, sim.irf);
+    if (scored_convolved_with_irf(policy, kind)) as_captured = convolve_cube_with_irf(cube, sim.irf);
     WienerGcv choice;
-    const std::vector<double> front = max_over_depth(lct.run(cube, nullptr, &choice, as_captured ? &*as_captured : nullptr));
-    *snr = gcv ? choice.chosen_snr() : lct_settings.snr;
+    const std::vector<double> front = max_over_depth(lct->run(cube, nullptr, &choice, as_captured ? &*as_captured : nullptr));
+    *snr = by_gcv ? choice.chosen_snr() : lct_settings.snr;
     return front;
   };
 
@@ -255,7 +259,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
   auto score = [&](const std::string& name, const TransientCube& cube) {
     MethodScore r;
-    const std::vector<double> front = front_view(cube, &r.lct_snr, name != "LCT");
+    const std::vector<double> front = front_view(cube, &r.lct_snr, name == "LCT" ? ScoredCube::Capture : ScoredCube::Restoration);
     const ImageMetrics m = image_metrics(front, &truth, n, n);
     r.name = name;
     r.ssim = *m.ssim;
@@ -274,7 +278,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   out.sbl_pixels_at_cap = sbl_run.not_converged;
   out.sbl_pixels_starved = sbl_run.starved;
   out.sbl_mean_iterations = sbl_run.mean_iterations;
-  const ImageMetrics ideal = image_metrics(front_view(sim.impulse, &out.ideal_lct_snr), &truth, n, n);
+  const ImageMetrics ideal = image_metrics(front_view(sim.impulse, &out.ideal_lct_snr, ScoredCube::Ideal), &truth, n, n);
   out.truth_fwhm =
       summarise_transients(sim.impulse.counts, sim.impulse.counts, noisy.nt, bright, window.start, window.length).mean_fwhm;
   out.ideal_ssim = *ideal.ssim;
@@ -286,7 +290,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
     ideal_score.ssim = out.ideal_ssim;
     ideal_score.psnr_db = out.ideal_psnr_db;
     swept.push_back(ideal_score);
-    sweep_wiener_constant(ConfocalGeometry::of(noisy, "LCT"), lct_settings,
+    sweep_wiener_constant(geometry, lct_settings,
                           {&noisy, &restored[0].second.cube, &restored[1].second.cube, &restored[2].second.cube, &sim.impulse},
                           truth, n, swept);
     out.ideal_best_wiener = swept.back().best_wiener;
@@ -296,7 +300,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   RestorationSettings gating_only;
   gating_only.method = DeconvMethod::None;
   const ImageMetrics gated =
-      image_metrics(front_view(restore_cube(noisy, 0, sim.irf, gating_only).cube, &out.gated_lct_snr), &truth, n, n);
+      image_metrics(front_view(restore_cube(noisy, 0, sim.irf, gating_only).cube, &out.gated_lct_snr, ScoredCube::Capture), &truth, n, n);
   out.gated_ssim = *gated.ssim;
   out.gated_psnr_db = *gated.psnr_db;
 
@@ -328,7 +332,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
-        {"lct-snr", "reference|auto|auto-unconvolved", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
+        {"lct-snr", "reference|auto|auto-unconvolved|restored-auto", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with restored-auto, the capture's at the reference's (nlos reconstruct's default) and each restoration's by GCV on it convolved with the IRF (nlos reconstruct --snr auto; ideal-LCT's by GCV); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
         {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
@@ -349,10 +353,12 @@ int main(int argc, char** argv) {
       for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
     const bool sweep = a.flag("lct-snr-sweep");
     const std::string policy_name = a.text("lct-snr").value_or("reference");
-    if (policy_name != "reference" && policy_name != "auto" && policy_name != "auto-unconvolved")
-      throw InputError("--lct-snr must be reference, auto or auto-unconvolved, got '" + policy_name + "'");
+    if (policy_name != "reference" && policy_name != "auto" && policy_name != "auto-unconvolved" &&
+        policy_name != "restored-auto")
+      throw InputError("--lct-snr must be reference, auto, auto-unconvolved or restored-auto, got '" + policy_name + "'");
     const LctWienerPolicy policy = policy_name == "auto"               ? LctWienerPolicy::Gcv
                                    : policy_name == "auto-unconvolved" ? LctWienerPolicy::GcvUnconvolved
+                                   : policy_name == "restored-auto"    ? LctWienerPolicy::RestoredByGcv
                                                                        : LctWienerPolicy::Reference;
     const bool gcv = policy != LctWienerPolicy::Reference;
     if (gcv && sweep)
@@ -398,7 +404,10 @@ int main(int argc, char** argv) {
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
       if (gcv)
-        std::printf("    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",
+        std::printf(policy == LctWienerPolicy::RestoredByGcv
+                        ? "    LCT Wiener constants, the restorations' and ideal-LCT's chosen by GCV: LCT %.3g, SBL-LCT %.3g, "
+                          "RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n"
+                        : "    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",
                     r.methods[0].lct_snr, r.methods[1].lct_snr, r.methods[2].lct_snr, r.methods[3].lct_snr, r.ideal_lct_snr);
       if (r.sbl_pixels_at_cap > 0)
         std::printf("    SBL stopped at the iteration cap on %d of %d pixels (--sbl-iterations)\n", r.sbl_pixels_at_cap,

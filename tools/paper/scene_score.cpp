@@ -24,14 +24,18 @@ const char* lct_wiener_json_name(LctWienerPolicy p) {
     case LctWienerPolicy::Reference: return "reference";
     case LctWienerPolicy::Gcv: return "gcv_irf_convolved";
     case LctWienerPolicy::GcvUnconvolved: return "gcv";
+    case LctWienerPolicy::RestoredByGcv: return "reference_capture_gcv_restored";
   }
   return "reference";
 }
 
 LctWienerPolicy lct_wiener_from_json_name(const std::string& name, const std::string& where) {
-  for (LctWienerPolicy p : {LctWienerPolicy::Reference, LctWienerPolicy::Gcv, LctWienerPolicy::GcvUnconvolved})
+  for (LctWienerPolicy p : {LctWienerPolicy::Reference, LctWienerPolicy::Gcv, LctWienerPolicy::GcvUnconvolved,
+                            LctWienerPolicy::RestoredByGcv})
     if (name == lct_wiener_json_name(p)) return p;
-  throw InputError(where + ": \"lct_wiener\" must be \"reference\", \"gcv_irf_convolved\" or \"gcv\", got \"" + name + "\"");
+  throw InputError(where +
+                   ": \"lct_wiener\" must be \"reference\", \"gcv_irf_convolved\", \"gcv\" or "
+                   "\"reference_capture_gcv_restored\", got \"" + name + "\"");
 }
 
 const char* lct_wiener_description(LctWienerPolicy p) {
@@ -42,8 +46,26 @@ const char* lct_wiener_description(LctWienerPolicy p) {
              "reconstruct --snr auto)";
     case LctWienerPolicy::GcvUnconvolved:
       return "chosen for each cube by GCV, restorations scored as they are (--lct-snr auto-unconvolved)";
+    case LctWienerPolicy::RestoredByGcv:
+      return "the capture's at the reference's (0.08 diffuse, 0.8 retroreflective, as nlos reconstruct without "
+             "--snr), a restoration's by GCV on it convolved with the IRF (as --snr auto), ideal-LCT's by GCV "
+             "(--lct-snr restored-auto)";
   }
   return "";
+}
+
+bool constant_by_gcv(LctWienerPolicy policy, ScoredCube kind) {
+  switch (policy) {
+    case LctWienerPolicy::Reference: return false;
+    case LctWienerPolicy::Gcv:
+    case LctWienerPolicy::GcvUnconvolved: return true;
+    case LctWienerPolicy::RestoredByGcv: return kind != ScoredCube::Capture;
+  }
+  return false;
+}
+
+bool scored_convolved_with_irf(LctWienerPolicy policy, ScoredCube kind) {
+  return kind == ScoredCube::Restoration && (policy == LctWienerPolicy::Gcv || policy == LctWienerPolicy::RestoredByGcv);
 }
 
 void decide_verdicts(SceneScore& s) {

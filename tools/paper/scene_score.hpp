@@ -44,13 +44,25 @@ struct MethodScore {
 //   Gcv:            GCV's for each cube, a restoration's scored convolved back with the IRF,
 //                   as nlos reconstruct --snr auto chooses (--lct-snr auto);
 //   GcvUnconvolved: GCV's for each cube as it is, restorations too (--lct-snr auto-unconvolved:
-//                   --snr auto before restorations were scored convolved with the IRF).
-enum class LctWienerPolicy { Reference, Gcv, GcvUnconvolved };
-// Its name in scenes.json ("reference", "gcv_irf_convolved", "gcv": the name of the
-// unconvolved policy is the one runs before the convolution wrote) and a phrase for tables.
+//                   --snr auto before restorations were scored convolved with the IRF);
+//   RestoredByGcv:  the capture's (LCT, gated-LCT) at the reference's, as nlos reconstruct
+//                   without --snr; a restoration's as under Gcv, as nlos reconstruct --deconv
+//                   METHOD --snr auto; ideal-LCT's as under Gcv (--lct-snr restored-auto).
+enum class LctWienerPolicy { Reference, Gcv, GcvUnconvolved, RestoredByGcv };
+// Its name in scenes.json ("reference", "gcv_irf_convolved", "gcv", "reference_capture_gcv_restored":
+// the name of the unconvolved policy is the one runs before the convolution wrote) and a phrase for tables.
 const char* lct_wiener_json_name(LctWienerPolicy p);
 LctWienerPolicy lct_wiener_from_json_name(const std::string& name, const std::string& where);
 const char* lct_wiener_description(LctWienerPolicy p);
+
+// The kinds of cube a scene's LCTs reconstruct: the capture (LCT; gated-LCT, the capture
+// gated with its background removed, as --deconv none gives it), a restoration (SBL, RL,
+// Tikhonov) and the simulation's transients before the IRF and the noise (ideal-LCT).
+enum class ScoredCube { Capture, Restoration, Ideal };
+// Whether `policy` reconstructs a cube of `kind` at GCV's constant, and whether GCV then
+// scores it convolved with the IRF.
+bool constant_by_gcv(LctWienerPolicy policy, ScoredCube kind);
+bool scored_convolved_with_irf(LctWienerPolicy policy, ScoredCube kind);
 
 struct SceneScore {
   std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
