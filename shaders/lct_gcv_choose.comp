@@ -3,7 +3,8 @@
 // LCT's choice of Wiener constant by GCV, step 2 (one work group): each invocation k < pc.candidates
 // adds up candidate k's group sums from lct_gcv_sums.comp (compensated, the partials span
 // orders of magnitude), scores V_k = N residual / trace^2 as GcvSums::finish() does, and the
-// first invocation keeps the smallest: choice = [1 / snr_best, best index, V_0 .. V_{K-1}].
+// first invocation keeps the smallest: choice = [1 / snr_best, best index, V_0 .. V_{K-1}], with
+// snr_best raised to the floor where it lies below (as WienerGcv::chosen_snr on the CPU).
 // lct_filter.comp then reads 1 / snr_best from choice[0], all without a trip to the host.
 #include "common.glsl"
 
@@ -16,7 +17,8 @@ layout(push_constant) uniform Push {
   float grid_size;  // N: complex values of the full spectrum
   float first_log2_snr;
   float log2_step;
-  uint pad0, pad1, pad2;
+  float max_inverse_snr;  // 1 / the floor on the constant (LctSettings::snr_floor); +inf: none
+  uint pad1, pad2;
 } pc;
 
 shared float score[64];
@@ -43,7 +45,7 @@ void main() {
     uint best = 0u;
     for (uint j = 1u; j < pc.candidates; ++j)
       if (score[j] < score[best]) best = j;
-    choice[0] = exp2(-(pc.first_log2_snr + float(best) * pc.log2_step));
+    choice[0] = min(exp2(-(pc.first_log2_snr + float(best) * pc.log2_step)), pc.max_inverse_snr);
     choice[1] = float(best);
     for (uint j = 0u; j < pc.candidates; ++j) choice[2u + j] = score[j];
   }

@@ -43,7 +43,8 @@ static_assert(sizeof(GcvSumsPush) == 32);
 struct GcvChoosePush {
   std::uint32_t candidates, groups;
   float grid_size, first_log2_snr, log2_step;
-  std::uint32_t pad0, pad1, pad2;
+  float max_inverse_snr;  // 1 / LctSettings::snr_floor; +inf: no floor
+  std::uint32_t pad1, pad2;
 };
 static_assert(sizeof(GcvChoosePush) == 32);
 

@@ -130,7 +130,9 @@ TEST(Cli, SnrAutoChoosesTheWienerConstantAndReportsIt) {
   ASSERT_EQ(scores.size(), candidates.size());
   for (std::size_t k = 0; k < scores.size(); ++k) {
     EXPECT_GE(*scores[k].number(), 1.0) << k;
-    if (*candidates[k].number() == chosen) EXPECT_EQ(*scores[k].number(), 1.0);
+    if (*candidates[k].number() == chosen) {
+      EXPECT_EQ(*scores[k].number(), 1.0);
+    }
   }
   args = {"reconstruct", input, "--out", dir + "/fixed", "--snr", std::to_string(chosen), "--quiet"};
   args.insert(args.end(), common.begin(), common.end());
@@ -139,6 +141,60 @@ TEST(Cli, SnrAutoChoosesTheWienerConstantAndReportsIt) {
   const std::vector<float> automatic_f(automatic.values.begin(), automatic.values.end());
   EXPECT_LE(relative_l2(automatic_f, fixed.values), 1e-5);
   EXPECT_EQ(*read_json_file(dir + "/fixed/report.json").find("parameters")->find("snr_chosen_by")->text(), "flag");
+}
+
+// Without --snr, LCT behind a restoration takes GCV's constant on the restored cube convolved
+// with the IRF, never below the reference's: on the measured data_s_u (retroreflective, the
+// reference's 0.8) GCV's best for the Tikhonov-restored cube lies below 0.8 and is raised to
+// it, so the volume is --snr reference's; on a simulated diffuse letter behind a broad IRF
+// GCV's best lies above the reference's 0.08 and the volume is --snr auto's. --snr reference
+// keeps the reference's constant, and without a restoration the default is unchanged.
+TEST(Cli, BehindARestorationTheConstantIsGcvsAtLeastTheReferences) {
+  const std::string dir = test::scratch_dir("snr_restored_default");
+  const std::string measured = std::string(NLOS_SOURCE_DIR) + "/assets/data_s_u.mat";
+  auto reconstruct = [&](const std::string& input, const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"reconstruct", input, "--deconv", "tikhonov", "--out", dir + "/" + name, "--backend", "cpu"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_nlos(args);
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    return r;
+  };
+  auto params_of = [&](const std::string& name) { return *read_json_file(dir + "/" + name + "/report.json").find("parameters"); };
+  auto volume_of = [&](const std::string& name) { return read_npy(dir + "/" + name + "/volume.npy").values; };
+
+  const auto raised = reconstruct(measured, "measured_default", {});
+  EXPECT_NE(raised.out.find("raised to the reference's constant (give --snr auto for GCV's own)"), std::string::npos) << raised.out;
+  const Json p = params_of("measured_default");
+  EXPECT_EQ(*p.find("snr_chosen_by")->text(), "gcv_at_least_reference");
+  EXPECT_EQ(*p.find("snr")->number(), 0.8);
+  const Json& gcv = *p.find("snr_gcv");
+  EXPECT_EQ(*gcv.find("floor")->number(), 0.8);
+  EXPECT_TRUE(*gcv.find("raised_to_floor")->boolean());
+  EXPECT_LT(*gcv.find("best_candidate")->number(), 0.8);
+  reconstruct(measured, "measured_reference", {"--snr", "reference", "--quiet"});
+  const Json pr = params_of("measured_reference");
+  EXPECT_EQ(*pr.find("snr_chosen_by")->text(), "reference");
+  EXPECT_EQ(*pr.find("snr")->number(), 0.8);
+  EXPECT_EQ(pr.find("snr_gcv"), nullptr);
+  EXPECT_EQ(volume_of("measured_default"), volume_of("measured_reference"));
+
+  const auto sim = run_nlos({"simulate", "--scene", "letter:L,depth=0.5,size=0.4", "--grid", "16", "--bins", "256", "--bin-ps",
+                             "32", "--irf", "gauss:500", "--photons", "1e5", "--seed", "3", "--out", dir + "/l.mat", "--quiet"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  reconstruct(dir + "/l.mat", "diffuse_default", {"--diffuse", "--irf", "gauss:500", "--quiet"});
+  reconstruct(dir + "/l.mat", "diffuse_auto", {"--diffuse", "--irf", "gauss:500", "--snr", "auto", "--quiet"});
+  const Json pd = params_of("diffuse_default"), pa = params_of("diffuse_auto");
+  EXPECT_FALSE(*pd.find("snr_gcv")->find("raised_to_floor")->boolean());
+  EXPECT_GT(*pd.find("snr")->number(), 0.08);
+  EXPECT_EQ(*pd.find("snr")->number(), *pa.find("snr")->number());
+  EXPECT_EQ(*pa.find("snr_chosen_by")->text(), "gcv");
+  EXPECT_EQ(pa.find("snr_gcv")->find("floor")->number(), nullptr) << "--snr auto has no floor";
+  EXPECT_EQ(volume_of("diffuse_default"), volume_of("diffuse_auto"));
+
+  const auto plain = run_nlos({"reconstruct", dir + "/l.mat", "--diffuse", "--out", dir + "/plain", "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(*params_of("plain").find("snr_chosen_by")->text(), "default");
+  EXPECT_EQ(*params_of("plain").find("snr")->number(), 0.08);
 }
 
 TEST(Cli, DepthCropKeepsRequestedSlices) {

@@ -410,6 +410,19 @@ TEST(Cli, EvaluateScenesChoosesEachCubesWienerConstantByGcv) {
   const auto with_auto = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/restored", dir + "/gcv"});
   EXPECT_EQ(with_auto.exit_code, 2);
   EXPECT_NE(with_auto.err.find("chose LCT's Wiener constant differently"), std::string::npos) << with_auto.err;
+  // --lct-snr shipped, nlos reconstruct's defaults: as restored-auto, each restoration's
+  // constant raised to the reference's where GCV's lies below it.
+  const auto shipped = test::run_program(
+      NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/shipped", "--lct-snr", "shipped"});
+  ASSERT_EQ(shipped.exit_code, 0) << shipped.err;
+  const Json sh_doc = read_json_file(dir + "/shipped/scenes.json");
+  const Json& sh_scene = (*sh_doc.items())[0];
+  EXPECT_EQ(*sh_scene.find("lct_wiener")->text(), "shipped");
+  for (const char* name : {"LCT", "gated-LCT"}) EXPECT_EQ(*sh_scene.find(name)->find("lct_snr")->number(), 0.08) << name;
+  for (const char* name : {"SBL-LCT", "RL-LCT", "TK-LCT"})
+    EXPECT_EQ(*sh_scene.find(name)->find("lct_snr")->number(), std::max(0.08, *scene.find(name)->find("lct_snr")->number()))
+        << name;
+  EXPECT_EQ(*sh_scene.find("ideal-LCT")->find("lct_snr")->number(), *scene.find("ideal-LCT")->find("lct_snr")->number());
   const auto restored_alone = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/restored"});
   ASSERT_EQ(restored_alone.exit_code, 0) << restored_alone.err;
   EXPECT_NE(restored_alone.out.find("LCT's Wiener constant: the capture's at the reference's"), std::string::npos)
@@ -574,7 +587,7 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {{"--sbl-beam", "-0.5"}, "--sbl-beam"},
                {{"--sbl-model-error", "1"}, "--sbl-model-error expects a fraction"},
                {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"},
-               {{"--lct-snr", "best"}, "--lct-snr must be reference, auto, auto-unconvolved or restored-auto, got 'best'"},
+               {{"--lct-snr", "best"}, "--lct-snr must be reference, auto, auto-unconvolved, restored-auto or shipped, got 'best'"},
                {{"--lct-snr", "auto", "--lct-snr-sweep"}, "not with --lct-snr auto"}};
   for (const auto& f : flags) {
     std::vector<std::string> args = f.flag;

@@ -82,10 +82,11 @@ INSTANTIATE_TEST_SUITE_P(Cases, GpuLct,
 constexpr double kScoreTolerance = 1e-3;
 
 void expect_same_wiener_choice(ReconstructionBackend& device, const TransientCube& cube, Falloff falloff,
-                               const std::string& label) {
+                               const std::string& label, double snr_floor = 0) {
   LctSettings s;
   s.falloff = falloff;
   s.snr_by_gcv = true;
+  s.snr_floor = snr_floor;
   const ReconstructionOutputs ref = CpuBackend().reconstruct(cube, nullptr, nullptr, true, s, OutputRequest{}, nullptr);
   const ReconstructionOutputs got = device.reconstruct(cube, nullptr, nullptr, true, s, OutputRequest{}, nullptr);
   ASSERT_TRUE(ref.wiener_gcv && got.wiener_gcv) << label;
@@ -93,6 +94,8 @@ void expect_same_wiener_choice(ReconstructionBackend& device, const TransientCub
   ASSERT_EQ(got.wiener_gcv->score.size(), ref.wiener_gcv->score.size()) << label;
   for (std::size_t k = 0; k < ref.wiener_gcv->score.size(); ++k)
     EXPECT_NEAR(got.wiener_gcv->score[k] / ref.wiener_gcv->score[k], 1.0, kScoreTolerance) << label << " candidate " << k;
+  EXPECT_EQ(got.wiener_gcv->raised_to_floor(), ref.wiener_gcv->raised_to_floor()) << label;
+  EXPECT_EQ(got.wiener_gcv->chosen_snr(), ref.wiener_gcv->chosen_snr()) << label;
   EXPECT_LE(relative_l2(got.volume.data, as_double(ref.volume)), kVolumeTolerance) << label;
 }
 
@@ -102,6 +105,24 @@ class GpuLctWienerChoice : public test::GpuTest {};
 TEST_F(GpuLctWienerChoice, MatchesTheCpuChoiceScoresAndVolume) {
   expect_same_wiener_choice(gpu(), random_cube(16, 64, 29u), Falloff::Retroreflective, "16x64 retro");
   expect_same_wiener_choice(gpu(), random_cube(12, 34, 31u), Falloff::Diffuse, "12x34 diffuse (Bluestein)");
+}
+
+// LctSettings::snr_floor (the default behind a restoration): lct_gcv_choose raises a choice
+// below the floor to it on the device as WienerGcv::chosen_snr does on the CPU, and leaves one
+// above it alone; the floors are set from the CPU's own choice, a factor of 8 either side.
+TEST_F(GpuLctWienerChoice, AChoiceBelowTheFloorIsRaisedToItAsOnTheCpu) {
+  const TransientCube cube = random_cube(16, 64, 29u);
+  LctSettings s;
+  s.falloff = Falloff::Retroreflective;
+  s.snr_by_gcv = true;
+  const double free_choice =
+      CpuBackend().reconstruct(cube, nullptr, nullptr, true, s, OutputRequest{}, nullptr).wiener_gcv->chosen_snr();
+  for (const double floor : {8 * free_choice, free_choice / 8}) {
+    expect_same_wiener_choice(gpu(), cube, Falloff::Retroreflective, "floor " + std::to_string(floor), floor);
+    s.snr_floor = floor;
+    const auto got = gpu().reconstruct(cube, nullptr, nullptr, true, s, OutputRequest{}, nullptr);
+    EXPECT_EQ(got.wiener_gcv->raised_to_floor(), floor > free_choice) << floor;
+  }
 }
 
 // irf_convolve.comp against convolve_cube_with_irf: every bin within 1e-6 of the cube's

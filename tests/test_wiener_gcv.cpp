@@ -178,6 +178,37 @@ TEST(WienerGcv, BehindARestorationTheConstantIsChosenFromItConvolvedWithTheIrf) 
               as_restored.chosen_snr(), as_captured.chosen_snr());
 }
 
+// LctSettings::snr_floor (the default behind a restoration, at the reference's constant): a
+// choice below the floor is raised to it, and the run is then a fixed run at the floor; a
+// choice above it is GCV's own, as without a floor.
+TEST(WienerGcv, AChoiceBelowTheFloorIsRaisedToIt) {
+  const LetterCapture& c = default_capture();
+  WienerGcv free_choice;
+  const Volume unfloored = c.lct.run(c.sim.noisy, nullptr, &free_choice);
+  ASSERT_FALSE(free_choice.raised_to_floor());
+  const double gcv_snr = free_choice.chosen_snr();
+  for (const double floor : {4 * gcv_snr, gcv_snr / 4}) {
+    LctSettings ls;
+    ls.falloff = Falloff::Diffuse;
+    ls.snr_by_gcv = true;
+    ls.snr_floor = floor;
+    LightConeTransform floored;
+    floored.prepare(ConfocalGeometry::of(c.sim.noisy, "LCT"), ls);
+    WienerGcv choice;
+    const Volume v = floored.run(c.sim.noisy, nullptr, &choice);
+    EXPECT_EQ(choice.best, free_choice.best) << "the floor leaves GCV's scores and best candidate alone";
+    const bool raised = floor > gcv_snr;
+    EXPECT_EQ(choice.raised_to_floor(), raised) << floor;
+    EXPECT_EQ(choice.chosen_snr(), raised ? floor : gcv_snr) << floor;
+    EXPECT_FALSE(choice.at_edge());
+    const Volume at_choice = diffuse_lct_at(c.sim.noisy, choice.chosen_snr()).run(c.sim.noisy);
+    EXPECT_LE(relative_l2(v.data, std::vector<double>(at_choice.data.begin(), at_choice.data.end())), 1e-6) << floor;
+    if (!raised) {
+      EXPECT_EQ(v.data, unfloored.data);
+    }
+  }
+}
+
 TEST(WienerGcv, BackprojectionHasNoConstantToChoose) {
   LctSettings s;
   s.snr_by_gcv = true;

@@ -142,6 +142,10 @@ std::string wiener_choice_summary(const WienerGcv& gcv, bool restored) {
   s << "LCT Wiener constant chosen by GCV";
   if (restored) s << " on " << wiener_gcv_scored_on(true);
   s << ": snr " << gcv.chosen_snr() << " (candidates " << gcv.snr.front() << " .. " << gcv.snr.back() << ")";
+  if (gcv.raised_to_floor())
+    s << "; GCV's best, " << gcv.snr[gcv.best] << ", raised to the reference's constant (give --snr auto for GCV's own)";
+  else if (gcv.floor_snr > 0)
+    s << ", at least the reference's " << gcv.floor_snr;
   if (gcv.at_edge()) s << "; at the candidates' edge, the best constant may lie beyond: give --snr";
   return s.str();
 }
@@ -151,6 +155,9 @@ Json wiener_gcv_report(const WienerGcv& gcv, bool restored) {
   j["chosen"] = gcv.chosen_snr();
   j["scored_on"] = wiener_gcv_scored_on(restored);
   j["at_edge"] = gcv.at_edge();
+  j["best_candidate"] = gcv.snr[gcv.best];
+  j["floor"] = gcv.floor_snr > 0 ? Json(gcv.floor_snr) : Json();
+  j["raised_to_floor"] = gcv.raised_to_floor();
   Json candidates = Json::array(), scores = Json::array();
   for (double c : gcv.snr) candidates.push_back(c);
   for (double v : gcv.score) scores.push_back(v / gcv.score[gcv.best]);
@@ -159,12 +166,22 @@ Json wiener_gcv_report(const WienerGcv& gcv, bool restored) {
   return j;
 }
 
+bool snr_by_gcv_at_least_reference(const ReconstructionJob& job) {
+  return job.deconv.settings.method != DeconvMethod::None && !job.snr && !job.snr_reference && !job.snr_by_gcv &&
+         job.method == Method::Lct && !job.backprojection;
+}
+
 LctSettings resolve_lct(const ReconstructionJob& job) {
+  if (job.snr_reference && (job.snr || job.snr_by_gcv)) throw InputError("--snr takes one of a constant, auto and reference");
   LctSettings s;
   s.falloff = job.falloff.value_or(job.diffuse ? Falloff::Diffuse : Falloff::Retroreflective);
   s.snr = job.snr.value_or(job.diffuse ? 0.08 : 0.8);
   s.backprojection = job.backprojection;
   s.snr_by_gcv = job.snr_by_gcv;
+  if (snr_by_gcv_at_least_reference(job)) {
+    s.snr_by_gcv = true;
+    s.snr_floor = s.snr;
+  }
   if (job.snr_by_gcv && job.snr) throw InputError("--snr takes a constant or auto, not both");
   if (job.snr_by_gcv && job.method != Method::Lct) throw InputError("--snr auto chooses LCT's Wiener constant: not with --method fk");
   if (job.snr_by_gcv && job.backprojection) throw InputError("--snr auto chooses a Wiener constant: not with --backprojection");
@@ -257,7 +274,13 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
     }
     if (job.method == Method::Lct) {
       params["snr"] = out.wiener_gcv ? out.wiener_gcv->chosen_snr() : lct_settings.snr;
-      params["snr_chosen_by"] = out.wiener_gcv ? "gcv" : job.snr ? "flag" : "default";
+      // "gcv": --snr auto; "gcv_at_least_reference": the default behind a restoration;
+      // "flag": a constant given; "reference": --snr reference; "default": the reference's
+      // constant, the default for a capture.
+      params["snr_chosen_by"] = out.wiener_gcv ? (job.snr_by_gcv ? "gcv" : "gcv_at_least_reference")
+                                : job.snr           ? "flag"
+                                : job.snr_reference ? "reference"
+                                                    : "default";
       if (out.wiener_gcv) params["snr_gcv"] = wiener_gcv_report(*out.wiener_gcv, restoration.has_value());
       params["weighting"] = lct_settings.falloff == Falloff::Diffuse ? "t4" : "t2";
       params["backprojection"] = lct_settings.backprojection;

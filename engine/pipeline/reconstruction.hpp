@@ -37,6 +37,7 @@ struct ReconstructionJob {
   std::optional<double> snr;
   bool snr_by_gcv = false;             // --snr auto: LCT chooses its constant by GCV (recon/wiener_gcv), on
                                        // the cube, or behind a restoration on it convolved with the IRF
+  bool snr_reference = false;          // --snr reference: the reference's constant, behind a restoration too
   std::optional<Falloff> falloff;      // overrides what `diffuse` implies
   bool backprojection = false;
   DeconvolutionOptions deconv;  // method None: LCT/f-k on the raw (preprocessed) cube
@@ -81,7 +82,14 @@ struct PreparedCapture {
 PreparedCapture read_and_preprocess(const ReconstructionJob& job, const ProgressFn& progress, StageTimes* times);
 Json input_report(const PreparedCapture& prepared);
 Json stage_times_report(const StageTimes& times);  // seconds per stage and their total
+// LCT's settings for `job`. Without --snr, LCT of a capture takes the reference's constant
+// (0.08 diffuse, 0.8 retroreflective: the reference code's volumes), and LCT behind a
+// restoration chooses its own by GCV on the restored cube convolved with the IRF, never below
+// the reference's: a restored cube is no noisier than the capture it came from, so it gets at
+// least the capture's constant, and GCV may raise it.
 LctSettings resolve_lct(const ReconstructionJob& job);
+// Whether `job` takes that default: behind a restoration, no --snr given, LCT with its Wiener filter.
+bool snr_by_gcv_at_least_reference(const ReconstructionJob& job);
 // The progress line and the report.json object of a Wiener constant chosen by GCV; `restored`:
 // a restoration ran in front, and GCV scored its cube convolved back with the IRF.
 std::string wiener_choice_summary(const WienerGcv& gcv, bool restored);

@@ -92,6 +92,7 @@ Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times, Wie
     ScopedStage stage(times, "lct.choose_snr");
     load_spectrum(*gcv_source, nullptr);
     choice = gcv_of_work(filter_);
+    choice.floor_snr = settings_.snr_floor;
   }
   load_spectrum(cube, times);
   const int m = geometry_.nt, n = geometry_.n;
@@ -100,6 +101,7 @@ Volume LightConeTransform::run(const TransientCube& cube, StageTimes* times, Wie
     if (!gcv_source) {
       ScopedStage stage(times, "lct.choose_snr");
       choice = gcv_of_work(filter_);
+      choice.floor_snr = settings_.snr_floor;
     }
     ScopedStage stage(times, "lct.filter");
     const double inv_snr = 1.0 / choice.chosen_snr();

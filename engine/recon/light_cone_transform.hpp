@@ -28,6 +28,9 @@ struct LctSettings {
   Falloff falloff = Falloff::Retroreflective;
   bool backprojection = false;
   bool snr_by_gcv = false;  // choose snr per run by GCV (snr is then unused)
+  // With snr_by_gcv, the smallest constant the choice may take (0: none). Behind a
+  // restoration nlos reconstruct sets the reference's constant for the capture here.
+  double snr_floor = 0;
 };
 
 class LightConeTransform {

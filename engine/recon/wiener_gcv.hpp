@@ -14,6 +14,8 @@
 // shaders/lct_gcv_sums.comp and lct_gcv_choose.comp on the device.
 #pragma once
 
+#include <algorithm>
+
 #include <cstddef>
 #include <vector>
 
@@ -26,9 +28,13 @@ struct WienerGcv {
   std::vector<double> snr;    // the candidates
   std::vector<double> score;  // V at each; only ratios between candidates mean anything
   std::size_t best = 0;       // index of the smallest score
-  double chosen_snr() const { return snr.at(best); }
-  // The smallest score at the first or last candidate: the best constant may lie beyond.
-  bool at_edge() const { return best == 0 || best + 1 == snr.size(); }
+  // The constant the choice may not go below (LctSettings::snr_floor; 0: none).
+  double floor_snr = 0;
+  // The constant LCT uses: the best candidate's, raised to floor_snr where it lies below.
+  double chosen_snr() const { return std::max(snr.at(best), floor_snr); }
+  bool raised_to_floor() const { return snr.at(best) < floor_snr; }
+  // The smallest score at the first or last candidate, and used: the best constant may lie beyond.
+  bool at_edge() const { return !raised_to_floor() && (best == 0 || best + 1 == snr.size()); }
 };
 
 // The per-candidate sums of r^2 |Y|^2 (residual) and r (trace) over a spectrum of `grid_size`

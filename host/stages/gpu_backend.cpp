@@ -21,7 +21,7 @@ constexpr int kMaxMarks = 32;
 
 bool same_settings(const LctSettings& a, const LctSettings& b) {
   return a.snr == b.snr && a.falloff == b.falloff && a.backprojection == b.backprojection &&
-         a.snr_by_gcv == b.snr_by_gcv;
+         a.snr_by_gcv == b.snr_by_gcv && a.snr_floor == b.snr_floor;
 }
 
 

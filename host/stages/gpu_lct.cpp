@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "commands.hpp"
@@ -88,6 +89,7 @@ void GpuLightConeTransform::prepare(const ConfocalGeometry& g, const LctSettings
   if (s.snr_by_gcv && s.backprojection) throw InputError("--snr auto chooses a Wiener constant: not with --backprojection");
   geometry_ = g;
   snr_by_gcv_ = s.snr_by_gcv;
+  snr_floor_ = s.snr_floor;
   shape_ = choose_shape(ctx_, g);
   work_ = SplitBuffer(ctx_, shape_.buffer_bytes(), "the LCT work grid");
   filter_spectrum_ = SplitBuffer(ctx_, shape_.buffer_bytes(), "the LCT filter spectrum");
@@ -253,7 +255,10 @@ void GpuLightConeTransform::record_gcv(CommandRecorder& rec, std::uint32_t chunk
   const double full_spectrum = static_cast<double>(shape_.nx) * shape_.ny * shape_.nz;
   rec.dispatch(gcv_choose_, *gcv_choose_bindings_,
                shaders::GcvChoosePush{ladder.count, gcv_groups_, static_cast<float>(full_spectrum), ladder.first_log2,
-                                      ladder.step_log2, 0, 0, 0},
+                                      ladder.step_log2,
+                                      snr_floor_ > 0 ? static_cast<float>(1.0 / snr_floor_)
+                                                     : std::numeric_limits<float>::infinity(),
+                                      0, 0},
                1);
   rec.barrier();
 }
@@ -267,6 +272,7 @@ WienerGcv GpuLightConeTransform::wiener_choice() const {
   out.snr = candidates;
   out.score.assign(choice.begin() + 2, choice.end());
   out.best = static_cast<std::size_t>(choice[1]);
+  out.floor_snr = snr_floor_;
   if (out.best >= candidates.size()) throw DeviceError("GPU LCT: the Wiener choice came back out of range");
   return out;
 }

@@ -66,6 +66,7 @@ class GpuLightConeTransform {
   ComputeKernel pad_, wiener_, filter_, gcv_sums_, gcv_choose_, unpad_;
   DeviceBuffer row_start_, cols_, values_, t_row_start_, t_cols_, t_values_;
   bool snr_by_gcv_ = false;
+  double snr_floor_ = 0;  // LctSettings::snr_floor
   std::uint32_t gcv_groups_ = 0, gcv_items_per_group_ = 0;
   DeviceBuffer gcv_partials_, gcv_choice_;  // the choice is bound (unused) for a fixed constant too
   SplitBuffer work_, filter_spectrum_;

@@ -21,7 +21,7 @@ const std::vector<FlagSpec>& reconstruct_flags() {
       },
       capture_flag_specs(), deconv_flag_specs(false),
       std::vector<FlagSpec>{
-          {"snr", "S|auto", "LCT Wiener constant (default 0.8; 0.08 with --diffuse, the reference's; behind a narrow IRF simulated captures gave their best pictures at 16-64 times it, see README); auto: chosen from the cube by generalised cross-validation over 2^-10 .. 2^14 (behind --deconv, from the restored cube convolved back with the IRF), reported in report.json"},
+          {"snr", "S|auto|reference", "LCT Wiener constant (default: the reference's, 0.8, 0.08 with --diffuse; behind --deconv, GCV's choice on the restored cube convolved back with the IRF, never below the reference's). auto: chosen from the cube by generalised cross-validation over 2^-10 .. 2^14 (behind --deconv, from the restored cube convolved back with the IRF), with no floor; reference: the reference's, behind --deconv too; the choice is reported in report.json"},
           {"diffuse", "", "diffuse target: t^4 weighting and snr 0.08 (LCT)"},
           {"weighting", "t2|t4", "LCT radiometric weighting, overriding --diffuse"},
           {"backprojection", "", "LCT with plain back-projection (conj(H)) instead of the Wiener inverse"},
@@ -72,6 +72,7 @@ int run_reconstruct(const std::vector<std::string>& args) {
   apply_deconv_flags(a, job.deconv, DeconvMethod::None);
   job.diffuse = a.flag("diffuse");
   if (a.text("snr") == "auto") job.snr_by_gcv = true;
+  else if (a.text("snr") == "reference") job.snr_reference = true;
   else if (auto s = a.number_above("snr", 0)) job.snr = *s;
   if (auto w = a.text("weighting")) {
     if (*w == "t2") job.falloff = Falloff::Retroreflective;

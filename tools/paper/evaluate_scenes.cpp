@@ -227,15 +227,17 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   const LctSettings lct_settings = resolve_lct(as_reconstructed);
   as_reconstructed.snr_by_gcv = true;
   const LctSettings gcv_settings = resolve_lct(as_reconstructed);
+  LctSettings floored_settings = gcv_settings;
+  floored_settings.snr_floor = lct_settings.snr;
   const ConfocalGeometry geometry = ConfocalGeometry::of(noisy, "LCT");
-  std::optional<LightConeTransform> lct_at_reference, lct_by_gcv;
+  std::optional<LightConeTransform> lct_at_reference, lct_by_gcv, lct_by_gcv_floored;
   // The front view of LCT of `cube` and the Wiener constant it was reconstructed with, as
   // `policy` gives it to a cube of that kind; a restored cube's chosen, under Gcv and
   // RestoredByGcv, from it convolved with the IRF, as nlos reconstruct --snr auto chooses it.
   auto front_view = [&](const TransientCube& cube, double* snr, ScoredCube kind) {
-    const bool by_gcv = constant_by_gcv(policy, kind);
-    std::optional<LightConeTransform>& lct = by_gcv ? lct_by_gcv : lct_at_reference;
-    if (!lct) lct.emplace().prepare(geometry, by_gcv ? gcv_settings : lct_settings);
+    const bool by_gcv = constant_by_gcv(policy, kind), floored = by_gcv && floored_at_reference(policy, kind);
+    std::optional<LightConeTransform>& lct = floored ? lct_by_gcv_floored : by_gcv ? lct_by_gcv : lct_at_reference;
+    if (!lct) lct.emplace().prepare(geometry, floored ? floored_settings : by_gcv ? gcv_settings : lct_settings);
     std::optional<TransientCube> as_captured;
     if (scored_convolved_with_irf(policy, kind)) as_captured = convolve_cube_with_irf(cube, sim.irf);
     WienerGcv choice;
@@ -332,7 +334,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
-        {"lct-snr", "reference|auto|auto-unconvolved|restored-auto", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with restored-auto, the capture's at the reference's (nlos reconstruct's default) and each restoration's by GCV on it convolved with the IRF (nlos reconstruct --snr auto; ideal-LCT's by GCV); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
+        {"lct-snr", "reference|auto|auto-unconvolved|restored-auto|shipped", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with shipped, as nlos reconstruct chooses it without --snr: the capture's at the reference's, each restoration's by GCV on it convolved with the IRF and never below the reference's (ideal-LCT's by GCV); with restored-auto, the capture's at the reference's (nlos reconstruct's default) and each restoration's by GCV on it convolved with the IRF (nlos reconstruct --snr auto; ideal-LCT's by GCV); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
         {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
@@ -354,11 +356,12 @@ int main(int argc, char** argv) {
     const bool sweep = a.flag("lct-snr-sweep");
     const std::string policy_name = a.text("lct-snr").value_or("reference");
     if (policy_name != "reference" && policy_name != "auto" && policy_name != "auto-unconvolved" &&
-        policy_name != "restored-auto")
-      throw InputError("--lct-snr must be reference, auto, auto-unconvolved or restored-auto, got '" + policy_name + "'");
+        policy_name != "restored-auto" && policy_name != "shipped")
+      throw InputError("--lct-snr must be reference, auto, auto-unconvolved, restored-auto or shipped, got '" + policy_name + "'");
     const LctWienerPolicy policy = policy_name == "auto"               ? LctWienerPolicy::Gcv
                                    : policy_name == "auto-unconvolved" ? LctWienerPolicy::GcvUnconvolved
                                    : policy_name == "restored-auto"    ? LctWienerPolicy::RestoredByGcv
+                                   : policy_name == "shipped"          ? LctWienerPolicy::Shipped
                                                                        : LctWienerPolicy::Reference;
     const bool gcv = policy != LctWienerPolicy::Reference;
     if (gcv && sweep)
@@ -404,7 +407,7 @@ int main(int argc, char** argv) {
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
       if (gcv)
-        std::printf(policy == LctWienerPolicy::RestoredByGcv
+        std::printf(policy == LctWienerPolicy::RestoredByGcv || policy == LctWienerPolicy::Shipped
                         ? "    LCT Wiener constants, the restorations' and ideal-LCT's chosen by GCV: LCT %.3g, SBL-LCT %.3g, "
                           "RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n"
                         : "    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",

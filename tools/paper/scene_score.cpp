@@ -25,17 +25,18 @@ const char* lct_wiener_json_name(LctWienerPolicy p) {
     case LctWienerPolicy::Gcv: return "gcv_irf_convolved";
     case LctWienerPolicy::GcvUnconvolved: return "gcv";
     case LctWienerPolicy::RestoredByGcv: return "reference_capture_gcv_restored";
+    case LctWienerPolicy::Shipped: return "shipped";
   }
   return "reference";
 }
 
 LctWienerPolicy lct_wiener_from_json_name(const std::string& name, const std::string& where) {
   for (LctWienerPolicy p : {LctWienerPolicy::Reference, LctWienerPolicy::Gcv, LctWienerPolicy::GcvUnconvolved,
-                            LctWienerPolicy::RestoredByGcv})
+                            LctWienerPolicy::RestoredByGcv, LctWienerPolicy::Shipped})
     if (name == lct_wiener_json_name(p)) return p;
   throw InputError(where +
-                   ": \"lct_wiener\" must be \"reference\", \"gcv_irf_convolved\", \"gcv\" or "
-                   "\"reference_capture_gcv_restored\", got \"" + name + "\"");
+                   ": \"lct_wiener\" must be \"reference\", \"gcv_irf_convolved\", \"gcv\", "
+                   "\"reference_capture_gcv_restored\" or \"shipped\", got \"" + name + "\"");
 }
 
 const char* lct_wiener_description(LctWienerPolicy p) {
@@ -50,6 +51,10 @@ const char* lct_wiener_description(LctWienerPolicy p) {
       return "the capture's at the reference's (0.08 diffuse, 0.8 retroreflective, as nlos reconstruct without "
              "--snr), a restoration's by GCV on it convolved with the IRF (as --snr auto), ideal-LCT's by GCV "
              "(--lct-snr restored-auto)";
+    case LctWienerPolicy::Shipped:
+      return "as nlos reconstruct chooses it without --snr: the capture's at the reference's (0.08 diffuse, 0.8 "
+             "retroreflective), a restoration's by GCV on it convolved with the IRF and never below the "
+             "reference's, ideal-LCT's by GCV (--lct-snr shipped)";
   }
   return "";
 }
@@ -59,13 +64,19 @@ bool constant_by_gcv(LctWienerPolicy policy, ScoredCube kind) {
     case LctWienerPolicy::Reference: return false;
     case LctWienerPolicy::Gcv:
     case LctWienerPolicy::GcvUnconvolved: return true;
-    case LctWienerPolicy::RestoredByGcv: return kind != ScoredCube::Capture;
+    case LctWienerPolicy::RestoredByGcv:
+    case LctWienerPolicy::Shipped: return kind != ScoredCube::Capture;
   }
   return false;
 }
 
+bool floored_at_reference(LctWienerPolicy policy, ScoredCube kind) {
+  return policy == LctWienerPolicy::Shipped && kind == ScoredCube::Restoration;
+}
+
 bool scored_convolved_with_irf(LctWienerPolicy policy, ScoredCube kind) {
-  return kind == ScoredCube::Restoration && (policy == LctWienerPolicy::Gcv || policy == LctWienerPolicy::RestoredByGcv);
+  return kind == ScoredCube::Restoration && (policy == LctWienerPolicy::Gcv || policy == LctWienerPolicy::RestoredByGcv ||
+                                             policy == LctWienerPolicy::Shipped);
 }
 
 void decide_verdicts(SceneScore& s) {

@@ -47,9 +47,12 @@ struct MethodScore {
 //                   --snr auto before restorations were scored convolved with the IRF);
 //   RestoredByGcv:  the capture's (LCT, gated-LCT) at the reference's, as nlos reconstruct
 //                   without --snr; a restoration's as under Gcv, as nlos reconstruct --deconv
-//                   METHOD --snr auto; ideal-LCT's as under Gcv (--lct-snr restored-auto).
-enum class LctWienerPolicy { Reference, Gcv, GcvUnconvolved, RestoredByGcv };
-// Its name in scenes.json ("reference", "gcv_irf_convolved", "gcv", "reference_capture_gcv_restored":
+//                   METHOD --snr auto; ideal-LCT's as under Gcv (--lct-snr restored-auto);
+//   Shipped:        as nlos reconstruct chooses without --snr: as RestoredByGcv, but no
+//                   restoration's constant below the reference's (--lct-snr shipped).
+enum class LctWienerPolicy { Reference, Gcv, GcvUnconvolved, RestoredByGcv, Shipped };
+// Its name in scenes.json ("reference", "gcv_irf_convolved", "gcv", "reference_capture_gcv_restored",
+// "shipped":
 // the name of the unconvolved policy is the one runs before the convolution wrote) and a phrase for tables.
 const char* lct_wiener_json_name(LctWienerPolicy p);
 LctWienerPolicy lct_wiener_from_json_name(const std::string& name, const std::string& where);
@@ -63,6 +66,8 @@ enum class ScoredCube { Capture, Restoration, Ideal };
 // scores it convolved with the IRF.
 bool constant_by_gcv(LctWienerPolicy policy, ScoredCube kind);
 bool scored_convolved_with_irf(LctWienerPolicy policy, ScoredCube kind);
+// Whether GCV's choice for a cube of `kind` is raised to the reference's constant where it lies below.
+bool floored_at_reference(LctWienerPolicy policy, ScoredCube kind);
 
 struct SceneScore {
   std::vector<MethodScore> methods;  // LCT, SBL-LCT, RL-LCT, TK-LCT
