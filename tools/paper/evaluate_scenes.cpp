@@ -220,15 +220,17 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   const std::vector<double> truth(sim.truth.albedo.begin(), sim.truth.albedo.end());
 
   // As nlos reconstruct reconstructs each kind: with --diffuse for diffuse returns, with the
-  // reference's retroreflective defaults otherwise; one LCT at the reference's constant, one
-  // choosing it by GCV, each prepared where the policy uses it.
+  // reference's retroreflective defaults otherwise; one LCT at the reference's constant (a
+  // capture without --snr), one choosing it by GCV (--snr auto), one by GCV at least the
+  // reference's (a restoration without --snr), each prepared where the policy uses it.
   ReconstructionJob as_reconstructed;
   as_reconstructed.diffuse = c.scan.falloff == Falloff::Diffuse;
   const LctSettings lct_settings = resolve_lct(as_reconstructed);
+  ReconstructionJob restored_job = as_reconstructed;
+  restored_job.deconv.settings.method = DeconvMethod::Sbl;
+  const LctSettings floored_settings = resolve_lct(restored_job);
   as_reconstructed.snr_by_gcv = true;
   const LctSettings gcv_settings = resolve_lct(as_reconstructed);
-  LctSettings floored_settings = gcv_settings;
-  floored_settings.snr_floor = lct_settings.snr;
   const ConfocalGeometry geometry = ConfocalGeometry::of(noisy, "LCT");
   std::optional<LightConeTransform> lct_at_reference, lct_by_gcv, lct_by_gcv_floored;
   // The front view of LCT of `cube` and the Wiener constant it was reconstructed with, as
