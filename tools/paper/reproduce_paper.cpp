@@ -20,13 +20,16 @@
 #include "papers_margins.hpp"
 #include "report_format.hpp"
 #include "core/parallel.hpp"
+#include "deconv/convolution_model.hpp"
 #include "deconv/restoration.hpp"
 #include "io/atomic_output.hpp"
 #include "io/json_writer.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/transient_summary.hpp"
+#include "pipeline/reconstruction.hpp"
 #include "recon/fk_migration.hpp"
 #include "recon/light_cone_transform.hpp"
+#include "recon/wiener_gcv.hpp"
 #include "render/plot.hpp"
 #include "render/projections.hpp"
 #include "sim/capture_simulator.hpp"
@@ -168,6 +171,30 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   };
   out.pictures.push_back(front_view_picture(truth, n));
   row3("SBL-LCT", lct.run(restored[0].result.cube));
+  // The paper reconstructs every cube at one constant, and so does the table above; nlos
+  // reconstruct --deconv sbl --diffuse gives the restored cube GCV's choice on it convolved
+  // with the IRF, never below 0.08 (resolve_lct). That row too, so that the table shows what
+  // the engine ships beside the paper's protocol; no picture of it, the figure stays the paper's.
+  {
+    ReconstructionJob shipped;
+    shipped.diffuse = true;
+    shipped.deconv.settings.method = DeconvMethod::Sbl;
+    LightConeTransform lct_shipped;
+    lct_shipped.prepare(g, resolve_lct(shipped));
+    const TransientCube convolved = convolve_cube_with_irf(restored[0].result.cube, sim.irf);
+    WienerGcv choice;
+    const std::vector<double> f = max_over_depth(lct_shipped.run(restored[0].result.cube, nullptr, &choice, &convolved));
+    const ImageMetrics m = image_metrics(f, &truth, n, n);
+    const std::string name = "SBL-LCT, as shipped (constant " + fixed_digits(choice.chosen_snr(), 3) + ")";
+    t3 << "| " << letter << " | " << name << " | " << fixed_digits(*m.ssim, 4) << " | " << fixed_digits(*m.psnr_db, 4) << " | " << fixed_digits(m.std, 4) << " |\n";
+    Json j = Json::object();
+    j["ssim"] = *m.ssim;
+    j["psnr_db"] = *m.psnr_db;
+    j["std"] = m.std;
+    j["lct_snr"] = choice.chosen_snr();
+    j["lct_snr_raised_to_floor"] = choice.raised_to_floor();
+    j3["SBL-LCT shipped"] = j;
+  }
   row3("LCT", lct.run(noisy));
   row3("f-k", fk.run(noisy));
   row3("RL-LCT", lct.run(restored[1].result.cube));
