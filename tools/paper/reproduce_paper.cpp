@@ -158,15 +158,20 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
   fk.prepare(g);
   std::ostringstream t3;
   Json j3 = Json::object();
-  auto row3 = [&](const std::string& name, const Volume& v) {
-    const std::vector<double> f = max_over_depth(v);
+  // One row of the table and its results.json object (under `key`), from a front view.
+  auto table3_row = [&](const std::string& label, const std::string& key, const std::vector<double>& f) -> Json& {
     const ImageMetrics m = image_metrics(f, &truth, n, n);
-    t3 << "| " << letter << " | " << name << " | " << fixed_digits(*m.ssim, 4) << " | " << fixed_digits(*m.psnr_db, 4) << " | " << fixed_digits(m.std, 4) << " |\n";
+    t3 << "| " << letter << " | " << label << " | " << fixed_digits(*m.ssim, 4) << " | " << fixed_digits(*m.psnr_db, 4) << " | " << fixed_digits(m.std, 4) << " |\n";
     Json j = Json::object();
     j["ssim"] = *m.ssim;
     j["psnr_db"] = *m.psnr_db;
     j["std"] = m.std;
-    j3[name] = j;
+    j3[key] = j;
+    return j3[key];
+  };
+  auto row3 = [&](const std::string& name, const Volume& v) {
+    const std::vector<double> f = max_over_depth(v);
+    table3_row(name, name, f);
     out.pictures.push_back(front_view_picture(f, n));
   };
   out.pictures.push_back(front_view_picture(truth, n));
@@ -184,16 +189,9 @@ SceneResult run_scene(const std::string& letter, const SimulationSettings& sim_s
     const TransientCube convolved = convolve_cube_with_irf(restored[0].result.cube, sim.irf);
     WienerGcv choice;
     const std::vector<double> f = max_over_depth(lct_shipped.run(restored[0].result.cube, nullptr, &choice, &convolved));
-    const ImageMetrics m = image_metrics(f, &truth, n, n);
-    const std::string name = "SBL-LCT, as shipped (constant " + fixed_digits(choice.chosen_snr(), 3) + ")";
-    t3 << "| " << letter << " | " << name << " | " << fixed_digits(*m.ssim, 4) << " | " << fixed_digits(*m.psnr_db, 4) << " | " << fixed_digits(m.std, 4) << " |\n";
-    Json j = Json::object();
-    j["ssim"] = *m.ssim;
-    j["psnr_db"] = *m.psnr_db;
-    j["std"] = m.std;
+    Json& j = table3_row("SBL-LCT, as shipped (constant " + fixed_digits(choice.chosen_snr(), 3) + ")", "SBL-LCT shipped", f);
     j["lct_snr"] = choice.chosen_snr();
     j["lct_snr_raised_to_floor"] = choice.raised_to_floor();
-    j3["SBL-LCT shipped"] = j;
   }
   row3("LCT", lct.run(noisy));
   row3("f-k", fk.run(noisy));
