@@ -201,7 +201,8 @@ TEST_F(GpuRestore, SblMatchesTheCpuWithTheMeasuredIrfAndTheOtherUpdates) {
 
 // The default shares each pixel's sparsity profile with its 4 grid neighbours and couples
 // each bin's prior with 2 bins on each side (the tests above); the paper's lone pixels with a
-// +-1 coupling, a wider profile (12 neighbours) with a +-3 coupling, a prior reaching 3
+// +-1 coupling, a wider profile (12 neighbours) with a +-3 coupling, the default profile with
+// a +-4 coupling (--sbl-coupling-range 4, the option for far filled areas), a prior reaching 3
 // bins earlier and 1 later (SblSettings::coupling_range_later), and two reaching 2 earlier
 // and 1 later whose coupled bins average their precisions or weigh the two means by each
 // bin's certainty (SblSettings::coupling_average) must match as well.
@@ -214,7 +215,7 @@ TEST_F(GpuRestore, SblWithoutAndWithAWiderSharedProfileMatchesTheCpu) {
     int radius, earlier, later;
     CouplingAverage average = CouplingAverage::Variances;
   };
-  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 3, 1}, Case{1, 2, 1, CouplingAverage::Precisions},
+  for (const Case c : {Case{0, 1, -1}, Case{2, 3, -1}, Case{1, 4, -1}, Case{1, 3, 1}, Case{1, 2, 1, CouplingAverage::Precisions},
                        Case{1, 2, 1, CouplingAverage::Certainty}}) {
     RestorationSettings s;
     s.method = DeconvMethod::Sbl;
