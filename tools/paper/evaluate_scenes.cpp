@@ -20,6 +20,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "arguments.hpp"
@@ -357,14 +359,17 @@ int main(int argc, char** argv) {
       for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
     const bool sweep = a.flag("lct-snr-sweep");
     const std::string policy_name = a.text("lct-snr").value_or("reference");
-    if (policy_name != "reference" && policy_name != "auto" && policy_name != "auto-unconvolved" &&
-        policy_name != "restored-auto" && policy_name != "shipped")
+    static constexpr std::pair<std::string_view, LctWienerPolicy> kPolicies[] = {
+        {"reference", LctWienerPolicy::Reference},
+        {"auto", LctWienerPolicy::Gcv},
+        {"auto-unconvolved", LctWienerPolicy::GcvUnconvolved},
+        {"restored-auto", LctWienerPolicy::RestoredByGcv},
+        {"shipped", LctWienerPolicy::Shipped}};
+    const auto* named = std::find_if(std::begin(kPolicies), std::end(kPolicies),
+                                     [&](const auto& p) { return p.first == policy_name; });
+    if (named == std::end(kPolicies))
       throw InputError("--lct-snr must be reference, auto, auto-unconvolved, restored-auto or shipped, got '" + policy_name + "'");
-    const LctWienerPolicy policy = policy_name == "auto"               ? LctWienerPolicy::Gcv
-                                   : policy_name == "auto-unconvolved" ? LctWienerPolicy::GcvUnconvolved
-                                   : policy_name == "restored-auto"    ? LctWienerPolicy::RestoredByGcv
-                                   : policy_name == "shipped"          ? LctWienerPolicy::Shipped
-                                                                       : LctWienerPolicy::Reference;
+    const LctWienerPolicy policy = named->second;
     const bool gcv = policy != LctWienerPolicy::Reference;
     if (gcv && sweep)
       throw InputError("--lct-snr-sweep sweeps around the reference's constant: not with --lct-snr " + policy_name);
@@ -409,7 +414,7 @@ int main(int argc, char** argv) {
                   r.methods[0].ssim, r.methods[0].psnr_db, r.methods[1].ssim, r.methods[1].psnr_db, sbl.mean_abs_shift,
                   rl.mean_abs_shift, tk.mean_abs_shift, sbl.mean_fwhm, rl.mean_fwhm, tk.mean_fwhm);
       if (gcv)
-        std::printf(policy == LctWienerPolicy::RestoredByGcv || policy == LctWienerPolicy::Shipped
+        std::printf(!constant_by_gcv(policy, ScoredCube::Capture)
                         ? "    LCT Wiener constants, the restorations' and ideal-LCT's chosen by GCV: LCT %.3g, SBL-LCT %.3g, "
                           "RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n"
                         : "    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",
