@@ -12,7 +12,12 @@
 // pc.irf_length taps), then the IRF itself: the window is synthesised as a * mu and clipped
 // there, not before (a point behind a narrow IRF is a step minus a later one), and its
 // residual is tau - K (a * mu) through the IRF itself, as the CPU's SblDeconvolver.
+// Last, a window whose restoration ran away (engine/deconv/sbl.hpp: restoration_ran_away) is
+// left as its gated input and marked a fallback.
 #include "sbl_common.glsl"
+
+// engine/deconv/sbl.hpp's kRunawayLightRatio and kRunawaySlackSigmas.
+const float kRunawayLightRatio = 2.0, kRunawaySlackSigmas = 5.0;
 
 // sum_j g(j - i) v(j) / sum_j g(j - i) over the window, g a Gaussian of sigma bins with
 // ceil(3 sigma) taps each side (residual_smoothing_half_width).
@@ -97,6 +102,20 @@ void main() {
       if (add_residual) SMOOTHED(residual, WORK, int(ui), pc.residual_sigma);
       const float v = MU(ui) + residual;
       restored[out_base + ui] = pc.nonnegative != 0u ? max(0.0, v) : v;
+    }
+  }
+  // Each thread reads back the bins it wrote itself, so no barrier is needed before the sums.
+  if (!empty && state != kFallback) {
+    float light = 0.0, restored_light = 0.0;
+    for (uint i = tid; i < T; i += gl_WorkGroupSize.x) {
+      light += tau_in[pixel * T + i];
+      restored_light += abs(restored[out_base + i]);
+    }
+    light = max(reduce_sum(light), 0.0);
+    restored_light = reduce_sum(restored_light);
+    if (restored_light > kRunawayLightRatio * light + kRunawaySlackSigmas * sqrt(light + 1.0)) {
+      for (uint i = tid; i < T; i += gl_WorkGroupSize.x) restored[out_base + i] = max(0.0, tau_in[pixel * T + i]);
+      state = kFallback;
     }
   }
   if (tid == 0u && !empty) {

@@ -231,6 +231,10 @@ TEST(Cli, SimulateWritesCaptureAndGroundTruth) {
                         "t_depth.png", "t_irf.csv", "t_scene.json"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   EXPECT_EQ(test::count_files(dir), 9);
+  std::ifstream scene_json(dir + "/t_scene.json");
+  const std::string scene((std::istreambuf_iterator<char>(scene_json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(scene.find("\"surface_step\": \"auto\""), std::string::npos) << scene;
+  EXPECT_NE(scene.find("\"surface_step_mm\": 1.2"), std::string::npos) << "c dt / 4 at 16 ps: " << scene;
   const auto info = run_nlos({"info", dir + "/t.mat"});
   EXPECT_NE(info.out.find("16.000 ps"), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("16 x 16 x 256"), std::string::npos);
@@ -497,6 +501,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"SimulateOutOfRange", {"simulate", "--scene", "letter:E,depth=9", "--irf", "none", "--out", "{dir}/out/s.mat"}, "beyond the histogram"},
         BadCase{"SimulateNotAMatFile", {"simulate", "--scene", "letter:E", "--out", "{dir}/out/s.txt"}, "give DIR/NAME.mat"},
         BadCase{"SimulateTrailingPlus", {"simulate", "--scene", "letter:E+", "--out", "{dir}/out/s.mat"}, "empty object"},
+        BadCase{"SimulateBadSurfaceStep", {"simulate", "--scene", "letter:E", "--surface-step", "fine", "--out", "{dir}/out/s.mat"}, "expected auto, scan or a positive step"},
+        BadCase{"SimulateSurfaceStepTooFine", {"simulate", "--scene", "plane,size=0.4", "--surface-step", "0.00001", "--out", "{dir}/out/s.mat"}, "give a larger --surface-step"},
         BadCase{"SimulateTiltedAway", {"simulate", "--scene", "plane,tilt_x=95", "--out", "{dir}/out/s.mat"}, "between -90 and 90"},
         BadCase{"SimulateTooManyPhotons", {"simulate", "--scene", "letter:E", "--photons", "1e30", "--out", "{dir}/out/s.mat"}, "at most 1e15"},
         BadCase{"SimulateTooMuchBackground", {"simulate", "--scene", "letter:E", "--background", "1e20", "--out", "{dir}/out/s.mat"}, "at most 1e12"},

@@ -143,7 +143,9 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
 // are sharper than the truth. The table marks both, and the JSON and the summary count them.
 TEST(Cli, EvaluateScenesMarksVerdictsNoRestorationCouldWin) {
   const std::string dir = test::scratch_dir("scenes-bound");
-  std::ofstream(dir + "/scenes.txt") << "digit 6 at 0.3 m | letter:6,depth=0.3,size=0.35 | measured | 2e5 | 0.01 | 37\n";
+  // Sampled at a quarter of the scan step, this near 6 leaves a perfect restoration no win over
+  // LCT; sampled as the bins ask ideal-LCT edges above it (0.236 against 0.225).
+  std::ofstream(dir + "/scenes.txt") << "digit 6 at 0.3 m | letter:6,depth=0.3,size=0.35 | measured | 2e5 | 0.01 | 37 | surface_step=scan\n";
   const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream md(dir + "/out/scenes.md");
@@ -240,6 +242,23 @@ TEST(Cli, SummariseScenesCountsRunsOfTheEvaluation) {
                           "| behind other IRFs | 2 | 2 | 2 | 2 | 2 | +176 | 2 | 2 | 2 | 2 | +64.0 | 0 |"})
     EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
   EXPECT_EQ(r.out.find("| regime |"), std::string::npos) << "the regime table only with --by-regime";
+  // Runs that did not record their surface step were simulated at a quarter of the scan step;
+  // scenes sampled at two steps do not add up to one count, within a run or across runs.
+  EXPECT_NE(r.out.find("Surfaces sampled: at a quarter of the scan step"), std::string::npos) << r.out;
+  std::string finer = won;
+  finer.replace(finer.find("\"bin_ps\": 16"), 12, "\"bin_ps\": 16, \"surface_step\": \"auto\"");
+  fs::create_directories(dir + "/setC");
+  std::ofstream(dir + "/setC/scenes.json") << "[" << finer << "]\n";
+  const auto alone = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/setC"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_NE(alone.out.find("Surfaces sampled: at the finer of a quarter of the scan step and c dt / 4"), std::string::npos) << alone.out;
+  const auto across = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/setA", dir + "/setC"});
+  EXPECT_EQ(across.exit_code, 2);
+  EXPECT_NE(across.err.find("sampled the scenes' surfaces differently (--surface-step auto and scan)"), std::string::npos) << across.err;
+  std::ofstream(dir + "/mixed_steps.json") << "[" << won << ", " << finer << "]";
+  const auto within = test::run_program(NLOS_SUMMARISE_SCENES_EXE, {dir + "/mixed_steps.json"});
+  EXPECT_EQ(within.exit_code, 2);
+  EXPECT_NE(within.err.find("scene 2: its surfaces were sampled unlike the first scene's"), std::string::npos) << within.err;
   // By regime, every run's scenes together: the letter of both runs is one flat object behind a
   // broad IRF (margin 0.26 - 0.20, half of ideal-LCT's room of 0.12), the 6 behind the measured IRF
   // at 0.01 background (below LCT by 0.01, above gated-LCT by 0.01, no room to share); regimes
@@ -541,6 +560,24 @@ TEST(Cli, EvaluateScenesSimulatesTheCaptureAScenesLineAsks) {
   const std::size_t lct = json.find("\"LCT\": {"), lct2 = json2.find("\"LCT\": {");
   ASSERT_NE(lct2, std::string::npos);
   EXPECT_NE(json.substr(lct, 60), json2.substr(lct2, 60)) << "another Poisson draw scores otherwise";
+  // Surfaces are sampled as the bins ask unless --surface-step or a line's CAPTURE says
+  // otherwise; the line wins over the flag, and both are recorded.
+  EXPECT_NE(json.find("\"surface_step\": \"auto\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"surface_step_mm\": 2.4"), std::string::npos) << "c dt / 4 at 32 ps: " << json;
+  std::ofstream(dir + "/steps.txt")
+      << "own step | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, surface_step=5\n"
+      << "the flag's | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32\n";
+  const auto steps = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/steps.txt", "--out", dir + "/steps", "--surface-step", "scan"});
+  ASSERT_EQ(steps.exit_code, 0) << steps.err;
+  const Json steps_json = nlos::read_json_file(dir + "/steps/scenes.json");
+  const Json::Array& stepped = *steps_json.items();
+  EXPECT_EQ(*stepped[0].find("capture")->find("surface_step")->text(), "5");
+  EXPECT_NEAR(*stepped[0].find("capture")->find("surface_step_mm")->number(), 5, 1e-9);
+  EXPECT_EQ(*stepped[1].find("capture")->find("surface_step")->text(), "scan");
+  EXPECT_NEAR(*stepped[1].find("capture")->find("surface_step_mm")->number(), 1.0 / 15 / 4 * 1e3, 1e-6);
+  std::ifstream steps_md(dir + "/steps/scenes.md");
+  const std::string steps_table((std::istreambuf_iterator<char>(steps_md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(steps_table.find("| the flag's | gauss:500 | 16x16, 256 x 32 ps, wall 1 m, surface step scan |"), std::string::npos) << steps_table;
   const auto refused = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/bad", "--seed-offset", "-1"});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("--seed-offset"), std::string::npos) << refused.err;
@@ -558,6 +595,7 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
   std::ofstream(dir + "/key.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | gird=64\n";
   std::ofstream(dir + "/bin.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | | bin_ps=16ps\n";
   std::ofstream(dir + "/falloff.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | falloff=shiny\n";
+  std::ofstream(dir + "/step.txt") << "letter L | letter:L | gauss:500 | 2e5 | 0.01 | 1 | surface_step=fine\n";
   const struct {
     std::string file, message;
   } cases[] = {{dir + "/short.txt", "short.txt:2: expected NAME | SCENE | IRF | PHOTONS | BACKGROUND"},
@@ -568,7 +606,8 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {dir + "/grid.txt", "grid.txt:1: CAPTURE: grid must be a whole number from 8 to 128, got '6'"},
                {dir + "/key.txt", "key.txt:1: CAPTURE: unknown key 'gird'"},
                {dir + "/bin.txt", "bin.txt:1: CAPTURE: bin_ps expects a number, got '16ps'"},
-               {dir + "/falloff.txt", "falloff.txt:1: CAPTURE: falloff must be diffuse or retro, got 'shiny'"}};
+               {dir + "/falloff.txt", "falloff.txt:1: CAPTURE: falloff must be diffuse or retro, got 'shiny'"},
+               {dir + "/step.txt", "step.txt:1: CAPTURE: surface_step fine: expected auto, scan or a positive step in millimetres"}};
   for (const auto& c : cases) {
     const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", c.file, "--out", dir + "/out"});
     EXPECT_EQ(r.exit_code, 2) << c.file;
@@ -588,7 +627,8 @@ TEST(Cli, EvaluateScenesRejectsABadScenesFile) {
                {{"--sbl-model-error", "1"}, "--sbl-model-error expects a fraction"},
                {{"--sbl-residual", "yes"}, "--sbl-residual expects on or off"},
                {{"--lct-snr", "best"}, "--lct-snr must be reference, auto, auto-unconvolved, restored-auto or shipped, got 'best'"},
-               {{"--lct-snr", "auto", "--lct-snr-sweep"}, "not with --lct-snr auto"}};
+               {{"--lct-snr", "auto", "--lct-snr-sweep"}, "not with --lct-snr auto"},
+               {{"--surface-step", "0"}, "--surface-step 0: expected auto, scan or a positive step"}};
   for (const auto& f : flags) {
     std::vector<std::string> args = f.flag;
     args.insert(args.end(), {"--out", dir + "/out"});

@@ -387,6 +387,9 @@ TEST_F(GpuRestore, SblNarrowPeakRuleCouplesOverOneBinWithoutTheBeamOnTheDeviceLi
   sim_settings.irf = "emg:50,150";  // rises in 39 ps, falls in 115 (short enough for lavapipe's loop limit)
   sim_settings.scan.n = 8;
   sim_settings.photons = 2e4;  // ~300 photons a pixel (see the 32 and 24 ps test above on thousands)
+  // Surfaces sampled at a quarter of the scan step, as when the figures above were measured;
+  // sampled as the bins ask, one window of this capture runs away (the next test).
+  sim_settings.scan.surface_step = SurfaceStep::ScanQuarter;
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
@@ -418,6 +421,49 @@ TEST_F(GpuRestore, SblNarrowPeakRuleCouplesOverOneBinWithoutTheBeamOnTheDeviceLi
   const RestorationResult rule_off = restore_cube(sim.noisy, 0, sim.irf, off);
   const std::vector<double> without(rule_off.cube.counts.begin(), rule_off.cube.counts.end());
   EXPECT_GT(relative_l2(cpu.cube.counts, without), 5 * kNarrowPeakCubeTolerance) << "the rule must matter here";
+}
+
+// A window whose restoration runs away (engine/deconv/sbl.hpp: restoration_ran_away) is left
+// as its gated input and marked a fallback by sbl_finish as by the CPU. The capture is the
+// previous test's with its surfaces sampled as the bins ask: behind emg:50,150 the pixel beside
+// the E's lower-right edge, whose neighbours' returns arrive before its own, swings by
+// +-1400 counts in a window of 240 without the test. The other pixels are held to the previous
+// test's unsettled tolerance.
+TEST_F(GpuRestore, SblLeavesARunawayWindowAsItsInputLikeTheCpu) {
+  SimulationSettings sim_settings = paper_letter_settings();
+  sim_settings.irf = "emg:50,150";
+  sim_settings.scan.n = 8;
+  sim_settings.photons = 2e4;
+  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+  RestorationSettings s;
+  s.method = DeconvMethod::Sbl;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  ASSERT_EQ(cpu.windows.size(), 1u);
+  const TemporalWindow w = cpu.windows[0];
+  const std::size_t nt = static_cast<std::size_t>(cpu.cube.nt);
+  int ran_away = 0;
+  for (std::size_t p = 0; p < cpu.pixels.size(); ++p) {
+    const std::vector<double> ref(cpu.cube.counts.begin() + p * nt, cpu.cube.counts.begin() + (p + 1) * nt);
+    const std::vector<float> got(g.cube.counts.begin() + p * nt, g.cube.counts.begin() + (p + 1) * nt);
+    if (cpu.pixels[p].state != PixelState::Fallback) {
+      EXPECT_NE(g.pixels[p].state, PixelState::Fallback) << "pixel " << p;
+      EXPECT_LE(relative_l2(got, ref), kNarrowPeakUnsettledTolerance) << "pixel " << p;
+      continue;
+    }
+    ++ran_away;
+    EXPECT_EQ(g.pixels[p].state, PixelState::Fallback) << "pixel " << p;
+    // Both the gated input, max(0, counts - background): equal up to float32 and the
+    // background's estimate.
+    const float bg = cpu.pixels[p].background;
+    for (int t = w.start; t < w.start + w.length; ++t) {
+      const double input = std::max(0.0, static_cast<double>(sim.noisy.counts[p * nt + t]) - bg);
+      EXPECT_NEAR(ref[t], input, 1e-6) << "pixel " << p << ", bin " << t;
+      EXPECT_NEAR(got[t], input, 1e-4 * (1 + input)) << "pixel " << p << ", bin " << t;
+    }
+  }
+  EXPECT_GE(ran_away, 1) << "the capture must hold a window that runs away";
+  EXPECT_LE(ran_away, 2) << "and few: the test is for the exception";
 }
 
 // A window empty alone is tested again on its neighbourhood (restore_neighbourhood.comp) from

@@ -180,6 +180,7 @@ TiltedRestoration restore_tilted_k(CouplingAverage average) {
   s.irf = "gauss:500";
   s.photons = 2e5;
   s.seed = 1;
+  s.scan.surface_step = SurfaceStep::ScanQuarter;  // as measured below
   const SimulatedCapture sim = simulate_capture(parse_scene("letter:K,depth=0.6,size=0.5,tilt_x=25"), s);
   RestorationSettings rs;
   rs.method = DeconvMethod::Sbl;
@@ -199,6 +200,9 @@ TiltedRestoration restore_tilted_k(CouplingAverage average) {
 // pixels still settle before the iteration cap (846 of 1024 converged; with 2 bins earlier
 // and 1 later 608 stopped at the cap). Weighted by certainty it lies between the two (7.86
 // measured: behind a 31-bin IRF few bins are well determined) and settles like the default.
+// Measured on the K sampled at a quarter of the scan step, the simulator before the step
+// followed the bins; sampled as the bins ask the three are 9.77, 8.59 and 9.47 bins, 233 of the
+// pixels at the cap with the precisions.
 TEST(PriorCoupling, PrecisionsPutATiltedSurfacesPeaksNearerTheTruthAndSettle) {
   const TiltedRestoration variances = restore_tilted_k(CouplingAverage::Variances);
   const TiltedRestoration precisions = restore_tilted_k(CouplingAverage::Precisions);

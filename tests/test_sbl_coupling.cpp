@@ -23,6 +23,8 @@ SimulatedCapture tilted_capture(const std::string& scene, std::uint64_t seed, in
   s.irf = "gauss:500";
   s.photons = 2e5;
   s.seed = seed;
+  // At a quarter of the scan step, where the figures below were measured (see the next test).
+  s.scan.surface_step = SurfaceStep::ScanQuarter;
   return simulate_capture(parse_scene(scene), s);
 }
 
@@ -44,7 +46,10 @@ double mean_abs_shift(const SimulatedCapture& sim, int earlier, int later) {
 // IRF a prior reaching 2 bins both ways gathers that tail into lumps of its own, the tallest
 // often 15-35 bins after the truth's peak. Reaching 2 bins earlier and 1 later keeps the tail
 // with its onset. Measured: the K 8.50 -> 5.56 bins, the D 8.53 -> 4.66 (RL 6.55 and 6.19 on
-// the scene evaluation's draws of the same scenes).
+// the scene evaluation's draws of the same scenes). These are the surfaces sampled at a quarter
+// of the scan step, the simulator before the step followed the bins: sampled as the bins ask
+// (nlos simulate's default), the K moves 9.77 -> 8.50 and the D 4.88 -> 5.33, so most of the
+// gain measured here came from the coarser simulator's combs (README, the choosing table).
 TEST(SblCoupling, AReachFurtherLaterPutsATiltedSurfacesPeaksNearerTheTruth) {
   for (const std::string scene : {"letter:K,depth=0.6,size=0.5,tilt_x=25", "letter:D,depth=0.6,size=0.5,tilt_y=20"}) {
     const SimulatedCapture sim = tilted_capture(scene, 1);

@@ -127,6 +127,64 @@ TEST(Simulator, PngMasksGiveTheirGreyLevelsAsAlbedo) {
   EXPECT_THROW(simulate_capture(parse_scene("mask:/no/such/mask.png,depth=0.5"), s), InputError);
 }
 
+// Relative L2 distance between two cubes' transients over every pixel.
+double relative_l2(const TransientCube& a, const TransientCube& b) {
+  double d = 0, n = 0;
+  for (std::size_t i = 0; i < a.counts.size(); ++i) {
+    d += (a.counts[i] - b.counts[i]) * double(a.counts[i] - b.counts[i]);
+    n += b.counts[i] * double(b.counts[i]);
+  }
+  return std::sqrt(d / n);
+}
+
+TEST(Simulator, SurfacesSampledAsTheBinsAskReturnSmoothRuns) {
+  // A plane tilted 30 degrees at 16 ps bins over a 5.3 cm scan step: a quarter of the step,
+  // 1.3 cm, puts neighbouring samples up to 3 bins of round trip apart, and the transients come
+  // out as combs; the default step, c dt / 4 = 1.2 mm, keeps them within a few per cent of a
+  // step four times finer again.
+  SimulationSettings s = small_settings();
+  const auto scene = parse_scene("plane,depth=0.5,size=0.4,tilt_x=30");
+  const SimulatedCapture follow = simulate_capture(scene, s);
+  s.scan.surface_step = SurfaceStep::ScanQuarter;
+  const SimulatedCapture quarter = simulate_capture(scene, s);
+  s.scan.surface_step = SurfaceStep::Fixed;
+  s.scan.surface_step_m = 0.3e-3;
+  const SimulatedCapture fine = simulate_capture(scene, s);
+  EXPECT_NEAR(surface_sample_step(small_settings().scan), 3e8 * 16e-12 / 4, 1e-12);
+  const double follow_error = relative_l2(follow.impulse, fine.impulse);
+  const double quarter_error = relative_l2(quarter.impulse, fine.impulse);
+  EXPECT_LT(follow_error, 0.03);
+  EXPECT_GT(quarter_error, 3 * follow_error);
+  EXPECT_GT(follow.scene_points, 50 * quarter.scene_points);
+  // The same light in total (each sample carries its share of the area), and the same truth
+  // images: the step changes the transients, not what a reconstruction is scored against.
+  EXPECT_NEAR(follow.impulse.total_counts(), quarter.impulse.total_counts(), 1e-2 * quarter.impulse.total_counts());
+  EXPECT_EQ(follow.truth.albedo, quarter.truth.albedo);
+  for (std::size_t i = 0; i < follow.truth.depth_m.size(); ++i)
+    if (std::isnan(quarter.truth.depth_m[i])) EXPECT_TRUE(std::isnan(follow.truth.depth_m[i]));
+    else EXPECT_EQ(follow.truth.depth_m[i], quarter.truth.depth_m[i]);
+}
+
+TEST(Simulator, SurfaceStepSettingsAndTheirLimits) {
+  ScanSettings scan = small_settings().scan;
+  set_surface_step("scan", "--surface-step", scan);
+  EXPECT_EQ(scan.surface_step, SurfaceStep::ScanQuarter);
+  EXPECT_NEAR(surface_sample_step(scan), scan_spacing(scan) / 4, 1e-15);
+  EXPECT_EQ(surface_step_name(scan), "scan");
+  set_surface_step("2.5", "--surface-step", scan);
+  EXPECT_EQ(scan.surface_step, SurfaceStep::Fixed);
+  EXPECT_NEAR(surface_sample_step(scan), 2.5e-3, 1e-15);
+  EXPECT_EQ(surface_step_name(scan), "2.5");
+  set_surface_step("auto", "--surface-step", scan);
+  EXPECT_EQ(surface_step_name(scan), "auto");
+  for (const char* bad : {"0", "-1", "fine", "1mm", "nan", ""}) EXPECT_THROW(set_surface_step(bad, "--surface-step", scan), InputError) << bad;
+  // A step that would sample an object at more points than memory and minutes allow is refused.
+  SimulationSettings s = small_settings();
+  s.scan.surface_step = SurfaceStep::Fixed;
+  s.scan.surface_step_m = 1e-6;
+  EXPECT_THROW(simulate_capture(parse_scene("plane,depth=0.5,size=0.4"), s), InputError);
+}
+
 TEST(Simulator, RejectsBadScenes) {
   EXPECT_THROW(parse_scene(""), InputError);
   EXPECT_THROW(parse_scene("letter:ab"), InputError);

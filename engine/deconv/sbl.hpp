@@ -234,8 +234,26 @@ struct SblStatus {
   bool converged = false;
   int active_bins = 0;      // active columns: bins, or with decay atoms spikes and decays
   double sigma2 = 0;       // final noise variance, in counts^2
-  bool fallback = false;   // the posterior failed (non-finite); the pixel was left as its input
+  // The window was left as its input (clipped at zero by restore_cube): its posterior failed
+  // (non-finite), or its restoration ran away (restoration_ran_away; `ran_away` says which).
+  bool fallback = false;
+  bool ran_away = false;
 };
+
+// A restoration holds the light of its window: the IRF has unit sum, so the restored window
+// sums to about what the window counts above background (measured 0.9-1.5 times on the pixels
+// of simulated letters and tilted surfaces, the residual added back). Where the shared profile
+// gives a bin a large prior variance that the pixel's own data cannot pin down, the posterior
+// mean can instead swing between large positive and negative amplitudes that the IRF's blur
+// almost cancels (seen behind emg:50,150 on a pixel beside a letter's edge: +-1400 counts in a
+// window of 240), and clipping at zero keeps the positive half, twelve times the window's
+// light. Such a window is a fallback: restore_cube leaves it as its input. The test: the
+// restored window's absolute sum above kRunawayLightRatio times its light above background
+// plus kRunawaySlackSigmas Poisson deviations of that light (so that photon-starved windows,
+// whose few photons scatter, are not caught). sbl_finish.comp applies the same test.
+constexpr double kRunawayLightRatio = 2.0;
+constexpr double kRunawaySlackSigmas = 5.0;
+bool restoration_ran_away(const double* tau, const double* restored, int bins);
 
 // The posterior for fixed gamma and sigma^2 over all T bins, in the scaled form. Exposed for
 // tests against the textbook formula.

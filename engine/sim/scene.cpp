@@ -11,6 +11,10 @@
 namespace nlos {
 namespace {
 
+// More samples than this per object would take gigabytes and minutes; no step a capture's bins
+// ask for comes near it (a 1 m plane at 8 ps bins: 2.8 million).
+constexpr double kMaxSurfaceSamples = 5e7;
+
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -119,8 +123,11 @@ SampledScene sample_scene(const std::vector<SceneObject>& objects, const ScanSet
   out.truth.n = n;
   out.truth.albedo.assign(static_cast<std::size_t>(n) * n, 0.0f);
   out.truth.depth_m.assign(static_cast<std::size_t>(n) * n, std::numeric_limits<float>::quiet_NaN());
-  const double spacing = n > 1 ? 2 * w / (n - 1) : 2 * w;
-  const double step = spacing / 4;
+  const double spacing = scan_spacing(scan);
+  // The truth images come from a lattice at a quarter of the scan step, whatever step the
+  // transients are sampled at, so that finer sampling changes the light, not what is scored.
+  const double truth_step = spacing / 4, step = surface_sample_step(scan);
+  if (!(step > 0) || !std::isfinite(step)) throw InputError("the surface sampling step must be a positive length");
 
   auto record_truth = [&](double x, double y, double z, double albedo) {
     const int ix = static_cast<int>(std::lround((x + w) / spacing));
@@ -157,21 +164,42 @@ SampledScene sample_scene(const std::vector<SceneObject>& objects, const ScanSet
     // convention (the reference's) flips x and puts y = -w at the top, as on the measured data.
     const double eu[3] = {-std::cos(ay), 0, std::sin(ay)};
     const double ev[3] = {0, -std::cos(ax), std::sin(ax)};
-    const int nu = std::max(1, static_cast<int>(std::ceil(width / step))), nv = std::max(1, static_cast<int>(std::ceil(height / step)));
-    const double area = (width / nu) * (height / nv) / (spacing * spacing);  // per sample, in scan cells
-    for (int iv = 0; iv < nv; ++iv)
-      for (int iu = 0; iu < nu; ++iu) {
-        const double u = (iu + 0.5) / nu - 0.5, v = (iv + 0.5) / nv - 0.5;
-        const double a = shape.albedo_at(u, v) * o.albedo;
-        if (a <= 0) continue;
-        const double lu = u * width, lv = v * height;
-        const double px = o.x + lu * eu[0] + lv * ev[0];
-        const double py = o.y + lu * eu[1] + lv * ev[1];
-        const double pz = o.depth + lu * eu[2] + lv * ev[2];
-        if (!(pz > 0)) continue;  // behind the wall
-        out.points.push_back({px, py, pz, a * area});
-        record_truth(px, py, pz, a);
-      }
+    // Places samples on a lattice of the given step over the object; `emit` gets the sample's
+    // position, albedo and area in scan cells.
+    auto sample_lattice = [&](double lattice_step, const auto& emit) {
+      const double nu_wanted = std::ceil(width / lattice_step), nv_wanted = std::ceil(height / lattice_step);
+      if (nu_wanted * nv_wanted > kMaxSurfaceSamples)
+        throw InputError("a surface step of " + std::to_string(lattice_step * 1e3) + " mm samples an object " +
+                         std::to_string(width) + " m x " + std::to_string(height) + " m at more than " +
+                         std::to_string(static_cast<long>(kMaxSurfaceSamples)) + " points; give a larger --surface-step");
+      const int nu = std::max(1, static_cast<int>(nu_wanted)), nv = std::max(1, static_cast<int>(nv_wanted));
+      const double area = (width / nu) * (height / nv) / (spacing * spacing);  // per sample, in scan cells
+      for (int iv = 0; iv < nv; ++iv)
+        for (int iu = 0; iu < nu; ++iu) {
+          const double u = (iu + 0.5) / nu - 0.5, v = (iv + 0.5) / nv - 0.5;
+          const double a = shape.albedo_at(u, v) * o.albedo;
+          if (a <= 0) continue;
+          const double lu = u * width, lv = v * height;
+          const double px = o.x + lu * eu[0] + lv * ev[0];
+          const double py = o.y + lu * eu[1] + lv * ev[1];
+          const double pz = o.depth + lu * eu[2] + lv * ev[2];
+          if (!(pz > 0)) continue;  // behind the wall
+          emit(px, py, pz, a, area);
+        }
+    };
+    auto add_point = [&](double px, double py, double pz, double a, double area) {
+      out.points.push_back({px, py, pz, a * area});
+    };
+    auto add_truth = [&](double px, double py, double pz, double a, double) { record_truth(px, py, pz, a); };
+    if (step == truth_step) {
+      sample_lattice(step, [&](double px, double py, double pz, double a, double area) {
+        add_point(px, py, pz, a, area);
+        add_truth(px, py, pz, a, area);
+      });
+    } else {
+      sample_lattice(step, add_point);
+      sample_lattice(truth_step, add_truth);
+    }
   }
   if (out.points.empty()) throw InputError("--scene holds no visible surface");
   return out;

@@ -39,7 +39,8 @@ struct SampledScene {
   SceneTruth truth;
 };
 
-// Samples every object at a quarter of the scan spacing.
+// Samples every object into points at surface_sample_step(scan) (the transients) and its truth
+// images at a quarter of the scan spacing.
 SampledScene sample_scene(const std::vector<SceneObject>& objects, const ScanSettings& scan);
 
 }  // namespace nlos

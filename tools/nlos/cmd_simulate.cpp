@@ -35,6 +35,10 @@ const std::vector<FlagSpec>& simulate_flags() {
           {"background", "B", "expected background counts per bin and pixel (default 0.01)"},
           {"falloff", "diffuse|retro", "1/r^4 (default) or 1/r^2"},
           {"seed", "S", "random seed of the Poisson draw (default 1)"},
+          {"surface-step", "auto|scan|MM",
+           "distance between the points a surface is sampled into: auto, the finer of a quarter of the scan step and c dt / 4 "
+           "(1.2 mm at 16 ps), so that a surface seen obliquely returns a smooth run, not a comb; scan, a quarter of the scan "
+           "step (the simulator before the step followed the bins); or millimetres (default auto)"},
       },
       run_flag_specs());
   return flags;
@@ -85,6 +89,7 @@ int run_simulate(const std::vector<std::string>& args) {
   s.scan.wall_half_width_m = a.number("wall-width").value_or(0.5);
   const std::string falloff = a.text("falloff").value_or("diffuse");
   if (falloff != "diffuse" && falloff != "retro") throw InputError("--falloff must be diffuse or retro");
+  set_surface_step(a.text("surface-step").value_or("auto"), "--surface-step", s.scan);
   s.scan.falloff = falloff == "diffuse" ? Falloff::Diffuse : Falloff::Retroreflective;
   s.irf = a.text("irf").value_or("");
   if (s.irf.empty()) s.irf = default_irf_path();
@@ -147,6 +152,8 @@ int run_simulate(const std::vector<std::string>& args) {
     j["background_per_bin"] = s.background_per_bin;
     j["seed"] = static_cast<double>(s.seed);
     j["scene_points"] = static_cast<double>(sim.scene_points);
+    j["surface_step"] = surface_step_name(s.scan);
+    j["surface_step_mm"] = surface_sample_step(s.scan) * 1e3;
     j["noisy_total_counts"] = c.total_counts();
     write_json_file(out.stage(stem + "_scene.json"), j);
   }

@@ -59,12 +59,15 @@ struct SceneCase {
   double photons = 0, background = 0;
   unsigned seed = 1;
   ScanSettings scan = paper_letter_settings().scan;  // the optional CAPTURE field overrides it
+  bool surface_step_given = false;                   // CAPTURE named surface_step: --surface-step leaves it
 };
 
 // "grid=64,bins=1024,bin_ps=8,wall_width=0.5,falloff=retro": the capture a scene is simulated
-// as, the keys named like nlos simulate's flags (wall_width the wall's HALF-width in metres);
-// keys not given keep paper_letter_settings() (diffuse returns). Bounds keep a typo from running for hours.
-void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
+// as, the keys named like nlos simulate's flags (wall_width the wall's HALF-width in metres,
+// surface_step auto, scan or millimetres); keys not given keep paper_letter_settings()
+// (diffuse returns, surfaces sampled as the bins ask). Bounds keep a typo from running for hours.
+void apply_capture_spec(const std::string& spec, SceneCase& c) {
+  ScanSettings& scan = c.scan;
   std::stringstream ss(spec);
   for (std::string item; std::getline(ss, item, ',');) {
     item = trim(item);
@@ -75,6 +78,11 @@ void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
       if (text == "diffuse") scan.falloff = Falloff::Diffuse;
       else if (text == "retro") scan.falloff = Falloff::Retroreflective;
       else throw InputError("CAPTURE: falloff must be diffuse or retro, got '" + text + "'");
+      continue;
+    }
+    if (key == "surface_step") {  // nlos simulate --surface-step
+      set_surface_step(text, "CAPTURE: surface_step", scan);
+      c.surface_step_given = true;
       continue;
     }
     double v = 0;
@@ -100,15 +108,17 @@ void apply_capture_spec(const std::string& spec, ScanSettings& scan) {
       if (!(v > 0 && v <= 5)) throw InputError("CAPTURE: wall_width (the half-width, m) must lie in (0, 5], got '" + text + "'");
       scan.wall_half_width_m = v;
     } else
-      throw InputError("CAPTURE: unknown key '" + key + "' (grid, bins, bin_ps, wall_width, falloff)");
+      throw InputError("CAPTURE: unknown key '" + key + "' (grid, bins, bin_ps, wall_width, falloff, surface_step)");
   }
 }
 
-// For the table: "32x32, 512 x 16 ps, wall 1 m" (", retro" for retroreflective returns).
+// For the table: "32x32, 512 x 16 ps, wall 1 m" (", retro" for retroreflective returns, and
+// the surface step where it is not the default's).
 std::string capture_text(const ScanSettings& scan) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%dx%d, %d x %g ps, wall %g m%s", scan.n, scan.n, scan.nt, scan.bin_width_s * 1e12,
-                2 * scan.wall_half_width_m, scan.falloff == Falloff::Retroreflective ? ", retro" : "");
+  char b[160];
+  const std::string step = scan.surface_step == SurfaceStep::FollowBins ? "" : ", surface step " + surface_step_name(scan);
+  std::snprintf(b, sizeof b, "%dx%d, %d x %g ps, wall %g m%s%s", scan.n, scan.n, scan.nt, scan.bin_width_s * 1e12,
+                2 * scan.wall_half_width_m, scan.falloff == Falloff::Retroreflective ? ", retro" : "", step.c_str());
   return b;
 }
 
@@ -149,7 +159,7 @@ std::vector<SceneCase> read_scene_file(const std::string& path) {
     // Every line is checked before the first scene runs, so a typo on the last line does not
     // cost the minutes of the others.
     try {
-      if (f.size() == 7) apply_capture_spec(f[6], c.scan);
+      if (f.size() == 7) apply_capture_spec(f[6], c);
       c.objects = parse_scene(c.scene);
       for (SceneObject& o : c.objects)
         if (o.kind == SceneObject::Kind::Mask) {
@@ -283,6 +293,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   out.sbl_pixels_deconvolved = sbl_run.converged + sbl_run.not_converged + sbl_run.fallback;
   out.sbl_pixels_at_cap = sbl_run.not_converged;
   out.sbl_pixels_starved = sbl_run.starved;
+  out.sbl_pixels_fallback = sbl_run.fallback;
   out.sbl_mean_iterations = sbl_run.mean_iterations;
   const ImageMetrics ideal = image_metrics(front_view(sim.impulse, &out.ideal_lct_snr, ScoredCube::Ideal), &truth, n, n);
   out.truth_fwhm =
@@ -338,6 +349,7 @@ int main(int argc, char** argv) {
         {"first", "N", "only the first N scenes"},
         {"seed-offset", "N", "add N to every scene's seed: another Poisson draw of the same scenes (the README's second draws: 1)"},
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
+        {"surface-step", "auto|scan|MM", "how finely every scene's surfaces are sampled, as nlos simulate --surface-step, where a line's CAPTURE does not say: auto (default), the finer of a quarter of the scan step and c dt / 4; scan, a quarter of the scan step, the simulator of every run before the step followed the bins"},
         {"lct-snr", "reference|auto|auto-unconvolved|restored-auto|shipped", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with shipped, as nlos reconstruct chooses it without --snr: the capture's at the reference's, each restoration's by GCV on it convolved with the IRF and never below the reference's (ideal-LCT's by GCV); with restored-auto, the capture's at the reference's (nlos reconstruct's default) and each restoration's by GCV on it convolved with the IRF (nlos reconstruct --snr auto; ideal-LCT's by GCV); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
         {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
@@ -357,6 +369,9 @@ int main(int argc, char** argv) {
     std::vector<SceneCase> cases = read_scene_file(scenes_path);
     if (auto offset = a.integer_between("seed-offset", 0, 1000000))
       for (SceneCase& c : cases) c.seed += static_cast<unsigned>(*offset);
+    if (auto step = a.text("surface-step"))
+      for (SceneCase& c : cases)
+        if (!c.surface_step_given) set_surface_step(*step, "--surface-step", c.scan);
     const bool sweep = a.flag("lct-snr-sweep");
     const std::string policy_name = a.text("lct-snr").value_or("reference");
     static constexpr std::pair<std::string_view, LctWienerPolicy> kPolicies[] = {
@@ -419,6 +434,9 @@ int main(int argc, char** argv) {
                           "RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n"
                         : "    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",
                     r.methods[0].lct_snr, r.methods[1].lct_snr, r.methods[2].lct_snr, r.methods[3].lct_snr, r.ideal_lct_snr);
+      if (r.sbl_pixels_fallback > 0)
+        std::printf("    SBL left %d pixel%s as %s input: a restoration that ran away or failed\n", r.sbl_pixels_fallback,
+                    r.sbl_pixels_fallback == 1 ? "" : "s", r.sbl_pixels_fallback == 1 ? "its" : "their");
       if (r.sbl_pixels_at_cap > 0)
         std::printf("    SBL stopped at the iteration cap on %d of %d pixels (--sbl-iterations)\n", r.sbl_pixels_at_cap,
                     r.sbl_pixels_deconvolved);
@@ -435,6 +453,8 @@ int main(int argc, char** argv) {
       capture["bin_ps"] = c.scan.bin_width_s * 1e12;
       capture["wall_half_width_m"] = c.scan.wall_half_width_m;
       capture["falloff"] = c.scan.falloff == Falloff::Diffuse ? "diffuse" : "retro";
+      capture["surface_step"] = surface_step_name(c.scan);
+      capture["surface_step_mm"] = surface_sample_step(c.scan) * 1e3;
       j["capture"] = capture;
       j["lct_wiener"] = lct_wiener_json_name(policy);
       for (const MethodScore& m : r.methods) {
@@ -465,6 +485,7 @@ int main(int argc, char** argv) {
       j["sbl_pixels_deconvolved"] = r.sbl_pixels_deconvolved;
       j["sbl_pixels_at_iteration_cap"] = r.sbl_pixels_at_cap;
       j["sbl_pixels_starved"] = r.sbl_pixels_starved;
+      j["sbl_pixels_fallback"] = r.sbl_pixels_fallback;
       j["sbl_mean_iterations"] = r.sbl_mean_iterations;
       j["sbl_lct_beats_lct"] = r.image_verdict;
       j["sbl_lct_ssim_margin_over_lct"] = r.ssim_margin_over_lct();

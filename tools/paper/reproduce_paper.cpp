@@ -226,6 +226,7 @@ int main(int argc, char** argv) {
         {"irf", "SPEC", "IRF of the simulation and the restorations (default gauss:500)"},
         {"photons", "N", "expected signal photons per capture (default 2e5)"},
         {"background", "B", "expected background counts per bin and pixel (default 0.01)"},
+        {"surface-step", "auto|scan|MM", "how finely the letters are sampled, as nlos simulate --surface-step (default auto; scan: the simulator of the figures before the step followed the bins)"},
     };
     const auto parsed = cli::Arguments::for_program(
         "Usage: nlos_reproduce_paper [flags]\n\nOur analogues of the paper's Tables 2 and 3 and Figure 5.", specs, argc, argv);
@@ -235,6 +236,7 @@ int main(int argc, char** argv) {
     if (auto v = a.text("irf")) s.irf = *v;
     if (auto v = a.number_above("photons", 0)) s.photons = *v;
     if (auto v = a.number_at_least("background", 0)) s.background_per_bin = *v;
+    if (auto v = a.text("surface-step")) set_surface_step(*v, "--surface-step", s.scan);
     nlos::OutputFolder out(out_dir);
     std::string table2, table3;
     Json results = Json::object();
@@ -258,7 +260,8 @@ int main(int argc, char** argv) {
     md << "# Reproduction of the paper's Tables 2 and 3\n\n"
        << "Simulated letters E and F (0.5 m tall, 0.6 m from a 1 m x 1 m wall, 32 x 32 scan points, 512 bins of "
        << "16 ps, diffuse 1/r^4 returns), IRF `" << s.irf << "`, " << s.photons << " signal photons, "
-       << s.background_per_bin << " background counts per bin and pixel, Poisson noise.\n\n"
+       << s.background_per_bin << " background counts per bin and pixel, Poisson noise; surfaces sampled every "
+       << surface_sample_step(s.scan) * 1e3 << " mm (--surface-step " << surface_step_name(s.scan) << ").\n\n"
        << "## Table 2 analogue: one transient (the ground truth's brightest pixel), bins of the deconvolution window\n\n"
        << table2
        << "## Table 3 analogue: reconstructions (front view, normalised) against the ground-truth albedo\n\n"
@@ -269,6 +272,7 @@ int main(int argc, char** argv) {
       f << md.str();
     }
     write_png(out.stage("figure5.png"), labelled_grid(pictures, captions, 4));
+    results["surface_step"] = surface_step_name(s.scan);
     write_json_file(out.stage("results.json"), results);
     for (const auto& f : out.commit()) std::printf("wrote %s\n", f.c_str());
     std::printf("\n%s", md.str().c_str());

@@ -143,7 +143,13 @@ SceneScore scene_score_from_json(const Json& scene, const std::string& where) {
   s.gated_ssim = number_of(gated, "ssim", where + " gated-LCT");
   s.gated_psnr_db = number_of(gated, "psnr_db", where + " gated-LCT");
   s.truth_fwhm = number_of(scene, "truth_mean_fwhm_bins", where);
-  s.bin_ps = number_of(member(scene, "capture", where), "bin_ps", where + " capture");
+  const Json& capture = member(scene, "capture", where);
+  s.bin_ps = number_of(capture, "bin_ps", where + " capture");
+  s.surface_step = "scan";  // runs before the surface step followed the bins did not record it
+  if (const Json* step = capture.find("surface_step")) {
+    if (!step->text()) throw InputError(where + " capture: \"surface_step\" must be a name");
+    s.surface_step = *step->text();
+  }
   const std::string* irf = member(scene, "irf", where).text();
   if (!irf) throw InputError(where + ": \"irf\" is not a string");
   s.measured_irf = *irf == "measured";

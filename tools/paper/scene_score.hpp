@@ -85,6 +85,9 @@ struct SceneScore {
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
   double bin_ps = 0;          // the capture's bin width: the transient margins are in picoseconds
+  // How the simulator sampled the scene's surfaces (nlos simulate --surface-step): "auto", or
+  // "scan" for runs before the step followed the bins, which did not record it.
+  std::string surface_step = "auto";
   bool measured_irf = false;  // behind the bundled measured IRF (the tallies split on it)
   double sbl_cpu_seconds_per_pixel = 0;
   // SBL's convergence: the pixels it deconvolved, those stopped at the iteration cap (the
@@ -94,6 +97,8 @@ struct SceneScore {
   // Pixels restored as photon-starved (--sbl-starved-photons); a scene with none is restored
   // exactly as without the option.
   int sbl_pixels_starved = 0;
+  // Pixels left as their input (a posterior that failed, or a restoration that ran away).
+  int sbl_pixels_fallback = 0;
 
   // The verdicts (decide_verdicts sets them from the figures above).
   bool image_verdict = false;      // SBL-LCT above LCT in SSIM and PSNR

@@ -107,6 +107,7 @@ struct ByIrf {
 struct Run {
   std::string label;
   LctWienerPolicy lct_wiener = LctWienerPolicy::Reference;  // every scene's alike, or refused
+  std::string surface_step;                                  // likewise
   ByIrf scenes;
   std::array<RegimeRows, kRegimes.size()> regimes;
 };
@@ -129,9 +130,14 @@ Run read_run(const std::string& arg, bool by_regime) {
   for (std::size_t i = 0; i < scenes->size(); ++i) {
     const std::string where = file.string() + ": scene " + std::to_string(i + 1);
     const SceneScore s = scene_score_from_json((*scenes)[i], where);
-    if (i == 0) run.lct_wiener = s.lct_wiener;
+    if (i == 0) {
+      run.lct_wiener = s.lct_wiener;
+      run.surface_step = s.surface_step;
+    }
     if (s.lct_wiener != run.lct_wiener)
       throw InputError(where + ": its LCT Wiener constant was chosen unlike the first scene's (--lct-snr)");
+    if (s.surface_step != run.surface_step)
+      throw InputError(where + ": its surfaces were sampled unlike the first scene's (--surface-step)");
     run.scenes.add(s);
     if (!by_regime) continue;
     RegimeRows& r = run.regimes[regime_of((*scenes)[i], s.measured_irf, where)];
@@ -271,7 +277,15 @@ int main(int argc, char** argv) {
     for (const Run& r : runs)
       if (r.lct_wiener != runs[0].lct_wiener)
         throw InputError(r.label + " and " + runs[0].label + " chose LCT's Wiener constant differently (--lct-snr): summarise them apart");
-    std::printf("LCT's Wiener constant: %s.\n\n", lct_wiener_description(runs[0].lct_wiener));
+    // Nor do scenes simulated with surfaces sampled at two steps.
+    for (const Run& r : runs)
+      if (r.surface_step != runs[0].surface_step)
+        throw InputError(r.label + " and " + runs[0].label + " sampled the scenes' surfaces differently (--surface-step " +
+                         r.surface_step + " and " + runs[0].surface_step + "): summarise them apart");
+    std::printf("LCT's Wiener constant: %s.\n", lct_wiener_description(runs[0].lct_wiener));
+    std::printf("Surfaces sampled: %s.\n\n", runs[0].surface_step == "auto" ? "at the finer of a quarter of the scan step and c dt / 4 (--surface-step auto)"
+                                            : runs[0].surface_step == "scan" ? "at a quarter of the scan step (--surface-step scan, the simulator before the step followed the bins)"
+                                                                             : ("every " + runs[0].surface_step + " mm").c_str());
     std::printf(
         "| run | scenes | SBL-LCT above LCT (SSIM and PSNR) | above gated-LCT | by the paper's margin (+%.4f SSIM) | SBL closest | "
         "SBL narrowest | both | SBL's width nearest the truth's | SBL's shape most like the truth's | RL-LCT or TK-LCT above "
