@@ -111,9 +111,10 @@ void main() {
       light += tau_in[pixel * T + i];
       restored_light += abs(restored[out_base + i]);
     }
-    light = max(reduce_sum(light), 0.0);
+    light = reduce_sum(light);
     restored_light = reduce_sum(restored_light);
-    if (restored_light > kRunawayLightRatio * light + kRunawaySlackSigmas * sqrt(light + 1.0)) {
+    const float counts = max(light + uintBitsToFloat(status[s + 4u]) * float(T), 0.0);  // restore_facts' background
+    if (restored_light > kRunawayLightRatio * max(light, 0.0) + kRunawaySlackSigmas * sqrt(counts + 1.0)) {
       for (uint i = tid; i < T; i += gl_WorkGroupSize.x) restored[out_base + i] = max(0.0, tau_in[pixel * T + i]);
       state = kFallback;
     }

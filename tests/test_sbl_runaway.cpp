@@ -14,18 +14,22 @@ namespace nlos {
 namespace {
 
 TEST(SblRunaway, TheTestWeighsAbsoluteLightAgainstTheWindowsWithPoissonSlack) {
-  // 100 counts of light: at most 2 x 100 + 5 sqrt(101) = 250.2 restored counts.
+  // 100 counts of light and no background: at most 2 x 100 + 5 sqrt(101) = 250.2 restored counts.
   std::vector<double> tau(10, 10.0), restored(10, 25.0);
-  EXPECT_FALSE(restoration_ran_away(tau.data(), restored.data(), 10)) << "250 counts";
+  EXPECT_FALSE(restoration_ran_away(tau.data(), restored.data(), 10, 0)) << "250 counts";
   restored[0] = 25.5;
-  EXPECT_TRUE(restoration_ran_away(tau.data(), restored.data(), 10)) << "250.5 counts";
+  EXPECT_TRUE(restoration_ran_away(tau.data(), restored.data(), 10, 0)) << "250.5 counts";
   // Swings of either sign count: +-100 in turn sum to zero but hold 1000 counts of light.
   for (int i = 0; i < 10; ++i) restored[i] = i % 2 ? -100.0 : 100.0;
-  EXPECT_TRUE(restoration_ran_away(tau.data(), restored.data(), 10));
-  // A window of noise around zero light: only the slack, 5 counts, is allowed.
+  EXPECT_TRUE(restoration_ran_away(tau.data(), restored.data(), 10, 0));
+  // A window of noise around zero light: only the slack, 5 counts, is allowed; with 2 counts
+  // of background a bin it recorded 20 counts, and 5 sqrt(21) = 22.9 are allowed.
   std::vector<double> noise = {1, -1, 2, -2, 0, 0, 0, 0, 0, 0}, small(10, 0.45), large(10, 0.55);
-  EXPECT_FALSE(restoration_ran_away(noise.data(), small.data(), 10));
-  EXPECT_TRUE(restoration_ran_away(noise.data(), large.data(), 10));
+  EXPECT_FALSE(restoration_ran_away(noise.data(), small.data(), 10, 0));
+  EXPECT_TRUE(restoration_ran_away(noise.data(), large.data(), 10, 0));
+  std::vector<double> below(10, 2.25), above(10, 2.35);
+  EXPECT_FALSE(restoration_ran_away(noise.data(), below.data(), 10, 2));
+  EXPECT_TRUE(restoration_ran_away(noise.data(), above.data(), 10, 2));
 }
 
 // The capture of the GPU twin test (test_gpu_deconv: SblLeavesARunawayWindowAsItsInputLikeTheCpu):
@@ -52,7 +56,7 @@ TEST(SblRunaway, ARunawayWindowIsLeftAsItsInputAndTheOthersKeepTheirLight) {
       restored[t] = r.cube.counts[p * nt + w.start + t];
     }
     if (r.pixels[p].state != PixelState::Fallback) {
-      EXPECT_FALSE(restoration_ran_away(tau.data(), restored.data(), w.length)) << "pixel " << p;
+      EXPECT_FALSE(restoration_ran_away(tau.data(), restored.data(), w.length, r.pixels[p].background)) << "pixel " << p;
       continue;
     }
     ++fallbacks;

@@ -210,7 +210,7 @@ SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* 
       posterior_mean(tau, noise_variance, y, neighbours, bin_variance.empty() ? nullptr : bin_variance.data());
   if (!st.fallback && !(beam_taps_.empty() && residual_taps_.empty()))
     render_restored_window(model_, tau, beam_taps_, residual_taps_, s_.nonnegative, y);
-  if (!st.fallback && restoration_ran_away(tau, y, model_.bins())) {
+  if (!st.fallback && restoration_ran_away(tau, y, model_.bins(), background)) {
     st.fallback = st.ran_away = true;
     st.active_bins = 0;
     std::copy(tau, tau + model_.bins(), y);
@@ -218,14 +218,14 @@ SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* 
   return st;
 }
 
-bool restoration_ran_away(const double* tau, const double* restored, int bins) {
+bool restoration_ran_away(const double* tau, const double* restored, int bins, double background) {
   double light = 0, restored_light = 0;
   for (int i = 0; i < bins; ++i) {
     light += tau[i];
     restored_light += std::abs(restored[i]);
   }
-  light = std::max(light, 0.0);
-  return restored_light > kRunawayLightRatio * light + kRunawaySlackSigmas * std::sqrt(light + 1);
+  const double counts = std::max(light + background * bins, 0.0);  // what the window recorded
+  return restored_light > kRunawayLightRatio * std::max(light, 0.0) + kRunawaySlackSigmas * std::sqrt(counts + 1);
 }
 
 void SblDeconvolver::restore_empty(const double* tau, double* y) const {

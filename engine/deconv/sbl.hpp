@@ -249,11 +249,13 @@ struct SblStatus {
 // window of 240), and clipping at zero keeps the positive half, twelve times the window's
 // light. Such a window is a fallback: restore_cube leaves it as its input. The test: the
 // restored window's absolute sum above kRunawayLightRatio times its light above background
-// plus kRunawaySlackSigmas Poisson deviations of that light (so that photon-starved windows,
-// whose few photons scatter, are not caught). sbl_finish.comp applies the same test.
+// (tau's sum) plus kRunawaySlackSigmas Poisson deviations of the counts it recorded (tau's sum
+// plus `background` per bin): a photon-starved window of a dozen counts, nearly all background,
+// may be restored with a few counts its neighbours' profile places, and is not caught.
+// sbl_finish.comp applies the same test.
 constexpr double kRunawayLightRatio = 2.0;
 constexpr double kRunawaySlackSigmas = 5.0;
-bool restoration_ran_away(const double* tau, const double* restored, int bins);
+bool restoration_ran_away(const double* tau, const double* restored, int bins, double background);
 
 // The posterior for fixed gamma and sigma^2 over all T bins, in the scaled form. Exposed for
 // tests against the textbook formula.
