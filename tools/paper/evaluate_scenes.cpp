@@ -8,7 +8,8 @@
 // restorations: ideal-LCT (LCT of the noise-free transients before the IRF) above, and
 // gated-LCT (the capture gated and background-subtracted, their common input) beside them.
 //
-//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--seed-offset N] [--check] [the --sbl-* flags of nlos deconv]
+//   nlos_evaluate_scenes [--scenes FILE] [--out DIR] [--first N] [--seed-offset N] [--check] [--surface-step S]
+//                        [--lct-snr P] [--lct-snr-sweep] [the --sbl-* flags of nlos deconv]
 //                        (--help lists them)
 // Writes DIR/scenes.md, DIR/scenes.json and DIR/scenes.png (truth, LCT, SBL-LCT and RL-LCT front
 // views; default DIR: out/scenes).
