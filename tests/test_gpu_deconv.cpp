@@ -23,6 +23,7 @@
 
 #include "deconv/irf_model.hpp"
 #include "dynamic_range_case.hpp"
+#include "runaway_case.hpp"
 #include "gpu_test_support.hpp"
 #include "starved_threshold.hpp"
 #include "metrics/metrics.hpp"
@@ -424,17 +425,11 @@ TEST_F(GpuRestore, SblNarrowPeakRuleCouplesOverOneBinWithoutTheBeamOnTheDeviceLi
 }
 
 // A window whose restoration runs away (engine/deconv/sbl.hpp: restoration_ran_away) is left
-// as its gated input and marked a fallback by sbl_finish as by the CPU. The capture is the
-// previous test's with its surfaces sampled as the bins ask: behind emg:50,150 the pixel beside
-// the E's lower-right edge, whose neighbours' returns arrive before its own, swings by
-// +-1400 counts in a window of 240 without the test. The other pixels are held to the previous
-// test's unsettled tolerance.
+// as its gated input and marked a fallback by sbl_finish as by the CPU, on runaway_case.hpp's
+// capture (the previous test's with its surfaces sampled as the bins ask). The other pixels are
+// held to the previous test's unsettled tolerance.
 TEST_F(GpuRestore, SblLeavesARunawayWindowAsItsInputLikeTheCpu) {
-  SimulationSettings sim_settings = paper_letter_settings();
-  sim_settings.irf = "emg:50,150";
-  sim_settings.scan.n = 8;
-  sim_settings.photons = 2e4;
-  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+  const SimulatedCapture sim = test::runaway_capture();
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
   const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);

@@ -8,7 +8,7 @@
 
 #include "deconv/restoration.hpp"
 #include "deconv/sbl.hpp"
-#include "sim/capture_simulator.hpp"
+#include "runaway_case.hpp"
 
 namespace nlos {
 namespace {
@@ -32,16 +32,10 @@ TEST(SblRunaway, TheTestWeighsAbsoluteLightAgainstTheWindowsWithPoissonSlack) {
   EXPECT_TRUE(restoration_ran_away(noise.data(), above.data(), 10, 2));
 }
 
-// The capture of the GPU twin test (test_gpu_deconv: SblLeavesARunawayWindowAsItsInputLikeTheCpu):
-// the E behind emg:50,150 over an 8 x 8 scan, whose pixel beside the letter's lower-right edge
-// runs away. Every window the test leaves alone keeps its light within the bound, the one it
+// runaway_case.hpp's capture, whose pixel beside the E's lower-right edge runs away. Every window the test leaves alone keeps its light within the bound, the one it
 // catches is its gated input, and the restoration is otherwise what it was.
 TEST(SblRunaway, ARunawayWindowIsLeftAsItsInputAndTheOthersKeepTheirLight) {
-  SimulationSettings sim_settings = paper_letter_settings();
-  sim_settings.irf = "emg:50,150";
-  sim_settings.scan.n = 8;
-  sim_settings.photons = 2e4;
-  const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), sim_settings);
+  const SimulatedCapture sim = test::runaway_capture();
   RestorationSettings s;
   s.method = DeconvMethod::Sbl;
   const RestorationResult r = restore_cube(sim.noisy, 0, sim.irf, s);
