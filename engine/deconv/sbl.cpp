@@ -211,7 +211,7 @@ SblStatus SblDeconvolver::run(const double* tau, double noise_variance, double* 
   if (!st.fallback && !(beam_taps_.empty() && residual_taps_.empty()))
     render_restored_window(model_, tau, beam_taps_, residual_taps_, s_.nonnegative, y);
   if (!st.fallback && restoration_ran_away(tau, y, model_.bins(), background)) {
-    st.fallback = st.ran_away = true;
+    st.fallback = true;
     st.active_bins = 0;
     std::copy(tau, tau + model_.bins(), y);
   }

@@ -235,9 +235,8 @@ struct SblStatus {
   int active_bins = 0;      // active columns: bins, or with decay atoms spikes and decays
   double sigma2 = 0;       // final noise variance, in counts^2
   // The window was left as its input (clipped at zero by restore_cube): its posterior failed
-  // (non-finite), or its restoration ran away (restoration_ran_away; `ran_away` says which).
+  // (non-finite), or its restoration ran away (restoration_ran_away).
   bool fallback = false;
-  bool ran_away = false;
 };
 
 // A restoration holds the light of its window: the IRF has unit sum, so the restored window
