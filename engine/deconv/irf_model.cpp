@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "metrics/signal_stats.hpp"
 
 namespace nlos {
@@ -22,14 +23,8 @@ std::vector<double> parse_numbers(const std::string& spec, const std::string& ar
   std::stringstream ss(args);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(x) || !(x > 0))
+    const double x = finite_number(item).value_or(0);
+    if (!(x > 0))
       throw InputError("--irf " + spec + ": '" + item + "' is not a positive number of picoseconds");
     if (x > kMaxSyntheticWidthPs)
       throw InputError("--irf " + spec + ": " + item + " ps is longer than a synthetic IRF may be (at most 100000 ps)");

@@ -5,6 +5,7 @@
 
 #include "core/constants.hpp"
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "core/parallel.hpp"
 
 namespace nlos {
@@ -36,17 +37,10 @@ void set_surface_step(const std::string& spec, const std::string& what, ScanSett
     scan.surface_step = SurfaceStep::ScanQuarter;
     return;
   }
-  std::size_t used = 0;
-  double mm = 0;
-  try {
-    mm = std::stod(spec, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used == 0 || used != spec.size() || !(mm > 0) || !std::isfinite(mm))
-    throw InputError(what + " " + spec + ": expected auto, scan or a positive step in millimetres");
+  const std::optional<double> mm = finite_number(spec);
+  if (!mm || !(*mm > 0)) throw InputError(what + " " + spec + ": expected auto, scan or a positive step in millimetres");
   scan.surface_step = SurfaceStep::Fixed;
-  scan.surface_step_m = mm * 1e-3;
+  scan.surface_step_m = *mm * 1e-3;
 }
 
 std::string surface_step_name(const ScanSettings& scan) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "io/png_writer.hpp"
 #include "render/bitmap_font.hpp"
 
@@ -24,16 +25,9 @@ std::vector<std::string> split(const std::string& s, char sep) {
 }
 
 double number(const std::string& key, const std::string& value) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used == 0 || used != value.size() || !std::isfinite(v))
-    throw InputError("--scene: '" + key + "=" + value + "' is not a number");
-  return v;
+  const std::optional<double> v = finite_number(value);
+  if (!v) throw InputError("--scene: '" + key + "=" + value + "' is not a number");
+  return *v;
 }
 
 // Albedo of an object at local coordinates (u right, v up) in [-0.5, 0.5] x [-0.5, 0.5] of its

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 
 namespace nlos::cli {
 
@@ -51,14 +52,8 @@ std::pair<int, int> parse_coupling_range(const std::string& text) {
 void parse_step_atoms(const std::string& text, SblSettings& s) {
   const bool in_ps = text.size() > 2 && text.compare(text.size() - 2, 2, "ps") == 0;
   const std::string number = in_ps ? text.substr(0, text.size() - 2) : text;
-  std::size_t used = 0;
-  double v = -1;
-  try {
-    v = std::stod(number, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (number.empty() || used != number.size() || !(v >= 0) || !std::isfinite(v))
+  const double v = finite_number(number).value_or(-1);
+  if (!(v >= 0))
     throw InputError("--sbl-step-atoms expects a decay length of 0 or more, in the capture's bins (4) or in picoseconds (64ps), got '" + text + "'");
   s.step_atom_bins = in_ps ? v / (kSblReferenceBinSeconds * 1e12) : v;  // in ps: counted in bins of 16 ps, rescaled
   s.step_atom_in_16ps_bins = in_ps;

@@ -28,6 +28,7 @@
 #include "arguments.hpp"
 #include "sbl_flags.hpp"
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "deconv/convolution_model.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
@@ -86,14 +87,9 @@ void apply_capture_spec(const std::string& spec, SceneCase& c) {
       c.surface_step_given = true;
       continue;
     }
-    double v = 0;
-    std::size_t used = 0;
-    try {
-      v = std::stod(text, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v)) throw InputError("CAPTURE: " + key + " expects a number, got '" + text + "'");
+    const std::optional<double> number = finite_number(text);
+    if (!number) throw InputError("CAPTURE: " + key + " expects a number, got '" + text + "'");
+    const double v = *number;
     auto whole = [&](double lo, double hi) {
       if (v != std::floor(v) || v < lo || v > hi)
         throw InputError("CAPTURE: " + key + " must be a whole number from " + std::to_string(static_cast<int>(lo)) + " to " +
