@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fft_launch_buffers.hpp"
 #include "split_buffer.hpp"
 #include "commands.hpp"
 #include "context.hpp"
@@ -23,6 +24,7 @@ struct FftPlan::Impl {
   VkCommandPool pool = VK_NULL_HANDLE;
   std::vector<std::uint64_t> buffer_sizes;
   VkFFTApplication app{};
+  FftLaunchBuffers launch_buffers;
   bool initialised = false;
 };
 
@@ -71,10 +73,10 @@ bool FftPlan::fits(const FftShape& shape, const SplitBuffer& buffer) const {
 void FftPlan::record(CommandRecorder& rec, const SplitBuffer& buffer, int direction) const {
   if (!fits(shape_, buffer)) throw DeviceError("FFT plan recorded on buffers of another layout");
   VkCommandBuffer cmd = rec.handle();
-  std::vector<VkBuffer> handles = buffer.handles();
   VkFFTLaunchParams launch{};
   launch.commandBuffer = &cmd;
-  launch.buffer = handles.data();
+  // VkFFT takes a non-const pointer but only reads the array.
+  launch.buffer = const_cast<VkBuffer*>(impl_->launch_buffers.for_launch(buffer.handles()));
   fft_check(VkFFTAppend(&impl_->app, direction, &launch), direction < 0 ? "VkFFTAppend (forward)" : "VkFFTAppend (inverse)");
 }
 

@@ -6,7 +6,8 @@
 // The data may span several equal buffers (a SplitBuffer): VkFFT addresses them as one
 // sequence. Buffers are passed at record time only: handing VkFFT the same buffer in its
 // configuration and in the launch makes its Bluestein path (sizes with prime factors above
-// 13) return zeros.
+// 13) return zeros. The array of buffers handed to VkFFT at each launch is kept by the plan
+// (fft_launch_buffers.hpp says why).
 #pragma once
 
 #include <cstddef>

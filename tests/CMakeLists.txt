@@ -51,6 +51,7 @@ endforeach()
 # GPU tests: every GPU stage against its CPU twin, on the Vulkan device (lavapipe in CI) with
 # validation layers on. Labelled `gpu`.
 set(NLOS_GPU_TESTS
+  test_gpu_fft
   test_gpu_recon
   test_gpu_cli
   test_gpu_deconv
