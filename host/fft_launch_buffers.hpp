@@ -23,7 +23,7 @@ class FftLaunchBuffers {
   // The array to pass as VkFFTLaunchParams::buffer: it holds `handles`, keeps its address
   // until a later call with other handles, and has a new address whenever the handles differ
   // from the last call's.
-  const VkBuffer* for_launch(const std::vector<VkBuffer>& handles) {
+  VkBuffer* for_launch(const std::vector<VkBuffer>& handles) {
     if (handles != arrays_[current_]) {
       current_ ^= 1;
       arrays_[current_] = handles;

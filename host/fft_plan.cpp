@@ -75,8 +75,7 @@ void FftPlan::record(CommandRecorder& rec, const SplitBuffer& buffer, int direct
   VkCommandBuffer cmd = rec.handle();
   VkFFTLaunchParams launch{};
   launch.commandBuffer = &cmd;
-  // VkFFT takes a non-const pointer but only reads the array.
-  launch.buffer = const_cast<VkBuffer*>(impl_->launch_buffers.for_launch(buffer.handles()));
+  launch.buffer = impl_->launch_buffers.for_launch(buffer.handles());
   fft_check(VkFFTAppend(&impl_->app, direction, &launch), direction < 0 ? "VkFFTAppend (forward)" : "VkFFTAppend (inverse)");
 }
 
