@@ -3,7 +3,8 @@
 # assets/scenes/evaluation_scenes.txt (or --scenes FILE). Results: out/scenes/{scenes.md,scenes.json,scenes.png}.
 #
 # With --all first: every scene set of the README's status table (each file of assets/scenes/
-# but tilted_surfaces.txt and measured_irf_draws.txt, which gather scenes of the others) into out/scenes/NAME/, then their
+# but tilted_surfaces.txt and measured_irf_draws.txt, which gather scenes of the others, and
+# letter_beside_filled_area.txt, one seen scene taken apart) into out/scenes/NAME/, then their
 # summary (nlos_summarise_scenes) into out/scenes/summary.md. The flags after it go to every
 # run: --seed-offset 1 for the second Poisson draws, --first N for a quick pass.
 set -euo pipefail
@@ -20,6 +21,7 @@ for file in assets/scenes/*.txt; do
   name=$(basename "$file" .txt)
   [ "$name" = tilted_surfaces ] && continue        # gathers scenes of the other sets
   [ "$name" = measured_irf_draws ] && continue     # likewise
+  [ "$name" = letter_beside_filled_area ] && continue  # one seen scene taken apart
   echo "== $file"
   ./build/bin/nlos_evaluate_scenes --scenes "$file" --out "out/scenes/$name" "$@"
   runs+=("out/scenes/$name")
