@@ -3,8 +3,11 @@
 // Tolerance: relative L2 <= 1e-5 (float32 on the device against double on the host).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <complex>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
