@@ -9,6 +9,7 @@ add_library(nlos_engine STATIC
   deconv/prior_coupling.cpp
   deconv/profile_alignment.cpp
   deconv/restoration.cpp
+  deconv/restoration_fit.cpp
   deconv/temporal_gating.cpp
   deconv/banded_posterior.cpp
   deconv/decay_dictionary.cpp

@@ -29,6 +29,7 @@ set(NLOS_TESTS
   test_metrics
   test_sbl_lct
   test_pixel_status
+  test_restoration_fit
   test_sbl_runaway
   test_docs
 )

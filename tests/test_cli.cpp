@@ -253,10 +253,17 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   // status.npy: a state code per pixel (channel 0) whose counts are the report's, and SBL's
   // iterations (channel 1) between 1 and the cap wherever a pixel was deconvolved.
   const NpyArray status = read_npy(dir + "/dec/status.npy");
-  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 7}));
+  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 8}));
+  const std::size_t c = status.shape[2];
   std::vector<int> per_state(5, 0);
+  std::vector<double> fits;  // the last channel: the fit's chi-square per bin where assessed
   for (std::size_t p = 0; p < 256; ++p) {
-    const double state = status.values[p * 7], iterations = status.values[p * 7 + 1];
+    const double state = status.values[p * c], iterations = status.values[p * c + 1];
+    const double fit = status.values[p * c + 7];
+    if (state == 0) {
+      EXPECT_EQ(fit, 0.0) << "an empty pixel has no fit, pixel " << p;
+    }
+    if (fit > 0) fits.push_back(fit);
     ASSERT_TRUE(state >= 0 && state <= 4 && state == std::floor(state)) << state;
     ++per_state[static_cast<int>(state)];
     if (state == 1 || state == 2) {
@@ -272,6 +279,20 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_EQ(per_state[2], reported("not_converged"));
   EXPECT_EQ(per_state[3], reported("fallback"));
   EXPECT_GT(per_state[1], 0);
+  // The report's fit summary is that of the status channel: as many pixels, the same median
+  // (the nearest rank), and SBL explains this capture's counts to the photon noise.
+  const auto fit_at = report.find("\"fit_chi2_per_bin\"");
+  ASSERT_NE(fit_at, std::string::npos) << report;
+  EXPECT_EQ(reported("pixels_assessed"), static_cast<int>(fits.size()));
+  ASSERT_GT(fits.size(), 20u);
+  std::sort(fits.begin(), fits.end());
+  const double median = fits[static_cast<std::size_t>(0.5 * (fits.size() - 1) + 0.5)];
+  const auto median_at = report.find("\"median\": ", fit_at);
+  ASSERT_NE(median_at, std::string::npos);
+  EXPECT_NEAR(std::stod(report.substr(median_at + 10)), median, 1e-5 * median);
+  EXPECT_GT(median, 0.6);
+  EXPECT_LT(median, 1.5);
+  EXPECT_NE(dec.out.find("fit chi2/bin median"), std::string::npos) << dec.out;
   EXPECT_NE(report.find("\"state_codes\""), std::string::npos) << "the report says what the codes mean";
   for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"echo_from_neighbourhood\"", "\"converged\"",
                           "\"cpu_seconds_per_pixel\"", "\"coupling\""})

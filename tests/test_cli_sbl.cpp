@@ -160,12 +160,13 @@ TEST(Cli, SblStarvedPhotonsAreReportedAndBadThresholdsRefused) {
             std::string::npos)
       << starved_log;
   const NpyArray status = read_npy(dir + "/starved/status.npy");
-  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 7}));
+  ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 8}));
+  const std::size_t c = status.shape[2];  // the "starved" channel is the seventh
   int flagged = 0;
-  for (std::size_t p = 0; p < 256; ++p) flagged += status.values[p * 7 + 6] == 1.0f ? 1 : 0;
+  for (std::size_t p = 0; p < 256; ++p) flagged += status.values[p * c + 6] == 1.0f ? 1 : 0;
   EXPECT_EQ(flagged, restored_pixels);
   const NpyArray off_status = read_npy(dir + "/off/status.npy");
-  for (std::size_t p = 0; p < 256; ++p) EXPECT_EQ(off_status.values[p * 7 + 6], 0.0f) << "pixel " << p;
+  for (std::size_t p = 0; p < 256; ++p) EXPECT_EQ(off_status.values[p * c + 6], 0.0f) << "pixel " << p;
   EXPECT_NE(restored("starved"), restored("off"));
   EXPECT_EQ(restored("given"), restored("default"));
   EXPECT_EQ(reported("given", "starved"), reported("default", "starved"));

@@ -200,12 +200,13 @@ TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
 // only the pictures come back: the states agree on all but at most 1 pixel in 50 (a pixel that
 // converges in the last iterations before the cap on one backend may reach the cap on the
 // other: float32 against double in the stopping test, as test_gpu_deconv states), the
-// iterations of pixels in the same state within 3 and their photon-starved marks alike.
+// iterations of pixels in the same state within 3, their photon-starved marks alike and their
+// fit's chi-square per bin within 0.02 + 5 %.
 TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
   const std::string dir = test::scratch_dir("gpu_cli_status");
   const std::string input = point_capture(dir, 16, 128);
   std::vector<NpyArray> statuses;
-  const std::size_t c = 7;  // status.npy's channels (kPixelStatusChannels)
+  const std::size_t c = 8;  // status.npy's channels (kPixelStatusChannels)
   for (const char* backend : {"cpu", "gpu"}) {
     const std::string out = dir + "/" + backend;
     std::vector<std::string> args = {"reconstruct", input, "--deconv", "sbl", "--backend", backend, "--outputs",
@@ -231,6 +232,35 @@ TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
   }
   EXPECT_GT(restored, 0);
   EXPECT_LE(differ * 50, 256) << differ << " pixels in another state";
+}
+
+// Each pixel's fit to the counts (status.npy's last channel) is the host's from the restored
+// cube on both backends, the device's downloaded once: on a simulated letter's photon counts
+// the two agree within 0.005 + 1 % of chi-square per bin (float32 on the device).
+TEST_F(GpuCli, DeviceRestorationsFitIsTheCpusFromItsRestoredCube) {
+  const std::string dir = test::scratch_dir("gpu_cli_fit");
+  const std::string capture = dir + "/letter.mat";
+  const auto sim = run_nlos({"simulate", "--scene", "letter:E,depth=0.5,size=0.6", "--grid", "8", "--bins", "256",
+                             "--irf", "gauss:200", "--photons", "2e5", "--seed", "3", "--out", capture, "--quiet"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  std::vector<NpyArray> statuses;
+  for (const char* backend : {"cpu", "gpu"}) {
+    const std::string out = dir + "/" + backend;
+    std::vector<std::string> args = {"reconstruct", capture, "--deconv", "sbl", "--irf", "gauss:200", "--backend",
+                                     backend, "--outputs", "pictures", "--out", out, "--quiet"};
+    if (std::string(backend) == "gpu") args.push_back("--device-sbl");
+    const auto r = run_nlos(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    statuses.push_back(read_npy(out + "/status.npy"));
+    ASSERT_EQ(statuses.back().shape, (std::vector<std::size_t>{8, 8, 8})) << backend;
+  }
+  int assessed = 0;
+  for (std::size_t p = 0; p < 64; ++p) {
+    const double cpu_fit = statuses[0].values[p * 8 + 7], gpu_fit = statuses[1].values[p * 8 + 7];
+    EXPECT_NEAR(gpu_fit, cpu_fit, 0.005 + 0.01 * cpu_fit) << "fit chi-square per bin, pixel " << p;
+    assessed += cpu_fit > 0 && statuses[0].values[p * 8] == 1;  // converged on the CPU
+  }
+  EXPECT_GT(assessed, 32) << "converged pixels with a fit to compare";
 }
 
 struct BadFlag {

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "pipeline/pixel_status.hpp"
+#include "render/colormap.hpp"
 
 namespace nlos {
 namespace {
@@ -24,6 +25,8 @@ PixelStatusGrid numbered_grid() {
     s.background = 0.01f * static_cast<float>(p);
     s.echo_from_neighbourhood = p == 6;
     s.starved = p == 3;
+    s.fit_chi2 = 0.25f * static_cast<float>(p);
+    s.fit_bins = p;
   }
   return g;
 }
@@ -53,7 +56,7 @@ TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
   const PixelStatusGrid g = numbered_grid();
   const std::vector<float> a = pixel_status_array(g);
   const std::size_t c = kPixelStatusChannels.size();
-  ASSERT_EQ(c, 7u);
+  ASSERT_EQ(c, 8u);
   ASSERT_EQ(a.size(), 8 * c);
   for (int x = 0; x < g.nx; ++x)
     for (int y = 0; y < g.ny; ++y) {
@@ -66,7 +69,9 @@ TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
       EXPECT_FLOAT_EQ(v[4], 0.01f * p);
       EXPECT_EQ(v[5], p == 6 ? 1.0f : 0.0f);
       EXPECT_EQ(v[6], p == 3 ? 1.0f : 0.0f);
+      EXPECT_FLOAT_EQ(v[7], 0.25f * p) << "fit chi-square per bin, pixel " << p;
     }
+  EXPECT_STREQ(kPixelStatusChannels[7], "fit_chi2_per_bin");
   EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::NotConverged)], "at_iteration_cap");
   EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::Empty)], "empty");
 }
@@ -106,6 +111,31 @@ TEST(PixelStatus, ProfileMapShowsTheDimAndThePhotonStarvedPixels) {
   for (int a = 0; a < 4; ++a)
     for (int b = a + 1; b < 4; ++b)
       EXPECT_NE(pixel_profile_colour(a & 1, a & 2), pixel_profile_colour(b & 1, b & 2)) << a << " and " << b;
+}
+
+// The fit map (the second row's third cell) is on a fixed scale of 0 to 3 chi-square per bin,
+// so that 1, the photon noise, has one colour in every run: values above 3 take the top colour,
+// pixels with no assessed bin are black.
+TEST(PixelStatus, FitMapShowsTheChiSquareOnAFixedScale) {
+  PixelStatusGrid g = converged_grid();
+  for (PixelRestoration& p : g.pixels) {
+    p.fit_chi2 = 1.0f;
+    p.fit_bins = 40;
+  }
+  g.pixels[0 * 4 + 1].fit_chi2 = 5.0f;  // x = 0, y = 1: off the scale
+  g.pixels[2 * 4 + 3].fit_chi2 = 0.0f;  // x = 2, y = 3: nothing assessed
+  g.pixels[2 * 4 + 3].fit_bins = 0;
+  g.pixels[3 * 4 + 0].fit_chi2 = 1.5f;  // x = 3, y = 0
+  const RgbImage img = render_pixel_status(g);
+  auto colour_at = [&](int cube_x, int cube_y) { return colour_in_map(img, 1, 2, cube_x, cube_y); };
+  auto viridis = [](double v) {
+    const auto c = apply_colormap(Colormap::Viridis, v);
+    return Colour{c[0], c[1], c[2]};
+  };
+  EXPECT_EQ(colour_at(1, 1), viridis(1.0 / 3.0));
+  EXPECT_EQ(colour_at(0, 1), viridis(1.0));
+  EXPECT_EQ(colour_at(3, 0), viridis(0.5));
+  EXPECT_EQ(colour_at(2, 3), (Colour{0, 0, 0})) << "a pixel with no assessed bin";
 }
 
 TEST(PixelStatus, EveryStateHasItsOwnColour) {

@@ -150,6 +150,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
   r.cube = TransientCube(cube.nx, cube.ny, cube.nt, cube.bin_width_s, cube.wall_half_width_m);
   r.cube.confocal = cube.confocal;
   r.pixels.assign(cube.pixel_count(), {});
+  r.window_restored.assign(r.windows.size() * cube.pixel_count(), 0);
   std::vector<ConvolutionModel> models;
   std::vector<SblDeconvolver> deconvolvers;
   models.reserve(r.windows.size());  // the deconvolvers keep references to the models
@@ -246,6 +247,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
           }
           continue;
         }
+        r.window_restored[k * total + p] = 1;
         PixelState state = PixelState::Restored;
         int iterations = 0, active_bins = 0;
         float sigma2 = 0;

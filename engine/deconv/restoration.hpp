@@ -54,6 +54,10 @@ struct PixelRestoration {
   float background = 0;  // counts per bin
   bool echo_from_neighbourhood = false;  // a window too dim alone, restored on its neighbourhood's echo
   bool starved = false;  // a window restored as photon-starved (SblSettings::starved_photons)
+  // How well the restored windows explain the counts (deconv/restoration_fit.hpp): Pearson's
+  // chi-square per bin over fit_bins bins; 0 and 0 until assessed, and where nothing was.
+  float fit_chi2 = 0;
+  int fit_bins = 0;
 };
 
 struct RestorationResult {
@@ -62,6 +66,8 @@ struct RestorationResult {
   std::string window_chosen_by;
   TemporalWindow span() const;          // first window's start to last window's end
   std::vector<PixelRestoration> pixels;  // indexed like the cube's pixels
+  // 1 where window k of pixel p was deconvolved (not left empty), at k * pixels.size() + p.
+  std::vector<std::uint8_t> window_restored;
   int empty = 0, converged = 0, not_converged = 0, fallback = 0, restored = 0;
   int echo_from_neighbourhood = 0;  // restored pixels with a window empty alone (SBL's shared profile)
   int starved = 0;                  // restored pixels with a photon-starved window (SblSettings::starved_photons)
@@ -69,6 +75,10 @@ struct RestorationResult {
   double seconds_per_pixel = 0;  // over the pixels actually deconvolved (CPU-seconds on the CPU path)
   double mean_iterations = 0, mean_active_bins = 0;
   double mean_background = 0;
+  // The fit's summary over the assessed pixels (assess_restoration_fit): how many, and the
+  // 10th, 50th and 90th percentiles of their chi-square per bin.
+  int fit_assessed = 0;
+  double fit_chi2_p10 = 0, fit_chi2_median = 0, fit_chi2_p90 = 0;
   std::vector<std::string> notes;
 };
 

@@ -7,6 +7,7 @@
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "deconv/convolution_model.hpp"
+#include "deconv/restoration_fit.hpp"
 #include "pipeline/reconstruction_backend.hpp"
 #include "recon/fk_migration.hpp"
 
@@ -97,6 +98,10 @@ ReconstructionOutputs CpuBackend::reconstruct(const TransientCube& cube, const R
       out.volume = lct(r.cube, settings, times, &out.wiener_gcv, &as_captured);
     } else {
       out.volume = lct_method ? lct(r.cube, settings, times, &out.wiener_gcv) : fk(r.cube, times);
+    }
+    {
+      ScopedStage stage(times, "deconvolution.fit");
+      assess_restoration_fit(cube, *request->irf, r);
     }
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);

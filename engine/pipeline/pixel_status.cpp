@@ -15,6 +15,7 @@ namespace nlos {
 namespace {
 
 constexpr int kMinPictureSize = RenderSettings{}.min_size;  // enlarged like the volume's pictures
+constexpr float kFitChi2MapTop = 3.0f;  // the fit map's scale, 0 to 3: 1 (the photon noise) a third up
 
 // One colour per PixelState code, chosen to read apart at a glance: grey for nothing to do,
 // green for done, orange for stopped early, red for failed, blue for the non-iterative baselines.
@@ -139,6 +140,7 @@ std::vector<float> pixel_status_array(const PixelStatusGrid& grid) {
     v[4] = s.background;
     v[5] = s.echo_from_neighbourhood ? 1.0f : 0.0f;
     v[6] = s.starved ? 1.0f : 0.0f;
+    v[7] = s.fit_chi2;
   }
   return out;
 }
@@ -181,6 +183,14 @@ RgbImage render_pixel_status(const PixelStatusGrid& grid) {
   add_map_from_zero("BACKGROUND", 0.0, [](const PixelRestoration& p) { return p.background; });
   maps.push_back(profile_map(pixels, nx, ny));
   captions.push_back("PROFILE");
+  // A fixed scale, so that the colour of "explained to the photon noise" (1) is the same in
+  // every run; pixels not assessed are black.
+  Image2d fit = channel_map(pixels, nx, ny, [](const PixelRestoration& p) {
+    return p.fit_bins > 0 ? std::min(p.fit_chi2, kFitChi2MapTop) : std::numeric_limits<float>::quiet_NaN();
+  });
+  const bool any_fit = finite_range(fit).any();
+  maps.push_back(render_scalar_map(fit, 0.0, kFitChi2MapTop, Colormap::Viridis, kMinPictureSize));
+  captions.push_back(any_fit ? "FIT CHI2/BIN 0-3" : "FIT CHI2/BIN: NONE");
   maps.push_back(legend(pixels, maps[0].width, maps[0].height));
   captions.push_back("");
   return labelled_grid(maps, captions, 4);

@@ -48,8 +48,9 @@ class ReconstructionBackend {
   virtual Volume fk(const TransientCube& cube, StageTimes* times) = 0;
   // Restoration alone; the result holds the restored cube.
   virtual RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) = 0;
-  // Restoration (if requested; its status into *restoration, without the restored cube), then
-  // LCT (lct = true) or f-k, then the projections if asked for, as one chain of stages.
+  // Restoration (if requested; its status, with each pixel's fit to the counts
+  // (assess_restoration_fit), into *restoration, without the restored cube), then LCT (lct =
+  // true) or f-k, then the projections if asked for, as one chain of stages.
   virtual ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
                                             RestorationResult* restoration, bool lct, const LctSettings& settings,
                                             const OutputRequest& outputs, StageTimes* times) = 0;

@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "deconv/residual_smoothing.hpp"
+#include "deconv/restoration_fit.hpp"
 
 namespace nlos {
 namespace fs = std::filesystem;
@@ -106,6 +107,8 @@ RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bi
   RestorationOutcome out;
   out.irf = prepare_deconvolution_irf(cube, o, progress);
   out.result = backend.restore(cube, make_restoration_request(first_valid_bin, out.irf, o, progress), times);
+  ScopedStage stage(times, "deconvolution.fit");
+  assess_restoration_fit(cube, out.irf, out.result);
   return out;
 }
 
@@ -195,6 +198,17 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   px["mean_iterations"] = r.mean_iterations;
   px["mean_active_bins"] = r.mean_active_bins;
   px["mean_background_counts_per_bin"] = r.mean_background;
+  // Pearson's chi-square per bin of each restored pixel's transient convolved back with the
+  // IRF against its counts (deconv/restoration_fit.hpp): about 1 where the restoration
+  // explains the counts to the photon noise.
+  Json fit = Json::object();
+  fit["pixels_assessed"] = r.fit_assessed;
+  fit["min_counts_per_bin"] = kFitMinCounts;  // the bins assessed: counts averaging this over +-3 bins
+  fit["local_mean_half_width_bins"] = kFitLocalMeanHalfWidth;
+  fit["p10"] = r.fit_chi2_p10;
+  fit["median"] = r.fit_chi2_median;
+  fit["p90"] = r.fit_chi2_p90;
+  px["fit_chi2_per_bin"] = fit;
   j["pixels"] = px;
   j["seconds"] = r.seconds;
   j["cpu_seconds_per_pixel"] = r.seconds_per_pixel;
@@ -217,6 +231,13 @@ std::string restoration_summary(const RestorationResult& r) {
     s << ")";
   }
   s << ", " << r.empty << " empty; " << r.seconds << " s";
+  if (r.fit_assessed > 0) {
+    std::ostringstream fit;
+    fit.precision(3);
+    fit << "; fit chi2/bin median " << r.fit_chi2_median << " (10-90 %: " << r.fit_chi2_p10 << "-" << r.fit_chi2_p90
+        << "; 1 = explained to the photon noise)";
+    s << fit.str();
+  }
   return s.str();
 }
 

@@ -6,6 +6,7 @@
 #include "split_buffer.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
+#include "deconv/restoration_fit.hpp"
 #include "recon/padded_volume.hpp"
 #include "stages/gpu_fk.hpp"
 #include "stages/gpu_irf_convolution.hpp"
@@ -137,6 +138,10 @@ ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const R
     ReconstructionOutputs out =
         reconstruct_here(r.cube, nullptr, restored_with, nullptr, lct_method, settings, outputs, times);
     cpu_restoration_ = why;
+    {
+      ScopedStage stage(times, "deconvolution.fit");
+      assess_restoration_fit(cube, *restored_with, r);
+    }
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
     return out;
@@ -189,6 +194,12 @@ ReconstructionOutputs GpuBackend::reconstruct_here(const TransientCube& cube, Gp
       if (name.rfind("deconvolution.", 0) == 0) seconds += t;
     if (seconds == 0) seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - submitted).count();
     *restoration = restore->collect(seconds);
+    // The fit to the counts is the host's, as on the CPU: the restored cube comes back once.
+    ScopedStage stage(times, "deconvolution.fit");
+    restoration->cube = TransientCube(cube.nx, cube.ny, cube.nt, cube.bin_width_s, cube.wall_half_width_m);
+    restored->download(restoration->cube.counts.data(), restored->bytes());
+    assess_restoration_fit(cube, *restored_with, *restoration);
+    restoration->cube = TransientCube();
   }
   return out;
 }

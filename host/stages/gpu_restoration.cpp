@@ -407,6 +407,7 @@ RestorationResult GpuRestoration::collect(double seconds) const {
   r.window_chosen_by = chosen_by_;
   r.notes = notes_;
   r.pixels.assign(pixels_, {});
+  r.window_restored.assign(windows_.size() * pixels_, 0);
   std::vector<std::uint32_t> words(status_.bytes() / 4);
   status_.download(words.data(), status_.bytes());
   auto as_float = [](std::uint32_t bits) {
@@ -426,6 +427,7 @@ RestorationResult GpuRestoration::collect(double seconds) const {
       const int iterations = sbl ? static_cast<int>(w[1]) : state == PixelState::Empty ? 0 : rl_iterations;
       add_window_status(st, state, iterations, sbl ? static_cast<int>(w[2]) : 0, sbl ? as_float(w[3]) : 0.0f,
                         as_float(w[5]), strongest);
+      if (state != PixelState::Empty) r.window_restored[k * pixels_ + p] = 1;
       if (w[7] != 0) st.echo_from_neighbourhood = true;
       if (sbl && state != PixelState::Empty && (w[8] & shaders::kStarvedWindow) != 0) st.starved = true;
     }

@@ -50,11 +50,14 @@ const char* const kDeconvUsage =
     "                   zero outside the window; reconstruct it with\n"
     "                   nlos reconstruct DIR/restored.npy --bin-ps B --wall-width W --out ...\n"
     "  transients.png   raw and restored transients of a few pixels\n"
-    "  status.npy       float32 (Nx, Ny, 6): every pixel's state (0 empty, 1 converged, 2 at the\n"
+    "  status.npy       float32 (Nx, Ny, 8): every pixel's state (0 empty, 1 converged, 2 at the\n"
     "                   iteration cap, 3 fallback, 4 restored), iterations, active bins, noise\n"
-    "                   variance, background per bin, echo from neighbourhood (report.json names them)\n"
+    "                   variance, background per bin, echo from neighbourhood, photon-starved, and\n"
+    "                   the fit: chi-square per bin of the restored transient convolved back with\n"
+    "                   the IRF against the counts, about 1 where it explains them to the photon\n"
+    "                   noise (report.json names the channels)\n"
     "  status.png       those as maps, oriented like front.png\n"
-    "  report.json      IRF, window, settings, per-pixel status summary, times\n"
+    "  report.json      IRF, window, settings, per-pixel status summary and fit, times\n"
     "\n"
     "Flags:\n";
 
