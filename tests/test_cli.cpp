@@ -256,7 +256,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   ASSERT_EQ(status.shape, (std::vector<std::size_t>{16, 16, 8}));
   const std::size_t c = status.shape[2];
   std::vector<int> per_state(5, 0);
-  std::vector<double> fits;  // the last channel: the fit's chi-square per bin where assessed
+  std::vector<double> fits;  // the last channel: the fit's reduced chi-square where assessed
   for (std::size_t p = 0; p < 256; ++p) {
     const double state = status.values[p * c], iterations = status.values[p * c + 1];
     const double fit = status.values[p * c + 7];
@@ -281,7 +281,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_GT(per_state[1], 0);
   // The report's fit summary is that of the status channel: as many pixels, the same median
   // (the nearest rank), and SBL explains this capture's counts to the photon noise.
-  const auto fit_at = report.find("\"fit_chi2_per_bin\"");
+  const auto fit_at = report.find("\"fit_reduced_chi2\"");
   ASSERT_NE(fit_at, std::string::npos) << report;
   EXPECT_EQ(reported("pixels_assessed"), static_cast<int>(fits.size()));
   ASSERT_GT(fits.size(), 20u);
@@ -292,7 +292,7 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NEAR(std::stod(report.substr(median_at + 10)), median, 1e-5 * median);
   EXPECT_GT(median, 0.6);
   EXPECT_LT(median, 1.5);
-  EXPECT_NE(dec.out.find("fit chi2/bin median"), std::string::npos) << dec.out;
+  EXPECT_NE(dec.out.find("fit reduced chi2 median"), std::string::npos) << dec.out;
   EXPECT_NE(report.find("\"state_codes\""), std::string::npos) << "the report says what the codes mean";
   for (const char* key : {"\"windows\"", "\"skipped_empty\"", "\"echo_from_neighbourhood\"", "\"converged\"",
                           "\"cpu_seconds_per_pixel\"", "\"coupling\""})

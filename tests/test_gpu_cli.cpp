@@ -200,8 +200,7 @@ TEST_F(GpuCli, PicturesOnlyLeaveTheVolumeOnTheDevice) {
 // only the pictures come back: the states agree on all but at most 1 pixel in 50 (a pixel that
 // converges in the last iterations before the cap on one backend may reach the cap on the
 // other: float32 against double in the stopping test, as test_gpu_deconv states), the
-// iterations of pixels in the same state within 3, their photon-starved marks alike and their
-// fit's chi-square per bin within 0.02 + 5 %.
+// iterations of pixels in the same state within 3 and their photon-starved marks alike.
 TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
   const std::string dir = test::scratch_dir("gpu_cli_status");
   const std::string input = point_capture(dir, 16, 128);
@@ -236,7 +235,7 @@ TEST_F(GpuCli, DeviceRestorationWritesThePixelStatusOfTheCpu) {
 
 // Each pixel's fit to the counts (status.npy's last channel) is the host's from the restored
 // cube on both backends, the device's downloaded once: on a simulated letter's photon counts
-// the two agree within 0.005 + 1 % of chi-square per bin (float32 on the device).
+// the two agree within 0.005 + 1 % of reduced chi-square (float32 on the device).
 TEST_F(GpuCli, DeviceRestorationsFitIsTheCpusFromItsRestoredCube) {
   const std::string dir = test::scratch_dir("gpu_cli_fit");
   const std::string capture = dir + "/letter.mat";
@@ -257,7 +256,7 @@ TEST_F(GpuCli, DeviceRestorationsFitIsTheCpusFromItsRestoredCube) {
   int assessed = 0;
   for (std::size_t p = 0; p < 64; ++p) {
     const double cpu_fit = statuses[0].values[p * 8 + 7], gpu_fit = statuses[1].values[p * 8 + 7];
-    EXPECT_NEAR(gpu_fit, cpu_fit, 0.005 + 0.01 * cpu_fit) << "fit chi-square per bin, pixel " << p;
+    EXPECT_NEAR(gpu_fit, cpu_fit, 0.005 + 0.01 * cpu_fit) << "fit reduced chi-square, pixel " << p;
     assessed += cpu_fit > 0 && statuses[0].values[p * 8] == 1;  // converged on the CPU
   }
   EXPECT_GT(assessed, 32) << "converged pixels with a fit to compare";

@@ -69,9 +69,9 @@ TEST(PixelStatus, ArrayKeepsTheCubeLayoutAndTheChannelOrder) {
       EXPECT_FLOAT_EQ(v[4], 0.01f * p);
       EXPECT_EQ(v[5], p == 6 ? 1.0f : 0.0f);
       EXPECT_EQ(v[6], p == 3 ? 1.0f : 0.0f);
-      EXPECT_FLOAT_EQ(v[7], 0.25f * p) << "fit chi-square per bin, pixel " << p;
+      EXPECT_FLOAT_EQ(v[7], 0.25f * p) << "fit reduced chi-square, pixel " << p;
     }
-  EXPECT_STREQ(kPixelStatusChannels[7], "fit_chi2_per_bin");
+  EXPECT_STREQ(kPixelStatusChannels[7], "fit_reduced_chi2");
   EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::NotConverged)], "at_iteration_cap");
   EXPECT_STREQ(kPixelStateNames[static_cast<int>(PixelState::Empty)], "empty");
 }
@@ -113,7 +113,7 @@ TEST(PixelStatus, ProfileMapShowsTheDimAndThePhotonStarvedPixels) {
       EXPECT_NE(pixel_profile_colour(a & 1, a & 2), pixel_profile_colour(b & 1, b & 2)) << a << " and " << b;
 }
 
-// The fit map (the second row's third cell) is on a fixed scale of 0 to 3 chi-square per bin,
+// The fit map (the second row's third cell) is on a fixed scale of 0 to 3 reduced chi-square,
 // so that 1, the photon noise, has one colour in every run: values above 3 take the top colour,
 // pixels with no assessed bin are black.
 TEST(PixelStatus, FitMapShowsTheChiSquareOnAFixedScale) {

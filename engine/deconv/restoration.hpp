@@ -55,7 +55,8 @@ struct PixelRestoration {
   bool echo_from_neighbourhood = false;  // a window too dim alone, restored on its neighbourhood's echo
   bool starved = false;  // a window restored as photon-starved (SblSettings::starved_photons)
   // How well the restored windows explain the counts (deconv/restoration_fit.hpp): Pearson's
-  // chi-square per bin over fit_bins bins; 0 and 0 until assessed, and where nothing was.
+  // chi-square over its expectation, over fit_bins bins; 0 and 0 until assessed, and where
+  // nothing was.
   float fit_chi2 = 0;
   int fit_bins = 0;
 };
@@ -76,7 +77,7 @@ struct RestorationResult {
   double mean_iterations = 0, mean_active_bins = 0;
   double mean_background = 0;
   // The fit's summary over the assessed pixels (assess_restoration_fit): how many, and the
-  // 10th, 50th and 90th percentiles of their chi-square per bin.
+  // 10th, 50th and 90th percentiles of their reduced chi-square.
   int fit_assessed = 0;
   double fit_chi2_p10 = 0, fit_chi2_median = 0, fit_chi2_p90 = 0;
   std::vector<std::string> notes;

@@ -13,23 +13,23 @@ TransientFit transient_fit(const float* restored, const float* counts, const std
                            const PreparedIrf& irf, double background) {
   std::vector<double> x(restored, restored + n), model(n);
   convolve_with_kernel(irf.h, irf.origin, x.data(), n, model.data());
-  // Which bins: by the counts, not the model, so that a restoration that explains nothing is
-  // scored where the photons are instead of being left out; by their local mean, not the bin's
-  // own count, so that the choice does not favour upward fluctuations.
-  std::vector<double> prefix(n + 1, 0.0);
-  for (int t = 0; t < n; ++t) prefix[t + 1] = prefix[t] + counts[t];
-  double chi2 = 0;
-  TransientFit fit;
+  double chi2 = 0, expected = 0, light = 0;
+  int bins = 0;
   for (int t = 0; t < n; ++t) {
     if (!assessed[t]) continue;
-    const int lo = std::max(0, t - kFitLocalMeanHalfWidth), hi = std::min(n, t + kFitLocalMeanHalfWidth + 1);
-    if ((prefix[hi] - prefix[lo]) / (hi - lo) < kFitMinCounts) continue;
-    const double m = model[t] + background;
+    const double m = std::max(0.0, model[t] + background);
+    const double v = std::max(m, kFitMinCounts);
     const double d = counts[t] - m;
-    chi2 += d * d / std::max(m, kFitMinCounts);
-    ++fit.bins;
+    chi2 += d * d / v;
+    expected += m / v;
+    light += m;
+    ++bins;
   }
-  if (fit.bins > 0) fit.chi2_per_bin = chi2 / fit.bins;
+  TransientFit fit;
+  if (bins == 0 || light < kFitMinCounts) return fit;
+  fit.reduced_chi2 = chi2 / expected;
+  fit.expected = expected;
+  fit.bins = bins;
   return fit;
 }
 
@@ -70,7 +70,7 @@ void assess_restoration_fit(const TransientCube& counts, const PreparedIrf& irf,
       if (!any) continue;
       const TransientFit fit =
           transient_fit(restored.data(), counts.counts.data() + p * nt, assessed.data(), nt, irf, st.background);
-      st.fit_chi2 = static_cast<float>(fit.chi2_per_bin);
+      st.fit_chi2 = static_cast<float>(fit.reduced_chi2);
       st.fit_bins = fit.bins;
     }
   });

@@ -1,15 +1,17 @@
 // How well a restoration explains the photon counts it came from, pixel by pixel: the
 // goodness of fit TCSPC users read first. Each restored window's transient is convolved back
 // with the IRF (the deconvolution's own forward model, convolve_with_kernel), the pixel's
-// background added, and the counts compared with that model by Pearson's chi-square,
-//   chi2 per bin = (1 / N) sum_t (counts_t - model_t)^2 / max(model_t, 1),
-// over the N bins of the pixel's restored windows where the counts, averaged over +-3 bins,
-// hold at least one photon a bin (below that the Poisson variance is too small to weigh a
-// bin by, and one stray count would outweigh a whole echo; the floor of 1 on the variance
-// keeps a bin the model leaves empty finite, and large). For Poisson counts a transient that
-// explains them to the photon noise gives about 1 (the truth's own transients give 1 within
-// a few sqrt(2 / N)); well above 1 the restoration left signal unexplained (too strong a
-// regularisation, a wrong IRF); well below 1 it fitted some of the noise. A value near 1 says
+// background added, and the counts compared with that model m by Pearson's chi-square over
+// every bin of the pixel's restored windows, divided by what it would be on average were the
+// counts Poisson draws of m:
+//   reduced chi2 = sum_t (counts_t - m_t)^2 / v_t  /  sum_t m_t / v_t,   v_t = max(m_t, 1).
+// A bin the model expects a photon or more in adds 1 to the expectation (its Poisson
+// variance is m_t), so where every bin does this is chi-square per bin; a bin of less weighs
+// by its variance floored at one photon, so that one stray count in the background does not
+// outweigh a whole echo, and adds its m_t. So the value is about 1 at any brightness when the
+// restoration explains the counts to the photon noise (the truth's own transients give 1
+// within a few sqrt(2 / bins)); well above 1 it left signal unexplained (too strong a
+// regularisation, a wrong IRF); below 1 it followed some of the noise. A value near 1 says
 // the restoration is as good as any other the counts allow, not that it is the truth's: what
 // the IRF removes the counts cannot tell. Meaningful for photon counts only (not for scaled
 // intensities).
@@ -23,14 +25,14 @@
 
 namespace nlos {
 
-// Bins whose counts average fewer photons than this over +-kFitLocalMeanHalfWidth bins are
-// left out of a pixel's chi-square; no bin's variance is taken below it.
+// The floor of a bin's variance, and what a pixel's model must expect over its restored
+// windows to be assessed: one photon.
 inline constexpr double kFitMinCounts = 1.0;
-inline constexpr int kFitLocalMeanHalfWidth = 3;
 
 struct TransientFit {
-  double chi2_per_bin = 0;  // 0 where no bin was assessed
-  int bins = 0;             // the N above
+  double reduced_chi2 = 0;  // 0 where nothing was assessed
+  double expected = 0;      // the chi-square's expectation, sum_t m_t / v_t: the effective bins
+  int bins = 0;             // bins compared; 0 where the model expects under a photon in all
 };
 
 // One pixel: `restored` and `counts` over the same `n` bins; `assessed[t]` 0 leaves bin t
@@ -41,7 +43,7 @@ TransientFit transient_fit(const float* restored, const float* counts, const std
 
 // Every pixel of `r` (restored from `counts`, the cube restore_cube or a GPU restoration was
 // given, with `irf`): fills PixelRestoration::fit_chi2 / fit_bins over the pixel's restored
-// windows (RestorationResult::pixels' restored_windows) and the result's fit summary.
+// windows (RestorationResult::window_restored) and the result's fit summary.
 void assess_restoration_fit(const TransientCube& counts, const PreparedIrf& irf, RestorationResult& r);
 
 }  // namespace nlos

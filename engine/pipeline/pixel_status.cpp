@@ -190,7 +190,7 @@ RgbImage render_pixel_status(const PixelStatusGrid& grid) {
   });
   const bool any_fit = finite_range(fit).any();
   maps.push_back(render_scalar_map(fit, 0.0, kFitChi2MapTop, Colormap::Viridis, kMinPictureSize));
-  captions.push_back(any_fit ? "FIT CHI2/BIN 0-3" : "FIT CHI2/BIN: NONE");
+  captions.push_back(any_fit ? "FIT REDUCED CHI2 0-3" : "FIT REDUCED CHI2: NONE");
   maps.push_back(legend(pixels, maps[0].width, maps[0].height));
   captions.push_back("");
   return labelled_grid(maps, captions, 4);

@@ -22,13 +22,13 @@ namespace nlos {
 // SBL's final sigma^2 of its strongest window (counts^2; 0 for RL and Tikhonov),
 // "background_per_bin" the counts per bin removed, "echo_from_neighbourhood" 1 where a window
 // too dim alone was restored on its neighbourhood's echo, "starved" 1 where a window was
-// restored as photon-starved (SblSettings::starved_photons), "fit_chi2_per_bin" Pearson's
-// chi-square per bin of the restored windows convolved back with the IRF against the counts
-// (deconv/restoration_fit.hpp; about 1 where they explain the counts to the photon noise, 0
-// where nothing was assessed).
+// restored as photon-starved (SblSettings::starved_photons), "fit_reduced_chi2" Pearson's
+// chi-square of the restored windows convolved back with the IRF against the counts, over its
+// expectation (deconv/restoration_fit.hpp; about 1 where they explain the counts to the photon
+// noise, 0 where nothing was assessed).
 inline constexpr std::array<const char*, 8> kPixelStatusChannels = {
     "state",          "iterations",         "active_bins",             "noise_variance",
-    "background_per_bin", "echo_from_neighbourhood", "starved", "fit_chi2_per_bin"};
+    "background_per_bin", "echo_from_neighbourhood", "starved", "fit_reduced_chi2"};
 // Indexed by PixelState's code: what "state" means.
 inline constexpr std::array<const char*, 5> kPixelStateNames = {"empty", "converged", "at_iteration_cap", "fallback",
                                                                 "restored"};
@@ -45,7 +45,7 @@ std::vector<float> pixel_status_array(const PixelStatusGrid& grid);
 // The maps of status.png: state (one colour per PixelState), iterations, active bins, noise
 // variance (log10) and background, each captioned with its range, the profile map (which
 // pixels SBL restored on their neighbourhood's echo or as photon-starved), the fit's
-// chi-square per bin on a fixed scale of 0 to 3 (1, the photon noise, a third of the way up), and a legend with
+// reduced chi-square on a fixed scale of 0 to 3 (1, the photon noise, a third of the way up), and a legend with
 // the count of pixels in each state and each profile class. Throws InputError if the statuses
 // do not fill the grid.
 RgbImage render_pixel_status(const PixelStatusGrid& grid);

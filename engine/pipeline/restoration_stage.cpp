@@ -198,17 +198,16 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   px["mean_iterations"] = r.mean_iterations;
   px["mean_active_bins"] = r.mean_active_bins;
   px["mean_background_counts_per_bin"] = r.mean_background;
-  // Pearson's chi-square per bin of each restored pixel's transient convolved back with the
-  // IRF against its counts (deconv/restoration_fit.hpp): about 1 where the restoration
-  // explains the counts to the photon noise.
+  // Each restored pixel's transient convolved back with the IRF against its counts: Pearson's
+  // chi-square over its expectation (deconv/restoration_fit.hpp), about 1 where the
+  // restoration explains the counts to the photon noise.
   Json fit = Json::object();
   fit["pixels_assessed"] = r.fit_assessed;
-  fit["min_counts_per_bin"] = kFitMinCounts;  // the bins assessed: counts averaging this over +-3 bins
-  fit["local_mean_half_width_bins"] = kFitLocalMeanHalfWidth;
+  fit["variance_floor_counts"] = kFitMinCounts;
   fit["p10"] = r.fit_chi2_p10;
   fit["median"] = r.fit_chi2_median;
   fit["p90"] = r.fit_chi2_p90;
-  px["fit_chi2_per_bin"] = fit;
+  px["fit_reduced_chi2"] = fit;
   j["pixels"] = px;
   j["seconds"] = r.seconds;
   j["cpu_seconds_per_pixel"] = r.seconds_per_pixel;
@@ -234,7 +233,7 @@ std::string restoration_summary(const RestorationResult& r) {
   if (r.fit_assessed > 0) {
     std::ostringstream fit;
     fit.precision(3);
-    fit << "; fit chi2/bin median " << r.fit_chi2_median << " (10-90 %: " << r.fit_chi2_p10 << "-" << r.fit_chi2_p90
+    fit << "; fit reduced chi2 median " << r.fit_chi2_median << " (10-90 %: " << r.fit_chi2_p10 << "-" << r.fit_chi2_p90
         << "; 1 = explained to the photon noise)";
     s << fit.str();
   }

@@ -53,7 +53,7 @@ const char* const kDeconvUsage =
     "  status.npy       float32 (Nx, Ny, 8): every pixel's state (0 empty, 1 converged, 2 at the\n"
     "                   iteration cap, 3 fallback, 4 restored), iterations, active bins, noise\n"
     "                   variance, background per bin, echo from neighbourhood, photon-starved, and\n"
-    "                   the fit: chi-square per bin of the restored transient convolved back with\n"
+    "                   the fit: reduced chi-square of the restored transient convolved back with\n"
     "                   the IRF against the counts, about 1 where it explains them to the photon\n"
     "                   noise (report.json names the channels)\n"
     "  status.png       those as maps, oriented like front.png\n"
