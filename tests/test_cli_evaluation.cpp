@@ -78,6 +78,21 @@ TEST(Cli, EvaluateScenesScoresAScenesFile) {
     if (k != std::string::npos) std::sscanf(json.c_str() + k + key.size() + 4, "%lf", &v);
     return v;
   };
+  // The fit to the counts: the truth's own transients explain them to the photon noise, and
+  // SBL's at least as well (it follows a little of the noise); the sentence under the table
+  // gives both.
+  const double truth_fit = json_number("truth_fit_reduced_chi2_median");
+  double sbl_fit = -1;
+  const std::size_t sbl_at = json.find("\"fit_reduced_chi2_median\": ", json.find("\"SBL-LCT\": {"));
+  ASSERT_NE(sbl_at, std::string::npos) << json;
+  std::sscanf(json.c_str() + sbl_at + 27, "%lf", &sbl_fit);
+  EXPECT_NEAR(truth_fit, 1.0, 0.1) << json;
+  EXPECT_GT(sbl_fit, 0.5) << json;
+  EXPECT_LE(sbl_fit, truth_fit + 0.02) << json;
+  EXPECT_NE(table.find("SBL's at most the truth's on " + std::string(sbl_fit <= truth_fit ? "1" : "0") + " of 1"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(r.out.find("fit to the counts (median reduced chi2): SBL "), std::string::npos) << r.out;
   const double deconvolved = json_number("sbl_pixels_deconvolved"), at_cap = json_number("sbl_pixels_at_iteration_cap");
   EXPECT_GT(deconvolved, 0) << json;
   EXPECT_LE(deconvolved, 32 * 32) << json;

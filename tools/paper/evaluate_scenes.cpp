@@ -32,6 +32,7 @@
 #include "deconv/convolution_model.hpp"
 #include "deconv/irf_model.hpp"
 #include "deconv/restoration.hpp"
+#include "deconv/restoration_fit.hpp"
 #include "report_format.hpp"
 #include "scene_score.hpp"
 #include "io/atomic_output.hpp"
@@ -264,6 +265,7 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
     rs.method = method;
     rs.sbl = sbl_settings;
     restored.emplace_back(name, restore_cube(noisy, 0, sim.irf, rs));
+    assess_restoration_fit(noisy, sim.irf, restored.back().second);
   }
   const TemporalWindow window = restored[0].second.span();  // every method gates the same data the same way
 
@@ -284,7 +286,16 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   };
   pictures.push_back(front_view_picture(truth, n));
   score("LCT", noisy);
-  for (const auto& [name, r] : restored) score(name, r.cube);
+  for (const auto& [name, r] : restored) {
+    score(name, r.cube);
+    out.methods.back().fit_reduced_chi2 = r.fit_chi2_median;
+  }
+  {
+    RestorationResult truth_as_restored = restored[0].second;  // SBL's windows and backgrounds
+    truth_as_restored.cube = sim.impulse;
+    assess_restoration_fit(noisy, sim.irf, truth_as_restored);
+    out.truth_fit_reduced_chi2 = truth_as_restored.fit_chi2_median;
+  }
   const RestorationResult& sbl_run = restored[0].second;
   out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
   out.sbl_pixels_deconvolved = sbl_run.converged + sbl_run.not_converged + sbl_run.fallback;
@@ -323,6 +334,33 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   decide_verdicts(out);
   return out;
 }
+
+// Each restoration's fit to the counts over the scenes of a run (its median reduced chi-square
+// per scene, SceneScore), against the truth's: whether each explains the counts at least as
+// well as the simulation's own transients do.
+struct FitSpread {
+  std::array<double, 4> lo{1e300, 1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300, -1e300};  // SBL, RL, TK, the truth
+  int scenes = 0, sbl_at_most_truth = 0;
+  void add(const SceneScore& r) {
+    const std::array<double, 4> v = {*r.methods[1].fit_reduced_chi2, *r.methods[2].fit_reduced_chi2,
+                                     *r.methods[3].fit_reduced_chi2, r.truth_fit_reduced_chi2};
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      lo[k] = std::min(lo[k], v[k]);
+      hi[k] = std::max(hi[k], v[k]);
+    }
+    ++scenes;
+    sbl_at_most_truth += v[0] <= v[3] ? 1 : 0;
+  }
+  std::string sentence() const {
+    if (scenes == 0) return "";
+    auto range = [&](std::size_t k) { return fixed_digits(lo[k], 3) + "-" + fixed_digits(hi[k], 3); };
+    return "The fit to the counts (each restoration's transients convolved back with the IRF against the capture: the "
+           "median over the pixels of the reduced chi-square, about 1 where they explain the counts to the photon noise, "
+           "README: the fit to the counts), over the scenes: SBL " + range(0) + ", RL " + range(1) + ", TK " + range(2) +
+           ", the truth's own transients " + range(3) + "; SBL's at most the truth's on " + std::to_string(sbl_at_most_truth) +
+           " of " + std::to_string(scenes) + " (it explains the counts at least as well as the truth does).";
+  }
+};
 
 std::string photons_text(double p) {
   char b[32];
@@ -399,6 +437,7 @@ int main(int argc, char** argv) {
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
     SceneTally tally;
+    FitSpread fits;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const SceneCase& c = cases[i];
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
@@ -406,6 +445,7 @@ int main(int argc, char** argv) {
       std::vector<RgbImage> scene_pictures;
       const SceneScore r = evaluate(c, sbl, sweep, policy, scene_pictures);
       tally.add(r);
+      fits.add(r);
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
          << fixed_digits(r.ideal_ssim, 3) << " / " << fixed_digits(r.ideal_psnr_db, 1);
       auto image_cell = [&](double ssim, double psnr_db) { md << " | " << fixed_digits(ssim, 3) << " / " << fixed_digits(psnr_db, 1); };
@@ -431,6 +471,9 @@ int main(int argc, char** argv) {
                           "RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n"
                         : "    LCT Wiener constants chosen by GCV: LCT %.3g, SBL-LCT %.3g, RL-LCT %.3g, TK-LCT %.3g, ideal-LCT %.3g\n",
                     r.methods[0].lct_snr, r.methods[1].lct_snr, r.methods[2].lct_snr, r.methods[3].lct_snr, r.ideal_lct_snr);
+      std::printf("    fit to the counts (median reduced chi2): SBL %.3f, RL %.3f, TK %.3f, the truth %.3f\n",
+                  *r.methods[1].fit_reduced_chi2, *r.methods[2].fit_reduced_chi2, *r.methods[3].fit_reduced_chi2,
+                  r.truth_fit_reduced_chi2);
       if (r.sbl_pixels_fallback > 0)
         std::printf("    SBL left %d pixel%s as %s input: a restoration that ran away or failed\n", r.sbl_pixels_fallback,
                     r.sbl_pixels_fallback == 1 ? "" : "s", r.sbl_pixels_fallback == 1 ? "its" : "their");
@@ -464,6 +507,7 @@ int main(int argc, char** argv) {
         jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
         jm["mean_transient_ssim"] = m.transients.mean_ssim;
         if (m.best_wiener) jm["best_wiener"] = best_wiener_json(*m.best_wiener);
+        if (m.fit_reduced_chi2) jm["fit_reduced_chi2_median"] = *m.fit_reduced_chi2;
         j[m.name] = jm;
       }
       Json ideal = Json::object();
@@ -478,6 +522,7 @@ int main(int argc, char** argv) {
       gated["lct_snr"] = r.gated_lct_snr;
       j["gated-LCT"] = gated;
       j["truth_mean_fwhm_bins"] = r.truth_fwhm;
+      j["truth_fit_reduced_chi2_median"] = r.truth_fit_reduced_chi2;
       j["sbl_cpu_seconds_per_pixel"] = r.sbl_cpu_seconds_per_pixel;
       j["sbl_pixels_deconvolved"] = r.sbl_pixels_deconvolved;
       j["sbl_pixels_at_iteration_cap"] = r.sbl_pixels_at_cap;
@@ -529,6 +574,7 @@ int main(int argc, char** argv) {
        << fixed_digits(kPaperFwhmRatio, 2) << " on " << tally.fwhm_ratio_wins << ". ideal-LCT: LCT of the simulation's transients before the IRF and the noise, what a perfect "
           "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
+    md << "\n" << fits.sentence() << "\n";
     if (tally.swept > 0)
       md << "\nEvery method at its best LCT Wiener constant (" << wiener_sweep_text()
          << " times the reference's; the best SSIM and the best PSNR each at its own): SBL-LCT above LCT in SSIM and PSNR on "

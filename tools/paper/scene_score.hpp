@@ -37,6 +37,9 @@ struct MethodScore {
   double lct_snr = 0;  // the LCT Wiener constant of those scores: the reference's, or its cube's GCV choice
   TransientSummary transients;        // of the restoration (raw for LCT)
   std::optional<BestWiener> best_wiener;  // with the sweep only
+  // A restoration's fit to the counts: the median over the pixels of its reduced chi-square
+  // (deconv/restoration_fit.hpp); none for LCT.
+  std::optional<double> fit_reduced_chi2;
 };
 
 // LCT's Wiener constant for every score of a run (--lct-snr):
@@ -84,6 +87,9 @@ struct SceneScore {
   // The truth's own mean FWHM over the same pixels and window: an extended surface returns
   // over a run of bins, so a restoration far narrower than this is sharper than the truth.
   double truth_fwhm = 0;
+  // The same fit for the truth's own transients (the simulation's before the IRF): what a
+  // restoration that explains the counts exactly as well as the truth scores.
+  double truth_fit_reduced_chi2 = 0;
   double bin_ps = 0;          // the capture's bin width: the transient margins are in picoseconds
   // How the simulator sampled the scene's surfaces (nlos simulate --surface-step): "auto", or
   // "scan" for runs before the step followed the bins, which did not record it.
