@@ -8,6 +8,7 @@
 #include "io/json_writer.hpp"
 #include "io/npy.hpp"
 #include "io/png_writer.hpp"
+#include "render/plot.hpp"
 #include "render/projections.hpp"
 #include "test_support.hpp"
 
@@ -95,6 +96,29 @@ TEST(Projections, OverASliceRangeKeepTheirSlicesAndPeaks) {
   EXPECT_NEAR(depth.at(2, 0), 0.02, 1e-9);
   EXPECT_NEAR(depth.at(1, 1), 0.04, 1e-9);
   EXPECT_TRUE(std::isnan(depth.at(0, 1)));
+}
+
+// plot_panels draws each series to its own peak, or on the scale of the series scale_of names
+// (a fit laid over its counts): half the counts' peak then reaches half the plot's height.
+TEST(PlotPanels, ASeriesOnAnotherSeriesScaleReachesItsShareOfTheHeight) {
+  const Colour red{220, 0, 0}, blue{0, 0, 220};
+  auto top_row_of = [](const RgbImage& img, const Colour& c) {
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const std::uint8_t* p = const_cast<RgbImage&>(img).pixel(x, y);
+        if (p[0] == c[0] && p[1] == c[1] && p[2] == c[2] && y > 20) return y;  // below the title and legend
+      }
+    return -1;
+  };
+  PlotPanel panel;
+  panel.series = {{{0, 0, 0, 10, 0, 0, 0}, red, "A"}, {{0, 5, 0, 0, 0, 0, 0}, blue, "B", 0}};
+  const RgbImage shared = plot_panels({panel}, 640, 180);
+  panel.series[1].scale_of = -1;
+  const RgbImage own = plot_panels({panel}, 640, 180);
+  // The plot spans rows 22 (top) to 160 (bottom) of a 180-row panel.
+  EXPECT_NEAR(top_row_of(own, red), 22, 1);
+  EXPECT_NEAR(top_row_of(own, blue), 22, 1) << "its own peak at the top";
+  EXPECT_NEAR(top_row_of(shared, blue), 91, 1) << "half of A's peak: half way up";
 }
 
 TEST(JsonWriter, EscapesAndOrders) {

@@ -1,8 +1,10 @@
 #include "pipeline/deconvolution_job.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/errors.hpp"
+#include "deconv/convolution_model.hpp"
 #include "io/atomic_output.hpp"
 #include "io/npy.hpp"
 #include "pipeline/pixel_status.hpp"
@@ -64,16 +66,27 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
       PlotPanel panel;
       const std::size_t p = static_cast<std::size_t>(x) * cube.ny + y;
       const PixelRestoration& st = r.pixels[p];
+      char fit_text[48] = "";
+      if (st.fit_bins > 0) std::snprintf(fit_text, sizeof fit_text, " CHI2 %.2f", st.fit_chi2);
       panel.title = "PIXEL " + std::to_string(x) + "," + std::to_string(y) +
-                    (st.state == PixelState::Empty ? " EMPTY" : "");
+                    (st.state == PixelState::Empty ? " EMPTY" : "") + fit_text;
       const TemporalWindow span = r.span();
       panel.x0 = span.start;
-      PlotSeries raw{{}, {120, 120, 120}, "RAW"}, restored{{}, {210, 30, 30}, "RESTORED"};
+      // The restored transient convolved back with the IRF, plus the background: what the
+      // restoration says the detector should have counted, laid over what it counted (the fit
+      // the title's reduced chi-square scores, deconv/restoration_fit.hpp), on the counts' scale.
+      std::vector<float> counted_as(cube.nt);
+      convolve_with_kernel(result.outcome.irf.h, result.outcome.irf.origin, r.cube.counts.data() + p * cube.nt, cube.nt,
+                           counted_as.data());
+      PlotSeries raw{{}, {120, 120, 120}, "RAW"}, restored{{}, {210, 30, 30}, "RESTORED"},
+          fit{{}, {40, 110, 220}, "FIT", 0};
       for (int t = span.start; t < span.start + span.length; ++t) {
         raw.values.push_back(cube.counts[p * cube.nt + t]);
         restored.values.push_back(r.cube.counts[p * cube.nt + t]);
+        fit.values.push_back(st.state == PixelState::Empty ? 0.0 : counted_as[t] + st.background);
       }
       panel.series = {raw, restored};
+      if (st.state != PixelState::Empty) panel.series.push_back(fit);
       panels.push_back(panel);
     }
     write_png(out.stage("transients.png"), plot_panels(panels));

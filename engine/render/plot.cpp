@@ -73,12 +73,16 @@ RgbImage plot_panels(const std::vector<PlotPanel>& panels, int width, int height
     const std::string end = format_number(panel.x0 + (n - 1) * panel.x_step);
     draw_text(img, right - static_cast<int>(end.size()) * 12, plot_bottom + 4, end, axis);
     for (const auto& s : panel.series) {
-      const double peak = *std::max_element(s.values.begin(), s.values.end());
+      const bool shared = s.scale_of >= 0 && s.scale_of < static_cast<int>(panel.series.size()) &&
+                          !panel.series[s.scale_of].values.empty();
+      const std::vector<double>& scale = shared ? panel.series[s.scale_of].values : s.values;
+      const double peak = *std::max_element(scale.begin(), scale.end());
       if (!(peak > 0)) continue;
       int px = -1, py = -1;
       for (std::size_t k = 0; k < s.values.size(); ++k) {
         const int x = left + static_cast<int>(std::lround((right - left) * static_cast<double>(k) / (n - 1)));
-        const int y = plot_bottom - static_cast<int>(std::lround((plot_bottom - plot_top) * std::max(0.0, s.values[k]) / peak));
+        const double height = std::clamp(s.values[k] / peak, 0.0, 1.0);  // a shared scale can be exceeded
+        const int y = plot_bottom - static_cast<int>(std::lround((plot_bottom - plot_top) * height));
         if (px >= 0) line(img, px, py, x, y, s.colour);
         px = x;
         py = y;

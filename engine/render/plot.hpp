@@ -17,11 +17,14 @@ struct PlotSeries {
   std::vector<double> values;
   Colour colour{0, 0, 0};
   std::string label;
+  // Drawn on the scale of the panel's series at this index (its peak at the top) instead of its
+  // own: a model laid over the data it fits. -1: its own peak at the top.
+  int scale_of = -1;
 };
 
 struct PlotPanel {
   std::string title;
-  std::vector<PlotSeries> series;  // all drawn against the same x axis, each scaled to the panel's maximum
+  std::vector<PlotSeries> series;  // all drawn against the same x axis, each scaled to its own maximum (or scale_of's)
   double x0 = 0, x_step = 1;       // axis label values: x of sample k is x0 + k * x_step
 };
 
