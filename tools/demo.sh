@@ -13,4 +13,4 @@ done
 ./build/bin/nlos reconstruct assets/data_s_u.mat --deconv sbl --out out/demo/sbl_lct
 echo
 echo "Pictures: out/demo/{lct,fk,sbl_lct}/{front,top,side,depth}.png"
-echo "SBL's per-pixel status (converged, at the iteration cap, empty): out/demo/sbl_lct/status.png"
+echo "SBL's per-pixel status (converged, at the iteration cap, empty; the fit to the counts): out/demo/sbl_lct/status.png"
