@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -47,6 +48,11 @@ double quantile(std::vector<double>& v, double q) {
 void assess_restoration_fit(const TransientCube& counts, const PreparedIrf& irf, RestorationResult& r) {
   const std::size_t pixels = r.pixels.size();
   const int nt = counts.nt;
+  // A result without its restored cube or window marks is a caller's bug (a backend that
+  // dropped the cube before the fit), not bad input.
+  if (r.cube.counts.size() != counts.counts.size() || pixels != counts.pixel_count() ||
+      r.window_restored.size() != r.windows.size() * pixels)
+    throw std::logic_error("assess_restoration_fit: the restoration does not hold its restored cube and window marks");
   parallel_for(pixels, [&](std::size_t begin, std::size_t end) {
     // The whole transient is convolved, so that light restored near a window's edge lands where
     // the capture saw it; only the restored windows' bins are compared.
