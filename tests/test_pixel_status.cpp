@@ -25,7 +25,7 @@ PixelStatusGrid numbered_grid() {
     s.background = 0.01f * static_cast<float>(p);
     s.echo_from_neighbourhood = p == 6;
     s.starved = p == 3;
-    s.fit_chi2 = 0.25f * static_cast<float>(p);
+    s.fit_reduced_chi2 = 0.25f * static_cast<float>(p);
     s.fit_bins = p;
   }
   return g;
@@ -119,13 +119,13 @@ TEST(PixelStatus, ProfileMapShowsTheDimAndThePhotonStarvedPixels) {
 TEST(PixelStatus, FitMapShowsTheChiSquareOnAFixedScale) {
   PixelStatusGrid g = converged_grid();
   for (PixelRestoration& p : g.pixels) {
-    p.fit_chi2 = 1.0f;
+    p.fit_reduced_chi2 = 1.0f;
     p.fit_bins = 40;
   }
-  g.pixels[0 * 4 + 1].fit_chi2 = 5.0f;  // x = 0, y = 1: off the scale
-  g.pixels[2 * 4 + 3].fit_chi2 = 0.0f;  // x = 2, y = 3: nothing assessed
+  g.pixels[0 * 4 + 1].fit_reduced_chi2 = 5.0f;  // x = 0, y = 1: off the scale
+  g.pixels[2 * 4 + 3].fit_reduced_chi2 = 0.0f;  // x = 2, y = 3: nothing assessed
   g.pixels[2 * 4 + 3].fit_bins = 0;
-  g.pixels[3 * 4 + 0].fit_chi2 = 1.5f;  // x = 3, y = 0
+  g.pixels[3 * 4 + 0].fit_reduced_chi2 = 1.5f;  // x = 3, y = 0
   const RgbImage img = render_pixel_status(g);
   auto colour_at = [&](int cube_x, int cube_y) { return colour_in_map(img, 1, 2, cube_x, cube_y); };
   auto viridis = [](double v) {

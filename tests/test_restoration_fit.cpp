@@ -143,9 +143,9 @@ double median_fit(const SimulatedCapture& sim, RestorationResult r, const Transi
     if (r.pixels[p].state == PixelState::Empty) {
       EXPECT_EQ(r.pixels[p].fit_bins, 0) << "pixel " << p;
     }
-  EXPECT_LE(r.fit_chi2_p10, r.fit_chi2_median);
-  EXPECT_LE(r.fit_chi2_median, r.fit_chi2_p90);
-  return r.fit_chi2_median;
+  EXPECT_LE(r.fit_reduced_chi2_p10, r.fit_reduced_chi2_median);
+  EXPECT_LE(r.fit_reduced_chi2_median, r.fit_reduced_chi2_p90);
+  return r.fit_reduced_chi2_median;
 }
 
 // On the paper's letter behind its 500 ps pulse: the truth's transients (the simulation's

@@ -57,7 +57,7 @@ struct PixelRestoration {
   // How well the restored windows explain the counts (deconv/restoration_fit.hpp): Pearson's
   // chi-square over its expectation, over fit_bins bins; 0 and 0 until assessed, and where
   // nothing was.
-  float fit_chi2 = 0;
+  float fit_reduced_chi2 = 0;
   int fit_bins = 0;
 };
 
@@ -79,7 +79,7 @@ struct RestorationResult {
   // The fit's summary over the assessed pixels (assess_restoration_fit): how many, and the
   // 10th, 50th and 90th percentiles of their reduced chi-square.
   int fit_assessed = 0;
-  double fit_chi2_p10 = 0, fit_chi2_median = 0, fit_chi2_p90 = 0;
+  double fit_reduced_chi2_p10 = 0, fit_reduced_chi2_median = 0, fit_reduced_chi2_p90 = 0;
   std::vector<std::string> notes;
 };
 

@@ -71,24 +71,24 @@ void assess_restoration_fit(const TransientCube& counts, const PreparedIrf& irf,
         any = true;
       }
       PixelRestoration& st = r.pixels[p];
-      st.fit_chi2 = 0;
+      st.fit_reduced_chi2 = 0;
       st.fit_bins = 0;
       if (!any) continue;
       const TransientFit fit =
           transient_fit(restored.data(), counts.counts.data() + p * nt, assessed.data(), nt, irf, st.background);
-      st.fit_chi2 = static_cast<float>(fit.reduced_chi2);
+      st.fit_reduced_chi2 = static_cast<float>(fit.reduced_chi2);
       st.fit_bins = fit.bins;
     }
   });
   std::vector<double> chi2;
   for (const PixelRestoration& st : r.pixels)
-    if (st.fit_bins > 0) chi2.push_back(st.fit_chi2);
+    if (st.fit_bins > 0) chi2.push_back(st.fit_reduced_chi2);
   r.fit_assessed = static_cast<int>(chi2.size());
-  r.fit_chi2_p10 = r.fit_chi2_median = r.fit_chi2_p90 = 0;
+  r.fit_reduced_chi2_p10 = r.fit_reduced_chi2_median = r.fit_reduced_chi2_p90 = 0;
   if (chi2.empty()) return;
-  r.fit_chi2_p10 = quantile(chi2, 0.1);
-  r.fit_chi2_median = quantile(chi2, 0.5);
-  r.fit_chi2_p90 = quantile(chi2, 0.9);
+  r.fit_reduced_chi2_p10 = quantile(chi2, 0.1);
+  r.fit_reduced_chi2_median = quantile(chi2, 0.5);
+  r.fit_reduced_chi2_p90 = quantile(chi2, 0.9);
 }
 
 }  // namespace nlos

@@ -42,7 +42,7 @@ TransientFit transient_fit(const float* restored, const float* counts, const std
                            const PreparedIrf& irf, double background);
 
 // Every pixel of `r` (restored from `counts`, the cube restore_cube or a GPU restoration was
-// given, with `irf`): fills PixelRestoration::fit_chi2 / fit_bins over the pixel's restored
+// given, with `irf`): fills PixelRestoration::fit_reduced_chi2 / fit_bins over the pixel's restored
 // windows (RestorationResult::window_restored) and the result's fit summary.
 void assess_restoration_fit(const TransientCube& counts, const PreparedIrf& irf, RestorationResult& r);
 

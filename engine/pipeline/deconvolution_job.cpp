@@ -67,7 +67,7 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
       const std::size_t p = static_cast<std::size_t>(x) * cube.ny + y;
       const PixelRestoration& st = r.pixels[p];
       char fit_text[48] = "";
-      if (st.fit_bins > 0) std::snprintf(fit_text, sizeof fit_text, " CHI2 %.2f", st.fit_chi2);
+      if (st.fit_bins > 0) std::snprintf(fit_text, sizeof fit_text, " CHI2 %.2f", st.fit_reduced_chi2);
       panel.title = "PIXEL " + std::to_string(x) + "," + std::to_string(y) +
                     (st.state == PixelState::Empty ? " EMPTY" : "") + fit_text;
       const TemporalWindow span = r.span();

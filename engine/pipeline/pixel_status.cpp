@@ -140,7 +140,7 @@ std::vector<float> pixel_status_array(const PixelStatusGrid& grid) {
     v[4] = s.background;
     v[5] = s.echo_from_neighbourhood ? 1.0f : 0.0f;
     v[6] = s.starved ? 1.0f : 0.0f;
-    v[7] = s.fit_chi2;
+    v[7] = s.fit_reduced_chi2;
   }
   return out;
 }
@@ -186,7 +186,7 @@ RgbImage render_pixel_status(const PixelStatusGrid& grid) {
   // A fixed scale, so that the colour of "explained to the photon noise" (1) is the same in
   // every run; pixels not assessed are black.
   Image2d fit = channel_map(pixels, nx, ny, [](const PixelRestoration& p) {
-    return p.fit_bins > 0 ? std::min(p.fit_chi2, kFitChi2MapTop) : std::numeric_limits<float>::quiet_NaN();
+    return p.fit_bins > 0 ? std::min(p.fit_reduced_chi2, kFitChi2MapTop) : std::numeric_limits<float>::quiet_NaN();
   });
   const bool any_fit = finite_range(fit).any();
   maps.push_back(render_scalar_map(fit, 0.0, kFitChi2MapTop, Colormap::Viridis, kMinPictureSize));

@@ -204,9 +204,9 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
   Json fit = Json::object();
   fit["pixels_assessed"] = r.fit_assessed;
   fit["variance_floor_counts"] = kFitMinCounts;
-  fit["p10"] = r.fit_chi2_p10;
-  fit["median"] = r.fit_chi2_median;
-  fit["p90"] = r.fit_chi2_p90;
+  fit["p10"] = r.fit_reduced_chi2_p10;
+  fit["median"] = r.fit_reduced_chi2_median;
+  fit["p90"] = r.fit_reduced_chi2_p90;
   px["fit_reduced_chi2"] = fit;
   j["pixels"] = px;
   j["seconds"] = r.seconds;
@@ -233,7 +233,7 @@ std::string restoration_summary(const RestorationResult& r) {
   if (r.fit_assessed > 0) {
     std::ostringstream fit;
     fit.precision(3);
-    fit << "; fit reduced chi2 median " << r.fit_chi2_median << " (10-90 %: " << r.fit_chi2_p10 << "-" << r.fit_chi2_p90
+    fit << "; fit reduced chi2 median " << r.fit_reduced_chi2_median << " (10-90 %: " << r.fit_reduced_chi2_p10 << "-" << r.fit_reduced_chi2_p90
         << "; 1 = explained to the photon noise)";
     s << fit.str();
   }

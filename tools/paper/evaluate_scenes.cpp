@@ -288,13 +288,13 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   score("LCT", noisy);
   for (const auto& [name, r] : restored) {
     score(name, r.cube);
-    out.methods.back().fit_reduced_chi2 = r.fit_chi2_median;
+    out.methods.back().fit_reduced_chi2 = r.fit_reduced_chi2_median;
   }
   {
     RestorationResult truth_as_restored = restored[0].second;  // SBL's windows and backgrounds
     truth_as_restored.cube = sim.impulse;
     assess_restoration_fit(noisy, sim.irf, truth_as_restored);
-    out.truth_fit_reduced_chi2 = truth_as_restored.fit_chi2_median;
+    out.truth_fit_reduced_chi2 = truth_as_restored.fit_reduced_chi2_median;
   }
   const RestorationResult& sbl_run = restored[0].second;
   out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
