@@ -75,8 +75,14 @@ Volume CpuBackend::fk(const TransientCube& cube, StageTimes* times) {
 }
 
 RestorationResult CpuBackend::restore(const TransientCube& cube, const RestorationRequest& r, StageTimes* times) {
-  ScopedStage stage(times, std::string("deconvolution.") + deconv_method_name(r.settings->method));
-  return restore_cube(cube, r.first_valid_bin, *r.irf, *r.settings, r.progress);
+  RestorationResult restored;
+  {
+    ScopedStage stage(times, std::string("deconvolution.") + deconv_method_name(r.settings->method));
+    restored = restore_cube(cube, r.first_valid_bin, *r.irf, *r.settings, r.progress);
+  }
+  ScopedStage fit(times, "deconvolution.fit");
+  assess_restoration_fit(cube, *r.irf, restored);
+  return restored;
 }
 
 ReconstructionOutputs CpuBackend::reconstruct(const TransientCube& cube, const RestorationRequest* request,
@@ -98,10 +104,6 @@ ReconstructionOutputs CpuBackend::reconstruct(const TransientCube& cube, const R
       out.volume = lct(r.cube, settings, times, &out.wiener_gcv, &as_captured);
     } else {
       out.volume = lct_method ? lct(r.cube, settings, times, &out.wiener_gcv) : fk(r.cube, times);
-    }
-    {
-      ScopedStage stage(times, "deconvolution.fit");
-      assess_restoration_fit(cube, *request->irf, r);
     }
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);

@@ -75,18 +75,20 @@ DeconvolutionJobResult run_deconvolution_job(const ReconstructionJob& job, std::
       // The restored transient convolved back with the IRF, plus the background: what the
       // restoration says the detector should have counted, laid over what it counted (the fit
       // the title's reduced chi-square scores, deconv/restoration_fit.hpp), on the counts' scale.
+      const bool restored_here = st.state != PixelState::Empty;
       std::vector<float> counted_as(cube.nt);
-      convolve_with_kernel(result.outcome.irf.h, result.outcome.irf.origin, r.cube.counts.data() + p * cube.nt, cube.nt,
-                           counted_as.data());
+      if (restored_here)
+        convolve_with_kernel(result.outcome.irf.h, result.outcome.irf.origin, r.cube.counts.data() + p * cube.nt,
+                             cube.nt, counted_as.data());
       PlotSeries raw{{}, {120, 120, 120}, "RAW"}, restored{{}, {210, 30, 30}, "RESTORED"},
           fit{{}, {40, 110, 220}, "FIT", 0};
       for (int t = span.start; t < span.start + span.length; ++t) {
         raw.values.push_back(cube.counts[p * cube.nt + t]);
         restored.values.push_back(r.cube.counts[p * cube.nt + t]);
-        fit.values.push_back(st.state == PixelState::Empty ? 0.0 : counted_as[t] + st.background);
+        if (restored_here) fit.values.push_back(counted_as[t] + st.background);
       }
       panel.series = {raw, restored};
-      if (st.state != PixelState::Empty) panel.series.push_back(fit);
+      if (restored_here) panel.series.push_back(fit);
       panels.push_back(panel);
     }
     write_png(out.stage("transients.png"), plot_panels(panels));

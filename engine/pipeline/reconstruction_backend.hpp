@@ -46,11 +46,12 @@ class ReconstructionBackend {
   virtual void check_fits(const ConfocalGeometry& g, bool lct) const = 0;
   virtual Volume lct(const TransientCube& cube, const LctSettings& settings, StageTimes* times) = 0;
   virtual Volume fk(const TransientCube& cube, StageTimes* times) = 0;
-  // Restoration alone; the result holds the restored cube.
+  // Restoration alone; the result holds the restored cube and each pixel's fit to the counts
+  // (assess_restoration_fit, on the host on both backends).
   virtual RestorationResult restore(const TransientCube& cube, const RestorationRequest& request, StageTimes* times) = 0;
-  // Restoration (if requested; its status, with each pixel's fit to the counts
-  // (assess_restoration_fit), into *restoration, without the restored cube), then LCT (lct =
-  // true) or f-k, then the projections if asked for, as one chain of stages.
+  // Restoration (if requested; its status and fit, as restore() gives them, into *restoration,
+  // without the restored cube), then LCT (lct = true) or f-k, then the projections if asked
+  // for, as one chain of stages.
   virtual ReconstructionOutputs reconstruct(const TransientCube& cube, const RestorationRequest* request,
                                             RestorationResult* restoration, bool lct, const LctSettings& settings,
                                             const OutputRequest& outputs, StageTimes* times) = 0;

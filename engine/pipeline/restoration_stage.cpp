@@ -9,7 +9,7 @@
 
 #include "core/errors.hpp"
 #include "deconv/residual_smoothing.hpp"
-#include "deconv/restoration_fit.hpp"
+#include "deconv/restoration_fit.hpp"  // kFitMinCounts, for the report
 
 namespace nlos {
 namespace fs = std::filesystem;
@@ -107,8 +107,6 @@ RestorationOutcome run_restoration(const TransientCube& cube, int first_valid_bi
   RestorationOutcome out;
   out.irf = prepare_deconvolution_irf(cube, o, progress);
   out.result = backend.restore(cube, make_restoration_request(first_valid_bin, out.irf, o, progress), times);
-  ScopedStage stage(times, "deconvolution.fit");
-  assess_restoration_fit(cube, out.irf, out.result);
   return out;
 }
 

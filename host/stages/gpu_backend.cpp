@@ -138,10 +138,6 @@ ReconstructionOutputs GpuBackend::reconstruct(const TransientCube& cube, const R
     ReconstructionOutputs out =
         reconstruct_here(r.cube, nullptr, restored_with, nullptr, lct_method, settings, outputs, times);
     cpu_restoration_ = why;
-    {
-      ScopedStage stage(times, "deconvolution.fit");
-      assess_restoration_fit(cube, *restored_with, r);
-    }
     r.cube = TransientCube();
     if (restoration) *restoration = std::move(r);
     return out;
@@ -237,6 +233,8 @@ RestorationResult GpuBackend::restore(const TransientCube& cube, const Restorati
     ScopedStage s(times, "gpu.download");
     out.download(r.cube.counts.data(), r.cube.counts.size() * sizeof(float));
   }
+  ScopedStage fit(times, "deconvolution.fit");
+  assess_restoration_fit(cube, *request.irf, r);
   return r;
 }
 
