@@ -17,6 +17,7 @@ add_library(nlos_engine STATIC
   deconv/sbl.cpp
   deconv/step_atoms.cpp
   deconv/triangular_inverse.cpp
+  deconv/volume_em.cpp
   core/parallel.cpp
   io/atomic_output.cpp
   io/json_reader.cpp
@@ -42,6 +43,7 @@ add_library(nlos_engine STATIC
   recon/geometry.cpp
   recon/padded_volume.cpp
   recon/light_cone_transform.cpp
+  recon/light_cone_model.cpp
   recon/wiener_gcv.cpp
   recon/lct_psf.cpp
   recon/resampling_operator.cpp

@@ -30,6 +30,7 @@ set(NLOS_TESTS
   test_sbl_lct
   test_pixel_status
   test_restoration_fit
+  test_volume_em
   test_sbl_runaway
   test_docs
 )

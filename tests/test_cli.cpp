@@ -412,6 +412,45 @@ TEST(Cli, DeconvReconstructAndMetricsWorkflow) {
   EXPECT_NE(m.out.find("|FWHM err|"), std::string::npos) << m.out;
 }
 
+// The restoration across pixels: every pixel with an echo restored at once, each taking the
+// volume's iterations; its settings and the light-cone weighting in the report, the
+// iterations in the progress lines, and a picture through nlos reconstruct.
+TEST(Cli, VolumeEmRestoresEveryPixelAtOnceAndReportsItsIterations) {
+  const std::string dir = test::scratch_dir("volume_em");
+  const std::string capture = simulated_capture(dir);
+  const auto dec = run_nlos({"deconv", capture, "--deconv", "volume-em", "--diffuse", "--em-iterations", "20",
+                             "--em-tolerance", "0", "--irf", dir + "/t_irf.csv", "--out", dir + "/dec"});
+  ASSERT_EQ(dec.exit_code, 0) << dec.err;
+  EXPECT_NE(dec.out.find("volume-em: 20/20 iterations"), std::string::npos) << dec.out;
+  EXPECT_EQ(read_npy(dir + "/dec/restored.npy").shape, (std::vector<std::size_t>{16, 16, 256}));
+  std::ifstream rep(dir + "/dec/report.json");
+  const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"method\": \"volume-em\"", "\"support_fraction\": 0.1", "\"weighting\": \"t4\"",
+                          "\"max_iterations\": 20", "volume EM: 20 iterations"})
+    EXPECT_NE(report.find(key), std::string::npos) << key << "\n" << report;
+  const NpyArray status = read_npy(dir + "/dec/status.npy");
+  int restored = 0;
+  for (std::size_t p = 0; p < 256; ++p) {
+    const double state = status.values[p * 8], iterations = status.values[p * 8 + 1];
+    if (state == 0) continue;
+    ++restored;
+    EXPECT_EQ(state, 2.0) << "at the cap of 20 with no tolerance, pixel " << p;
+    EXPECT_EQ(iterations, 20.0) << "pixel " << p;
+  }
+  EXPECT_GT(restored, 0);
+  // nlos reconstruct fits with its own weighting: t^2 without --diffuse.
+  const auto rec = run_nlos({"reconstruct", capture, "--deconv", "volume-em", "--em-iterations", "5", "--irf",
+                             dir + "/t_irf.csv", "--out", dir + "/rec"});
+  ASSERT_EQ(rec.exit_code, 0) << rec.err;
+  EXPECT_TRUE(fs::exists(dir + "/rec/front.png"));
+  std::ifstream rrep(dir + "/rec/report.json");
+  const std::string rreport((std::istreambuf_iterator<char>(rrep)), std::istreambuf_iterator<char>());
+  const std::size_t restoration_at = rreport.find("\"deconvolution\": {");
+  ASSERT_NE(restoration_at, std::string::npos) << rreport;
+  const std::string restoration = rreport.substr(restoration_at, rreport.find("\"pixels\"", restoration_at) - restoration_at);
+  EXPECT_NE(restoration.find("\"weighting\": \"t2\""), std::string::npos) << restoration;
+}
+
 // ---- bad input: one line, exit 2, nothing written ------------------------------------------
 
 struct BadCase {
@@ -508,6 +547,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NoOut", rec({"{dir}/ok.npy"}, true), "--out"},
         BadCase{"UnknownFlag", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--frobnicate"}, true), "unknown flag"},
         BadCase{"UnknownDeconv", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "wiener"}, true), "unknown --deconv"},
+        BadCase{"VolumeEmSupportAtOne", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "volume-em", "--irf", "gauss:16", "--em-support", "1"}, true), "--em-support must be below 1"},
         BadCase{"BadIrfSpec", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:-3"}, true), "positive number"},
         BadCase{"HugeIrfSpec", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "gauss:1e9"}, true), "longer than a synthetic IRF may be"},
         BadCase{"MissingIrfFile", rec({"{dir}/ok.npy", "--out", "{dir}/out", "--deconv", "sbl", "--irf", "{dir}/no_irf.csv"}, true), "no such file"},

@@ -537,6 +537,21 @@ TEST_F(GpuRestore, SblWithDecayAtomsRunsOnTheCpuAndSaysWhy) {
   EXPECT_EQ(g.converged, cpu.converged);
 }
 
+// Volume EM has no device kernel either: a device run restores on the CPU, gives the CPU's
+// cube exactly, and says why in the report.
+TEST_F(GpuRestore, VolumeEmRunsOnTheCpuAndSaysWhy) {
+  const SimulatedCapture sim = letter_capture("gauss:300", 10, 3);
+  RestorationSettings s;
+  s.method = DeconvMethod::VolumeEm;
+  s.volume_em.max_iterations = 10;
+  const RestorationResult cpu = restore_cube(sim.noisy, 0, sim.irf, s);
+  const RestorationResult g = on_gpu(sim.noisy, sim.irf, s);
+  const std::string report = gpu().report().dump();
+  EXPECT_NE(report.find("volume EM (--deconv volume-em) has no device kernel"), std::string::npos) << report;
+  EXPECT_EQ(g.cube.counts, cpu.cube.counts) << "the CPU path ran";
+  EXPECT_EQ(g.not_converged, cpu.not_converged);
+}
+
 // SBL's aligned shared profile (SblSettings::align_neighbours_bins, profile_alignment.hpp) on
 // the device: restore_facts finds every window's onset and sbl_init reads each neighbour's
 // window shifted onto the pixel's, by at most 8 bins. Behind gauss:300 on a 10 x 10 scan, of

@@ -60,6 +60,34 @@ PixelFacts measure_pixels(const TransientCube& cube, const std::vector<TemporalW
   return f;
 }
 
+// Volume EM over the span of r's windows, every pixel's counts at once; its transients replace
+// the windows marked restored (the others stay as the gating left them), and every restored
+// pixel takes the volume's iterations and convergence as its own.
+void restore_windows_from_volume(const TransientCube& cube, const PreparedIrf& irf, const VolumeEmSettings& settings,
+                                 const std::vector<double>& background, const PixelProgressFn& progress,
+                                 RestorationResult& r) {
+  const IterationProgressFn iterations = progress ? IterationProgressFn([&](int i, int n) { progress(i, n); }) : nullptr;
+  const VolumeEmResult em = volume_em(cube, background, r.span(), irf, settings, iterations);
+  const std::size_t total = cube.pixel_count();
+  for (std::size_t p = 0; p < total; ++p) {
+    PixelRestoration& st = r.pixels[p];
+    bool restored = false;
+    for (std::size_t k = 0; k < r.windows.size(); ++k) {
+      if (!r.window_restored[k * total + p]) continue;
+      restored = true;
+      const TemporalWindow& w = r.windows[k];
+      for (int t = w.start; t < w.start + w.length; ++t)
+        r.cube.counts[p * cube.nt + t] = static_cast<float>(em.transients[p * cube.nt + t]);
+    }
+    if (!restored) continue;
+    st.state = em.converged ? PixelState::Converged : PixelState::NotConverged;
+    st.iterations = em.iterations;
+  }
+  r.notes.push_back("volume EM: " + std::to_string(em.iterations) + " iterations over bins " +
+                    std::to_string(r.span().start) + "-" + std::to_string(r.span().start + r.span().length - 1) +
+                    (em.converged ? ", converged" : ", stopped at the cap"));
+}
+
 }  // namespace
 
 DeconvMethod parse_deconv_method(const std::string& n) {
@@ -67,7 +95,8 @@ DeconvMethod parse_deconv_method(const std::string& n) {
   if (n == "sbl") return DeconvMethod::Sbl;
   if (n == "rl") return DeconvMethod::RichardsonLucy;
   if (n == "tikhonov") return DeconvMethod::Tikhonov;
-  throw InputError("unknown --deconv '" + n + "' (expected none, sbl, rl or tikhonov)");
+  if (n == "volume-em") return DeconvMethod::VolumeEm;
+  throw InputError("unknown --deconv '" + n + "' (expected none, sbl, rl, tikhonov or volume-em)");
 }
 
 const char* deconv_method_name(DeconvMethod m) {
@@ -76,6 +105,7 @@ const char* deconv_method_name(DeconvMethod m) {
     case DeconvMethod::Sbl: return "sbl";
     case DeconvMethod::RichardsonLucy: return "rl";
     case DeconvMethod::Tikhonov: return "tikhonov";
+    case DeconvMethod::VolumeEm: return "volume-em";
   }
   return "none";
 }
@@ -237,8 +267,10 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
           empty = false;
           st.echo_from_neighbourhood = true;
         }
-        if (empty || s.method == DeconvMethod::None) {
+        // Volume EM restores every window at once after this loop; here it is only gated.
+        if (empty || s.method == DeconvMethod::None || s.method == DeconvMethod::VolumeEm) {
           if (!empty && st.state == PixelState::Empty) st.state = PixelState::Restored;
+          if (!empty && s.method == DeconvMethod::VolumeEm) r.window_restored[k * total + p] = 1;
           if (s.method == DeconvMethod::Sbl) {
             deconvolvers[k].restore_empty(tau.data(), y.data());
             for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(y[t]);
@@ -277,7 +309,8 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
           case DeconvMethod::Tikhonov:
             tikhonov(models[k], tau.data(), s.tikhonov, s.nonnegative, y.data());
             break;
-          case DeconvMethod::None: break;
+          case DeconvMethod::None:
+          case DeconvMethod::VolumeEm: break;
         }
         add_window_status(st, state, iterations, active_bins, sigma2, counts, strongest_counts);
         for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(y[t]);
@@ -290,6 +323,7 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
     }
   });
 
+  if (s.method == DeconvMethod::VolumeEm) restore_windows_from_volume(cube, irf, s.volume_em, facts.background, progress, r);
   summarise_restoration(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), worker_threads());
   return r;
 }

@@ -24,10 +24,13 @@
 #include "deconv/photon_noise.hpp"
 #include "deconv/sbl.hpp"
 #include "deconv/temporal_gating.hpp"
+#include "deconv/volume_em.hpp"
 
 namespace nlos {
 
-enum class DeconvMethod { None, Sbl, RichardsonLucy, Tikhonov };
+// VolumeEm restores every pixel at once from the volume that explains them all
+// (deconv/volume_em.hpp); the others restore each pixel's windows alone.
+enum class DeconvMethod { None, Sbl, RichardsonLucy, Tikhonov, VolumeEm };
 DeconvMethod parse_deconv_method(const std::string& name);  // throws InputError
 const char* deconv_method_name(DeconvMethod m);
 
@@ -36,6 +39,7 @@ struct RestorationSettings {
   SblSettings sbl;
   RichardsonLucySettings rl;
   TikhonovSettings tikhonov;
+  VolumeEmSettings volume_em;
   std::vector<TemporalWindow> windows;  // in working (binned) bins; empty = automatic
   int default_window_bins = 256;       // one window of at least this length holds echoes that fit it
   double empty_sigma = 3.0;

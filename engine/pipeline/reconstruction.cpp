@@ -233,15 +233,18 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
   wanted.volume = job.write_volume;
   if (job.write_pictures) wanted.projections = slices_in_depth_range(full, shown.zmin_m, shown.zmax_m);
 
+  const LctSettings lct_settings = resolve_lct(job);
+  // Volume EM fits with the light-cone model of the reconstruction that follows it.
+  DeconvolutionOptions deconv = job.deconv;
+  deconv.settings.volume_em.falloff = lct_settings.falloff;
   std::optional<RestorationOutcome> restoration;
   RestorationRequest request;
-  if (job.deconv.settings.method != DeconvMethod::None) {
+  if (deconv.settings.method != DeconvMethod::None) {
     restoration.emplace();
-    restoration->irf = prepare_deconvolution_irf(cube, job.deconv, progress);
-    request = make_restoration_request(pre_report.trimmed_bins, restoration->irf, job.deconv, progress);
+    restoration->irf = prepare_deconvolution_irf(cube, deconv, progress);
+    request = make_restoration_request(pre_report.trimmed_bins, restoration->irf, deconv, progress);
   }
 
-  const LctSettings lct_settings = resolve_lct(job);
   const std::string grid = std::to_string(geometry.n) + "x" + std::to_string(geometry.n) + "x" + std::to_string(geometry.nt);
   const std::string chain = (restoration ? std::string(deconv_method_name(job.deconv.settings.method)) + " + " : "") +
                             (job.method == Method::Lct ? "LCT" : "f-k");
@@ -302,7 +305,7 @@ ReconstructionOutputs reconstruct_outputs(const ReconstructionJob& job, const Pr
     if (job.write_pictures) outputs.push_back("pictures");
     params["outputs"] = outputs;
     r["parameters"] = params;
-    r["deconvolution"] = restoration ? restoration_report(*restoration, job.deconv) : Json("none");
+    r["deconvolution"] = restoration ? restoration_report(*restoration, deconv) : Json("none");
     if (restoration) r["pixel_status"] = pixel_status_report();
     Json recon = cube_facts(cube);
     recon["range_m"] = geometry.range_m();

@@ -95,8 +95,10 @@ RestorationRequest make_restoration_request(int first_valid_bin, const PreparedI
   r.settings = &o.settings;
   if (progress) {
     const std::string name = deconv_method_name(o.settings.method);
-    r.progress = [progress, name](std::size_t done, std::size_t total) {
-      progress(name + ": " + std::to_string(done) + "/" + std::to_string(total) + " pixels");
+    // Volume EM restores every pixel at once and counts its iterations instead.
+    const std::string unit = o.settings.method == DeconvMethod::VolumeEm ? " iterations" : " pixels";
+    r.progress = [progress, name, unit](std::size_t done, std::size_t total) {
+      progress(name + ": " + std::to_string(done) + "/" + std::to_string(total) + unit);
     };
   }
   return r;
@@ -182,6 +184,11 @@ Json restoration_report(const RestorationOutcome& outcome, const DeconvolutionOp
     settings["iterations"] = s.rl.iterations;
   } else if (s.method == DeconvMethod::Tikhonov) {
     settings["lambda"] = s.tikhonov.lambda;
+  } else if (s.method == DeconvMethod::VolumeEm) {
+    settings["max_iterations"] = s.volume_em.max_iterations;
+    settings["tolerance"] = s.volume_em.tolerance;
+    settings["support_fraction"] = s.volume_em.support_fraction;
+    settings["weighting"] = s.volume_em.falloff == Falloff::Diffuse ? "t4" : "t2";
   }
   j["settings"] = settings;
   Json px = Json::object();

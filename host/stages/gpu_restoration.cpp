@@ -179,6 +179,10 @@ bool GpuRestoration::prepare(const TransientCube& cube, int first_valid_bin, con
     if (why_not) *why_not = "SBL's decay atoms (--sbl-decay-atoms) have no device kernel";
     return false;
   }
+  if (s.method == DeconvMethod::VolumeEm) {
+    if (why_not) *why_not = "volume EM (--deconv volume-em) has no device kernel";
+    return false;
+  }
   settings_ = s;
   irf_ = irf;
   kernel_irf_ = irf;

@@ -14,7 +14,8 @@ namespace {
 const std::vector<FlagSpec>& deconv_flags() {
   static const std::vector<FlagSpec> flags =
       join(std::vector<FlagSpec>{{"out", "DIR", "output folder (created if missing); required"},
-                                 {"pixels", "X,Y;X,Y", "pixels to plot in transients.png (default: four spread over echo strength)"}},
+                                 {"pixels", "X,Y;X,Y", "pixels to plot in transients.png (default: four spread over echo strength)"},
+                                 {"diffuse", "", "volume EM: fit with the light-cone model of diffuse returns (t^4 weighting), as nlos reconstruct --diffuse (default: retroreflective, t^2)"}},
            capture_flag_specs(), deconv_flag_specs(true), backend_flag_specs(), run_flag_specs());
   return flags;
 }
@@ -41,7 +42,7 @@ std::vector<std::pair<int, int>> parse_pixels(const std::string& text) {
 }  // namespace
 
 const char* const kDeconvUsage =
-    "Usage: nlos deconv INPUT --out DIR [--deconv sbl|rl|tikhonov] [--irf SPEC] [flags]\n"
+    "Usage: nlos deconv INPUT --out DIR [--deconv sbl|rl|tikhonov|volume-em] [--irf SPEC] [flags]\n"
     "\n"
     "Reads and preprocesses a capture like `nlos reconstruct`, gates the time window that holds\n"
     "the echoes, removes each pixel's background and restores every pixel that has an echo.\n"
@@ -75,6 +76,7 @@ int run_deconv(const std::vector<std::string>& args) {
   if (job.out_dir.empty()) throw InputError("--out DIR is required");
   apply_capture_flags(a, job);
   apply_deconv_flags(a, job.deconv, DeconvMethod::Sbl);
+  if (a.flag("diffuse")) job.deconv.settings.volume_em.falloff = Falloff::Diffuse;
   std::vector<std::pair<int, int>> pixels;
   if (auto p = a.text("pixels")) pixels = parse_pixels(*p);
   const ProgressFn progress = apply_run_flags(a);

@@ -35,7 +35,7 @@ std::vector<FlagSpec> capture_flag_specs() {
 
 std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
   const std::vector<FlagSpec> restoration = {
-      {"deconv", "none|sbl|rl|tikhonov",
+      {"deconv", "none|sbl|rl|tikhonov|volume-em",
        deconv_required ? "transient restoration (default sbl)" : "transient restoration before reconstruction (default none)"},
       {"irf", "SPEC", "FILE (.mat t_1/counts_1, CSV, .npy), gauss:FWHM_PS or emg:FWHM_PS,TAIL_PS (default: bundled measured SPAD IRF)"},
       {"window", "START:LEN[,...]", "deconvolve bins START..START+LEN-1 of the binned cube; several windows comma-separated (default: one window of >= 256 bins around the echoes, or one per echo group when they span more and quiet gaps separate them)"},
@@ -43,6 +43,9 @@ std::vector<FlagSpec> deconv_flag_specs(bool deconv_required) {
   const std::vector<FlagSpec> baselines = {
       {"rl-iterations", "N", "Richardson-Lucy iterations (default 50)"},
       {"tikhonov-lambda", "L", "Tikhonov/Wiener regularisation, relative to |H(0)|^2 = 1 (default 0.01)"},
+      {"em-iterations", "N", "volume EM: the iteration cap (default 100)"},
+      {"em-tolerance", "F", "volume EM: converged when an iteration raises the log-likelihood by less than F times the first iteration's gain (default 1e-5)"},
+      {"em-support", "F", "volume EM: voxels seen with less than F of the largest sensitivity at their depth are held at 0 (default 0.1)"},
       {"empty-sigma", "K", "pixels whose window counts exceed background by less than K sigma are left alone (default 3; under SBL unless their neighbourhood's do)"},
       {"allow-negative", "", "keep negative values of SBL and Tikhonov (default: clip at 0)"},
   };
@@ -105,6 +108,12 @@ void apply_deconv_flags(const Arguments& a, DeconvolutionOptions& o, DeconvMetho
   apply_sbl_flags(a, s.sbl);
   if (auto i = a.integer_at_least("rl-iterations", 1)) s.rl.iterations = *i;
   if (auto l = a.number_above("tikhonov-lambda", 0)) s.tikhonov.lambda = *l;
+  if (auto i = a.integer_at_least("em-iterations", 1)) s.volume_em.max_iterations = *i;
+  if (auto f = a.number_at_least("em-tolerance", 0)) s.volume_em.tolerance = *f;
+  if (auto f = a.number_at_least("em-support", 0)) {
+    if (*f >= 1) throw InputError("--em-support must be below 1, got " + std::to_string(*f));
+    s.volume_em.support_fraction = *f;
+  }
   if (auto k = a.number_at_least("empty-sigma", 0)) s.empty_sigma = *k;
   s.nonnegative = !a.flag("allow-negative");
   s.sbl.nonnegative = s.nonnegative;

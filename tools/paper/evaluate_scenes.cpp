@@ -217,7 +217,7 @@ Json best_wiener_json(const BestWiener& b) {
 // constant of the sweep; every LCT at the constant `policy` gives it); its front views
 // (kPictureLabels) go to `pictures`.
 SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sweep, LctWienerPolicy policy,
-                    std::vector<RgbImage>& pictures) {
+                    bool with_volume_em, std::vector<RgbImage>& pictures) {
   SimulationSettings s = paper_letter_settings();
   s.scan = c.scan;
   s.irf = c.irf_path;
@@ -295,6 +295,23 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
     truth_as_restored.cube = sim.impulse;
     assess_restoration_fit(noisy, sim.irf, truth_as_restored);
     out.truth_fit_reduced_chi2 = truth_as_restored.fit_reduced_chi2_median;
+  }
+  if (with_volume_em) {
+    RestorationSettings rs;
+    rs.method = DeconvMethod::VolumeEm;
+    rs.volume_em.falloff = c.scan.falloff;
+    RestorationResult vem = restore_cube(noisy, 0, sim.irf, rs);
+    assess_restoration_fit(noisy, sim.irf, vem);
+    MethodScore m;
+    m.name = "VEM-LCT";
+    const ImageMetrics im = image_metrics(front_view(vem.cube, &m.lct_snr, ScoredCube::Restoration), &truth, n, n);
+    m.ssim = *im.ssim;
+    m.psnr_db = *im.psnr_db;
+    m.transients = summarise_transients(vem.cube.counts, sim.impulse.counts, vem.cube.nt, bright, window.start, window.length);
+    m.fit_reduced_chi2 = vem.fit_reduced_chi2_median;
+    out.volume_em = m;
+    out.volume_em_seconds = vem.seconds;
+    out.volume_em_iterations = static_cast<int>(vem.mean_iterations + 0.5);
   }
   const RestorationResult& sbl_run = restored[0].second;
   out.sbl_cpu_seconds_per_pixel = sbl_run.seconds_per_pixel;
@@ -386,6 +403,7 @@ int main(int argc, char** argv) {
         {"check", "", "check every line of the scene file (objects, mask files, IRFs) and exit"},
         {"surface-step", "auto|scan|MM", "how finely every scene's surfaces are sampled, as nlos simulate --surface-step, where a line's CAPTURE does not say: auto (default), the finer of a quarter of the scan step and c dt / 4; scan, a quarter of the scan step, the simulator of every run before the step followed the bins"},
         {"lct-snr", "reference|auto|auto-unconvolved|restored-auto|shipped", "LCT's Wiener constant for every score: the reference's (default: 0.08 diffuse, 0.8 retroreflective); with shipped, as nlos reconstruct chooses it without --snr: the capture's at the reference's, each restoration's by GCV on it convolved with the IRF and never below the reference's (ideal-LCT's by GCV); with restored-auto, the capture's at the reference's (nlos reconstruct's default) and each restoration's by GCV on it convolved with the IRF (nlos reconstruct --snr auto; ideal-LCT's by GCV); with auto, the one GCV chooses for each cube, a restoration's from it convolved with the IRF, as nlos reconstruct --snr auto does: chosen from the capture, without the truth; with auto-unconvolved, GCV's for every cube as it is (--snr auto before restorations were scored convolved with the IRF)"},
+        {"with-volume-em", "", "also score VEM-LCT, LCT of the restoration across pixels (nlos deconv --deconv volume-em, its defaults), against LCT and SBL-LCT, in a table of its own (CPU: about 0.2 s an iteration at 32 x 32 x 512)"},
         {"lct-snr-sweep", "", "also score LCT, SBL-LCT, RL-LCT, TK-LCT and ideal-LCT each at its best LCT Wiener constant of " + wiener_sweep_text() + " times the reference's (0.08 diffuse, 0.8 retroreflective; every other score is at 1), in SSIM and in PSNR: whether a verdict holds with every method at its best"},
     };
     const std::vector<cli::FlagSpec> sbl_specs = cli::sbl_flag_specs();  // the SBL settings of nlos deconv
@@ -408,6 +426,7 @@ int main(int argc, char** argv) {
       for (SceneCase& c : cases)
         if (!c.surface_step_given) set_surface_step(*step, "--surface-step", c.scan);
     const bool sweep = a.flag("lct-snr-sweep");
+    const bool with_volume_em = a.flag("with-volume-em");
     const std::string policy_name = a.text("lct-snr").value_or("reference");
     static constexpr std::pair<std::string_view, LctWienerPolicy> kPolicies[] = {
         {"reference", LctWienerPolicy::Reference},
@@ -433,6 +452,10 @@ int main(int argc, char** argv) {
     md << "| scene | IRF | capture | photons | bg/bin | ideal-LCT | LCT SSIM / PSNR | gated-LCT | SBL-LCT | RL-LCT | TK-LCT | SBL-LCT > LCT | mean abs shift SBL / RL / TK (raw) | "
           "mean FWHM SBL / RL / TK (raw, truth) | SBL closest and narrowest | FWHM error SBL / RL / TK | transient SSIM SBL / RL / TK (raw) |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    std::ostringstream vem_md;  // --with-volume-em: its table
+    vem_md << "| scene | IRF | LCT | SBL-LCT | VEM-LCT | VEM-LCT > LCT | VEM-LCT > SBL-LCT | mean abs shift VEM / SBL | mean FWHM VEM / SBL (truth) | fit VEM / SBL | VEM iterations, seconds |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    int vem_over_lct = 0, vem_over_sbl = 0;
     Json results = Json::array();
     std::vector<RgbImage> pictures;
     std::vector<std::string> captions;
@@ -443,7 +466,7 @@ int main(int argc, char** argv) {
       std::printf("[%zu/%zu] %s ...\n", i + 1, cases.size(), c.name.c_str());
       std::fflush(stdout);
       std::vector<RgbImage> scene_pictures;
-      const SceneScore r = evaluate(c, sbl, sweep, policy, scene_pictures);
+      const SceneScore r = evaluate(c, sbl, sweep, policy, with_volume_em, scene_pictures);
       tally.add(r);
       fits.add(r);
       md << "| " << c.name << " | " << c.irf << " | " << capture_text(c.scan) << " | " << photons_text(c.photons) << " | " << c.background << " | "
@@ -474,6 +497,24 @@ int main(int argc, char** argv) {
       std::printf("    fit to the counts (median reduced chi2): SBL %.3f, RL %.3f, TK %.3f, the truth %.3f\n",
                   *r.methods[1].fit_reduced_chi2, *r.methods[2].fit_reduced_chi2, *r.methods[3].fit_reduced_chi2,
                   r.truth_fit_reduced_chi2);
+      if (r.volume_em) {
+        const MethodScore& v = *r.volume_em;
+        const MethodScore &lct = r.methods[0], &sbl_lct = r.methods[1];
+        const bool over_lct = v.ssim > lct.ssim && v.psnr_db > lct.psnr_db;
+        const bool over_sbl = v.ssim > sbl_lct.ssim && v.psnr_db > sbl_lct.psnr_db;
+        vem_over_lct += over_lct;
+        vem_over_sbl += over_sbl;
+        std::printf("    VEM-LCT %.3f / %.1f dB (%d iterations, %.1f s); fit %.3f\n", v.ssim, v.psnr_db, r.volume_em_iterations,
+                    r.volume_em_seconds, *v.fit_reduced_chi2);
+        auto pair = [](double a, double b) { return fixed_digits(a, 3) + " / " + fixed_digits(b, 1); };
+        vem_md << "| " << c.name << " | " << c.irf << " | " << pair(lct.ssim, lct.psnr_db) << " | " << pair(sbl_lct.ssim, sbl_lct.psnr_db)
+               << " | " << pair(v.ssim, v.psnr_db) << " | " << (over_lct ? "yes" : "**no**") << " | " << (over_sbl ? "yes" : "no")
+               << " | " << fixed_digits(v.transients.mean_abs_shift, 2) << " / " << fixed_digits(sbl_lct.transients.mean_abs_shift, 2)
+               << " | " << fixed_digits(v.transients.mean_fwhm, 2) << " / " << fixed_digits(sbl_lct.transients.mean_fwhm, 2) << " ("
+               << fixed_digits(r.truth_fwhm, 2) << ") | " << fixed_digits(*v.fit_reduced_chi2, 3) << " / "
+               << fixed_digits(*sbl_lct.fit_reduced_chi2, 3) << " | " << r.volume_em_iterations << ", "
+               << fixed_digits(r.volume_em_seconds, 1) << " |\n";
+      }
       if (r.sbl_pixels_fallback > 0)
         std::printf("    SBL left %d pixel%s as %s input: a restoration that ran away or failed\n", r.sbl_pixels_fallback,
                     r.sbl_pixels_fallback == 1 ? "" : "s", r.sbl_pixels_fallback == 1 ? "its" : "their");
@@ -548,6 +589,21 @@ int main(int argc, char** argv) {
       j["sbl_reaches_papers_fwhm_margin"] = margins.reaches_fwhm();
       j["ideal_leaves_papers_shift_margin"] = r.ideal_leaves_papers_shift_margin();
       j["ideal_leaves_papers_fwhm_margin"] = r.ideal_leaves_papers_fwhm_margin();
+      if (r.volume_em) {
+        const MethodScore& m = *r.volume_em;
+        Json jm = Json::object();
+        jm["ssim"] = m.ssim;
+        jm["psnr_db"] = m.psnr_db;
+        jm["lct_snr"] = m.lct_snr;
+        jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
+        jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
+        jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
+        jm["mean_transient_ssim"] = m.transients.mean_ssim;
+        jm["fit_reduced_chi2_median"] = *m.fit_reduced_chi2;
+        jm["iterations"] = r.volume_em_iterations;
+        jm["seconds"] = r.volume_em_seconds;
+        j[m.name] = jm;
+      }
       results.push_back(j);
       for (std::size_t k = 0; k < kPictureLabels.size(); ++k) {
         pictures.push_back(scene_pictures[k]);
@@ -575,6 +631,9 @@ int main(int argc, char** argv) {
           "restoration would score. gated-LCT: LCT of the capture gated to the restoration's windows with its background removed, what every restoration starts from. Transient columns: raw, the capture's own transients over the same window (background included); truth, the "
           "simulation's transients before the IRF and the noise.\n";
     md << "\n" << fits.sentence() << "\n";
+    if (with_volume_em)
+      md << "\nThe restoration across pixels (`--deconv volume-em`, its defaults; outside the verdicts above): VEM-LCT above LCT in SSIM and PSNR on "
+         << vem_over_lct << " of " << cases.size() << " scenes, above SBL-LCT in both on " << vem_over_sbl << ".\n\n" << vem_md.str();
     if (tally.swept > 0)
       md << "\nEvery method at its best LCT Wiener constant (" << wiener_sweep_text()
          << " times the reference's; the best SSIM and the best PSNR each at its own): SBL-LCT above LCT in SSIM and PSNR on "

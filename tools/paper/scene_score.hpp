@@ -105,6 +105,11 @@ struct SceneScore {
   int sbl_pixels_starved = 0;
   // Pixels left as their input (a posterior that failed, or a restoration that ran away).
   int sbl_pixels_fallback = 0;
+  // With nlos_evaluate_scenes --with-volume-em: LCT of the restoration across pixels
+  // (deconv/volume_em.hpp), scored as the others but outside the verdicts, and its seconds.
+  std::optional<MethodScore> volume_em;
+  double volume_em_seconds = 0;
+  int volume_em_iterations = 0;
 
   // The verdicts (decide_verdicts sets them from the figures above).
   bool image_verdict = false;      // SBL-LCT above LCT in SSIM and PSNR
