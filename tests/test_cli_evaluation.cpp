@@ -532,6 +532,40 @@ TEST(Cli, SummariseScenesCountsTheWienerSweep) {
 
 // A scene line's optional CAPTURE field simulates another scan grid, bin width, histogram
 // length, wall or falloff: the table and the JSON say which, and SBL deconvolves on that grid.
+// --with-volume-em scores LCT of the restoration across pixels beside the others, in a table of
+// its own and under "VEM-LCT" in scenes.json, outside the verdicts: the SBL-LCT figures are those
+// of a run without it, and the table's verdict cells follow its figures.
+TEST(Cli, EvaluateScenesScoresTheRestorationAcrossPixelsApart) {
+  const std::string dir = test::scratch_dir("scenes-vem");
+  std::ofstream(dir + "/scenes.txt")
+      << "letter L | letter:L,depth=0.5,size=0.4 | gauss:500 | 1e5 | 0.01 | 3 | grid=16, bins=256, bin_ps=32, wall_width=0.4\n";
+  const auto r = test::run_program(NLOS_EVALUATE_SCENES_EXE,
+                                   {"--scenes", dir + "/scenes.txt", "--out", dir + "/vem", "--with-volume-em"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("VEM-LCT "), std::string::npos) << r.out;
+  const auto plain = test::run_program(NLOS_EVALUATE_SCENES_EXE, {"--scenes", dir + "/scenes.txt", "--out", dir + "/plain"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const Json with = (*nlos::read_json_file(dir + "/vem/scenes.json").items())[0];
+  const Json without = (*nlos::read_json_file(dir + "/plain/scenes.json").items())[0];
+  ASSERT_NE(with.find("VEM-LCT"), nullptr);
+  EXPECT_EQ(without.find("VEM-LCT"), nullptr);
+  auto figure = [](const Json& scene, const char* method, const char* key) { return *scene.find(method)->find(key)->number(); };
+  for (const char* key : {"ssim", "psnr_db"}) {
+    EXPECT_EQ(figure(with, "SBL-LCT", key), figure(without, "SBL-LCT", key)) << key;
+    EXPECT_EQ(figure(with, "LCT", key), figure(without, "LCT", key)) << key;
+  }
+  EXPECT_GE(figure(with, "VEM-LCT", "iterations"), 1);
+  EXPECT_LE(figure(with, "VEM-LCT", "iterations"), 100);
+  EXPECT_GT(figure(with, "VEM-LCT", "fit_reduced_chi2_median"), 0);
+  std::ifstream md(dir + "/vem/scenes.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const bool over_lct = figure(with, "VEM-LCT", "ssim") > figure(with, "LCT", "ssim") &&
+                        figure(with, "VEM-LCT", "psnr_db") > figure(with, "LCT", "psnr_db");
+  EXPECT_NE(table.find("VEM-LCT above LCT in SSIM and PSNR on " + std::to_string(over_lct ? 1 : 0) + " of 1 scenes"),
+            std::string::npos) << table;
+  EXPECT_NE(table.find("| letter L | gauss:500 | "), table.rfind("| letter L | gauss:500 | ")) << "a row in each table";
+}
+
 TEST(Cli, EvaluateScenesSimulatesTheCaptureAScenesLineAsks) {
   const std::string dir = test::scratch_dir("scenes-capture");
   std::ofstream(dir + "/scenes.txt")
