@@ -66,7 +66,10 @@ PixelFacts measure_pixels(const TransientCube& cube, const std::vector<TemporalW
 void restore_windows_from_volume(const TransientCube& cube, const PreparedIrf& irf, const VolumeEmSettings& settings,
                                  const std::vector<double>& background, const PixelProgressFn& progress,
                                  RestorationResult& r) {
-  const IterationProgressFn iterations = progress ? IterationProgressFn([&](int i, int n) { progress(i, n); }) : nullptr;
+  // Progress at every tenth of the iteration cap, and at the last iteration run.
+  const IterationProgressFn iterations = progress ? IterationProgressFn([&](int i, int n) {
+    if (i % std::max(1, n / 10) == 0 || i == n) progress(i, n);
+  }) : nullptr;
   const VolumeEmResult em = volume_em(cube, background, r.span(), irf, settings, iterations);
   const std::size_t total = cube.pixel_count();
   for (std::size_t p = 0; p < total; ++p) {
@@ -316,7 +319,8 @@ RestorationResult restore_cube(const TransientCube& cube, int first_valid_bin, c
         for (int t = 0; t < w.length; ++t) out[w.start + t] = static_cast<float>(y[t]);
       }
       const std::size_t n = ++done;
-      if (progress && (n % std::max<std::size_t>(1, total / 10) == 0 || n == total)) {
+      // Volume EM counts its iterations instead (restore_windows_from_volume); gating is quick.
+      if (progress && s.method != DeconvMethod::VolumeEm && (n % std::max<std::size_t>(1, total / 10) == 0 || n == total)) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         progress(n, total);
       }
