@@ -40,8 +40,9 @@ using namespace nlos;
 constexpr double kPaperSblSecondsPerPixel = 0.016231;
 
 // every_option: all rows; otherwise the default, the rule off and the baselines only.
+// model_falloff: the light-cone weighting volume EM fits with (the capture's returns).
 void bench_capture(const char* label, const TransientCube& cube, int first_bin, const PreparedIrf& irf,
-                   bool every_option) {
+                   bool every_option, Falloff model_falloff) {
   std::printf("\n%s: %d x %d x %d, IRF %d bins (FWHM %.1f)\n", label, cube.nx, cube.ny, cube.nt, irf.length(), irf.fwhm_bins);
   std::printf("%-14s %8s %8s %10s %10s %14s %12s\n", "method", "pixels", "window", "wall s", "iters", "cpu s/pixel", "vs paper");
   // SBL with its defaults (32 ps step atoms, a shared profile), then each pixel alone (the
@@ -63,6 +64,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   constexpr double kDecayBins = 4;  // the length the README recommends (the seventh hold-out set)
   double alone_seconds = 0, shared_seconds = 0, fine_prune_seconds = 0, fixed_noise_seconds = 0, decay_seconds = 0;
   double spike_seconds = 0, spike_change = 0;  // spikes: wall time, relative L2 from the default's cube
+  double volume_em_seconds = 0, volume_em_iterations = 0;  // the whole cube at once
   double unstarved_seconds = 0, unstarved_change = 0;  // the photon-starved rule off, likewise
   int starved_pixels = 0, deconvolved_pixels = 0;       // of the default's run
   std::vector<double> default_cube;
@@ -93,7 +95,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                          Row{"sbl-spikes", DeconvMethod::Sbl, default_neighbourhood, prune, noise, 0, variances, 0.0},
                          Row{"sbl-decays", DeconvMethod::Sbl, default_neighbourhood, prune, noise, kDecayBins, variances, 0.0},
                          Row{"rl", DeconvMethod::RichardsonLucy, 0, prune, noise, 0, variances, std::nullopt, std::nullopt, true},
-                         Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise, 0, variances, std::nullopt, std::nullopt, true}}) {
+                         Row{"tikhonov", DeconvMethod::Tikhonov, 0, prune, noise, 0, variances, std::nullopt, std::nullopt, true},
+                         Row{"volume-em", DeconvMethod::VolumeEm, 0, prune, noise}}) {
     if (!every_option && !row.timed_on_every_capture) continue;
     RestorationSettings s;
     s.method = row.method;
@@ -104,6 +107,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
     s.sbl.coupling_average = row.coupling_average;
     if (row.step_atom_bins) s.sbl.step_atom_bins = *row.step_atom_bins;
     if (row.starved_photons) s.sbl.starved_photons = *row.starved_photons;
+    s.volume_em.falloff = model_falloff;
     const RestorationResult r = restore_cube(cube, first_bin, irf, s);
     const int pixels = static_cast<int>(r.pixels.size()) - r.empty;
     int window_bins = 0;
@@ -112,6 +116,7 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
                 r.seconds_per_pixel);
     if (row.method == DeconvMethod::Sbl) std::printf(" %11.2fx", kPaperSblSecondsPerPixel / r.seconds_per_pixel);
     std::printf("\n");
+    if (row.method == DeconvMethod::VolumeEm) volume_em_seconds = r.seconds, volume_em_iterations = r.mean_iterations;
     if (row.method != DeconvMethod::Sbl) continue;
     if (row.starved_photons && row.neighbourhood == default_neighbourhood) {
       unstarved_seconds = r.seconds;
@@ -159,6 +164,8 @@ void bench_capture(const char* label, const TransientCube& cube, int first_bin, 
   for (const AverageFigures& f : averages)
     std::printf("%s / on variances: %.2fx the wall time; restored cubes differ by %.2e (relative L2)\n", f.label,
                 f.seconds / shared_seconds, f.change);
+  std::printf("volume EM (%.0f iterations over the whole cube) / SBL: %.2fx the wall time\n", volume_em_iterations,
+              volume_em_seconds / shared_seconds);
 }
 
 // The narrow-peak rule's capture: time against the transients' error, with the rule (the
@@ -212,10 +219,10 @@ int main(int argc, char** argv) {
                 worker_threads());
     SimulationSettings s = paper_letter_settings();
     const SimulatedCapture sim = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
-    bench_capture("simulated E, gauss:500", sim.noisy, 0, sim.irf, true);
+    bench_capture("simulated E, gauss:500", sim.noisy, 0, sim.irf, true, Falloff::Diffuse);
     s.photons /= 10;  // 2e4: the photon-starved letters of the scene sets
     const SimulatedCapture starved = simulate_capture(parse_scene("letter:E,depth=0.6,size=0.5"), s);
-    bench_capture("simulated E, gauss:500, photon-starved (2e4 photons)", starved.noisy, 0, starved.irf, false);
+    bench_capture("simulated E, gauss:500, photon-starved (2e4 photons)", starved.noisy, 0, starved.irf, false, Falloff::Diffuse);
     s.photons *= 10;
     s.irf = "emg:90,350";  // a narrow peak with a long tail: the nineteenth hold-out set's R
     bench_narrow_peak("simulated E, emg:90,350 (a narrow peak with a long tail)",
@@ -228,7 +235,7 @@ int main(int argc, char** argv) {
       job.input = su;
       const PreparedCapture p = read_and_preprocess(job, nullptr, nullptr);
       bench_capture("data_s_u (measured), measured SPAD IRF", p.cube, p.report.trimmed_bins,
-            prepare_irf(load_irf(irf_path), p.cube.bin_width_s), true);
+            prepare_irf(load_irf(irf_path), p.cube.bin_width_s), true, Falloff::Retroreflective);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "nlos_bench_deconvolution: error: %s\n", e.what());
