@@ -66,6 +66,8 @@ PixelFacts measure_pixels(const TransientCube& cube, const std::vector<TemporalW
 void restore_windows_from_volume(const TransientCube& cube, const PreparedIrf& irf, const VolumeEmSettings& settings,
                                  const std::vector<double>& background, const PixelProgressFn& progress,
                                  RestorationResult& r) {
+  if (std::none_of(r.window_restored.begin(), r.window_restored.end(), [](std::uint8_t x) { return x != 0; }))
+    return;  // no echo anywhere: nothing to fit
   // Progress at every tenth of the iteration cap, and at the last iteration run.
   const IterationProgressFn iterations = progress ? IterationProgressFn([&](int i, int n) {
     if (i % std::max(1, n / 10) == 0 || i == n) progress(i, n);
