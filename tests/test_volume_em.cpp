@@ -129,7 +129,9 @@ TEST(VolumeEm, NeverLowersTheLikelihoodAndStaysNonNegativeInsideTheSpan) {
     for (int t = 0; t < sim.noisy.nt; ++t) {
       const double v = em.transients[p * sim.noisy.nt + t];
       EXPECT_GE(v, 0.0);
-      if (t < span.start || t >= span.start + span.length) EXPECT_EQ(v, 0.0) << "bin " << t << " outside the span";
+      if (t < span.start || t >= span.start + span.length) {
+        EXPECT_EQ(v, 0.0) << "bin " << t << " outside the span";
+      }
     }
 }
 

@@ -40,9 +40,17 @@ class LightConeModel {
   std::vector<double> inverse_weight_;  // s(t)^-k, 0 at t = 0
   // Reused by every call: the operators are not safe to call concurrently on one object.
   mutable ComplexGrid work_;
+  // A volume holds column (y, x) at (z n + y) n + x, a cube of transients pixel (x, y) at
+  // (x n + y) m + t; `weighted` applies s(t)^-k along the column.
+  enum class Layout { Volume, Transients };
+  std::size_t first_element(Layout layout, int y, int x) const;
+  // work_ = 0, then every column of `from` resampled (mtx) into the first octant.
+  void load_columns(const std::vector<double>& from, Layout layout, bool weighted) const;
   // work_ (the resampled columns, first octant) convolved with H, or correlated with it
   // (conj(H), the transpose) when `conjugate`.
   void convolve_columns(bool conjugate) const;
+  // `to` = mtx^T of every column of work_'s first octant, in `layout`.
+  void store_columns(std::vector<double>& to, Layout layout, bool weighted) const;
 };
 
 }  // namespace nlos

@@ -379,6 +379,21 @@ struct FitSpread {
   }
 };
 
+// A method's scores as scenes.json holds them (read back by scene_score_from_json).
+Json method_score_json(const MethodScore& m) {
+  Json jm = Json::object();
+  jm["ssim"] = m.ssim;
+  jm["psnr_db"] = m.psnr_db;
+  jm["lct_snr"] = m.lct_snr;
+  jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
+  jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
+  jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
+  jm["mean_transient_ssim"] = m.transients.mean_ssim;
+  if (m.best_wiener) jm["best_wiener"] = best_wiener_json(*m.best_wiener);
+  if (m.fit_reduced_chi2) jm["fit_reduced_chi2_median"] = *m.fit_reduced_chi2;
+  return jm;
+}
+
 std::string photons_text(double p) {
   char b[32];
   std::snprintf(b, sizeof b, "%.0e", p);
@@ -538,19 +553,7 @@ int main(int argc, char** argv) {
       capture["surface_step_mm"] = surface_sample_step(c.scan) * 1e3;
       j["capture"] = capture;
       j["lct_wiener"] = lct_wiener_json_name(policy);
-      for (const MethodScore& m : r.methods) {
-        Json jm = Json::object();
-        jm["ssim"] = m.ssim;
-        jm["psnr_db"] = m.psnr_db;
-        jm["lct_snr"] = m.lct_snr;
-        jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
-        jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
-        jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
-        jm["mean_transient_ssim"] = m.transients.mean_ssim;
-        if (m.best_wiener) jm["best_wiener"] = best_wiener_json(*m.best_wiener);
-        if (m.fit_reduced_chi2) jm["fit_reduced_chi2_median"] = *m.fit_reduced_chi2;
-        j[m.name] = jm;
-      }
+      for (const MethodScore& m : r.methods) j[m.name] = method_score_json(m);
       Json ideal = Json::object();
       ideal["ssim"] = r.ideal_ssim;
       ideal["psnr_db"] = r.ideal_psnr_db;
@@ -590,19 +593,10 @@ int main(int argc, char** argv) {
       j["ideal_leaves_papers_shift_margin"] = r.ideal_leaves_papers_shift_margin();
       j["ideal_leaves_papers_fwhm_margin"] = r.ideal_leaves_papers_fwhm_margin();
       if (r.volume_em) {
-        const MethodScore& m = *r.volume_em;
-        Json jm = Json::object();
-        jm["ssim"] = m.ssim;
-        jm["psnr_db"] = m.psnr_db;
-        jm["lct_snr"] = m.lct_snr;
-        jm["mean_abs_shift_bins"] = m.transients.mean_abs_shift;
-        jm["mean_fwhm_bins"] = m.transients.mean_fwhm;
-        jm["mean_abs_fwhm_error_bins"] = m.transients.mean_abs_fwhm_error;
-        jm["mean_transient_ssim"] = m.transients.mean_ssim;
-        jm["fit_reduced_chi2_median"] = *m.fit_reduced_chi2;
+        Json jm = method_score_json(*r.volume_em);
         jm["iterations"] = r.volume_em_iterations;
         jm["seconds"] = r.volume_em_seconds;
-        j[m.name] = jm;
+        j[r.volume_em->name] = jm;
       }
       results.push_back(j);
       for (std::size_t k = 0; k < kPictureLabels.size(); ++k) {
