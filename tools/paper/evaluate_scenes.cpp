@@ -272,7 +272,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
   SceneScore out;
   out.lct_wiener = policy;
   const std::vector<std::size_t> bright = brightest_pixels(sim.impulse.counts, noisy.nt, 64);
-  auto score = [&](const std::string& name, const TransientCube& cube) {
+  // A cube's scores as `name` (LCT of the capture, else a restoration), and its front view.
+  auto score_of = [&](const std::string& name, const TransientCube& cube, std::vector<double>* front_out = nullptr) {
     MethodScore r;
     const std::vector<double> front = front_view(cube, &r.lct_snr, name == "LCT" ? ScoredCube::Capture : ScoredCube::Restoration);
     const ImageMetrics m = image_metrics(front, &truth, n, n);
@@ -280,7 +281,12 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
     r.ssim = *m.ssim;
     r.psnr_db = *m.psnr_db;
     r.transients = summarise_transients(cube.counts, sim.impulse.counts, cube.nt, bright, window.start, window.length);
-    out.methods.push_back(r);
+    if (front_out) *front_out = front;
+    return r;
+  };
+  auto score = [&](const std::string& name, const TransientCube& cube) {
+    std::vector<double> front;
+    out.methods.push_back(score_of(name, cube, &front));
     if (std::find(kPictureLabels.begin(), kPictureLabels.end(), name) != kPictureLabels.end())
       pictures.push_back(front_view_picture(front, n));
   };
@@ -302,14 +308,8 @@ SceneScore evaluate(const SceneCase& c, const SblSettings& sbl_settings, bool sw
     rs.volume_em.falloff = c.scan.falloff;
     RestorationResult vem = restore_cube(noisy, 0, sim.irf, rs);
     assess_restoration_fit(noisy, sim.irf, vem);
-    MethodScore m;
-    m.name = "VEM-LCT";
-    const ImageMetrics im = image_metrics(front_view(vem.cube, &m.lct_snr, ScoredCube::Restoration), &truth, n, n);
-    m.ssim = *im.ssim;
-    m.psnr_db = *im.psnr_db;
-    m.transients = summarise_transients(vem.cube.counts, sim.impulse.counts, vem.cube.nt, bright, window.start, window.length);
-    m.fit_reduced_chi2 = vem.fit_reduced_chi2_median;
-    out.volume_em = m;
+    out.volume_em = score_of("VEM-LCT", vem.cube);
+    out.volume_em->fit_reduced_chi2 = vem.fit_reduced_chi2_median;
     out.volume_em_seconds = vem.seconds;
     out.volume_em_iterations = static_cast<int>(vem.mean_iterations + 0.5);
   }
